@@ -1,0 +1,76 @@
+//! Tangential (friction) models, one per file.
+//!
+//! | model | law | history |
+//! |---|---|---|
+//! | [`TangentialModel::None`] | smooth spheres, T = 0 | — |
+//! | [`CoulombSpring`] | T = −k_t s − D_t v_s, \|T\| ≤ μ N (Cundall–Strack) | spring displacement s |
+
+pub mod coulomb;
+
+pub use coulomb::CoulombSpring;
+
+use super::{ContactKinematics, NormalForce, TangentialHistory};
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// A tangential force law.
+pub trait TangentialLaw {
+    /// Tangential force on b for one contact, given the normal part's result; may update
+    /// the contact's history.
+    fn force(
+        &self,
+        k: &ContactKinematics,
+        n: &NormalForce,
+        history: &mut TangentialHistory,
+    ) -> DVec3;
+    /// Elastic energy stored in the tangential spring.
+    fn elastic_energy(&self, k: &ContactKinematics, history: &TangentialHistory) -> f64;
+}
+
+/// The closed set of tangential models.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum TangentialModel {
+    /// No tangential force (smooth spheres).
+    None,
+    /// Coulomb-capped linear spring with history.
+    CoulombSpring(CoulombSpring),
+}
+
+impl TangentialLaw for TangentialModel {
+    #[inline]
+    fn force(
+        &self,
+        k: &ContactKinematics,
+        n: &NormalForce,
+        history: &mut TangentialHistory,
+    ) -> DVec3 {
+        match self {
+            TangentialModel::None => DVec3::ZERO,
+            TangentialModel::CoulombSpring(m) => m.force(k, n, history),
+        }
+    }
+
+    fn elastic_energy(&self, k: &ContactKinematics, history: &TangentialHistory) -> f64 {
+        match self {
+            TangentialModel::None => 0.0,
+            TangentialModel::CoulombSpring(m) => m.elastic_energy(k, history),
+        }
+    }
+}
+
+/// Rotates a stored tangential vector into the plane normal to `normal`, keeping its
+/// length (the contact frame turns as the spheres roll round each other).
+#[inline]
+pub fn rotate_into_tangent_plane(stored: DVec3, normal: DVec3) -> DVec3 {
+    let len2 = stored.length_squared();
+    if len2 == 0.0 {
+        return stored;
+    }
+    let projected = stored - stored.dot(normal) * normal;
+    let p2 = projected.length_squared();
+    if p2 == 0.0 {
+        DVec3::ZERO
+    } else {
+        projected * (len2 / p2).sqrt()
+    }
+}

@@ -1,0 +1,265 @@
+//! The simulation box: periodic axes, plane walls, gravity and Lees–Edwards shear.
+//!
+//! The boundary condition is a value handed to whoever needs distances (after jax-md's
+//! `displacement`/`wrap` pair): both engines ask the [`Domain`] for the nearest-image
+//! separation of two spheres and for the wrapped position of a sphere that left the box.
+//!
+//! Shear convention (DESIGN.md §2): flow along x, gradient along y, u_x = γ̇ (y − y_c).
+//! The image box above (+y) is shifted by +[`LeesEdwards::offset`] in x and moves with
+//! +γ̇ L_y; a sphere leaving through the top face re-enters at the bottom with x reduced by
+//! the offset and v_x reduced by γ̇ L_y.
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// Which face of the box along an axis a wall closes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum WallSide {
+    /// The face at `lo`; its normal into the box is +axis.
+    Lo,
+    /// The face at `hi`; its normal into the box is −axis.
+    Hi,
+}
+
+/// A plane wall closing one face of the box. Walls are contact partners of infinite mass
+/// and infinite radius, using the contact law of their material.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlaneWall {
+    /// Axis normal to the wall (0 = x, 1 = y, 2 = z).
+    pub axis: usize,
+    /// Which face of the box the wall is.
+    pub side: WallSide,
+    /// Coordinate of the wall plane along `axis`.
+    pub position: f64,
+    /// Material index (into the scenario's material table).
+    pub material: u16,
+}
+
+impl PlaneWall {
+    /// Unit normal pointing from a sphere inside the box towards the wall.
+    pub fn outward_normal(&self) -> DVec3 {
+        let mut n = DVec3::ZERO;
+        n[self.axis] = match self.side {
+            WallSide::Lo => -1.0,
+            WallSide::Hi => 1.0,
+        };
+        n
+    }
+
+    /// Distance from point `x` to the wall plane (positive inside the box).
+    pub fn gap(&self, x: DVec3) -> f64 {
+        match self.side {
+            WallSide::Lo => x[self.axis] - self.position,
+            WallSide::Hi => self.position - x[self.axis],
+        }
+    }
+}
+
+/// Lees–Edwards sliding-brick images for simple shear in the x–y plane.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LeesEdwards {
+    /// Shear rate γ̇.
+    pub shear_rate: f64,
+    /// Current x shift of the image box above, in [0, L_x).
+    pub offset: f64,
+}
+
+/// The nearest-image separation of two spheres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Separation {
+    /// x_b − x_a for the nearest image of b.
+    pub delta: DVec3,
+    /// Velocity to add to v_b for the image used (non-zero only across a sheared face).
+    pub image_velocity: DVec3,
+}
+
+/// The box, its boundaries and the body force.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Domain {
+    /// Lower corner.
+    pub lo: DVec3,
+    /// Upper corner.
+    pub hi: DVec3,
+    /// Which axes wrap around.
+    pub periodic: [bool; 3],
+    /// Walls on the faces of the non-periodic axes.
+    pub walls: Vec<PlaneWall>,
+    /// Gravitational acceleration.
+    pub gravity: DVec3,
+    /// Simple shear through sliding images (requires x and y periodic).
+    pub lees_edwards: Option<LeesEdwards>,
+}
+
+impl Domain {
+    /// A box with the given periodic axes and a wall of material `wall_material` on both
+    /// faces of every other axis.
+    pub fn new(lo: DVec3, hi: DVec3, periodic: [bool; 3], wall_material: u16) -> Self {
+        let mut walls = Vec::new();
+        for axis in 0..3 {
+            if !periodic[axis] {
+                for (side, position) in [(WallSide::Lo, lo[axis]), (WallSide::Hi, hi[axis])] {
+                    walls.push(PlaneWall {
+                        axis,
+                        side,
+                        position,
+                        material: wall_material,
+                    });
+                }
+            }
+        }
+        Domain {
+            lo,
+            hi,
+            periodic,
+            walls,
+            gravity: DVec3::ZERO,
+            lees_edwards: None,
+        }
+    }
+
+    /// Edge lengths of the box.
+    pub fn lengths(&self) -> DVec3 {
+        self.hi - self.lo
+    }
+
+    /// Volume of the box.
+    pub fn volume(&self) -> f64 {
+        let l = self.lengths();
+        l.x * l.y * l.z
+    }
+
+    /// Centre of the box.
+    pub fn centre(&self) -> DVec3 {
+        0.5 * (self.lo + self.hi)
+    }
+
+    /// Shear rate γ̇ (0 without Lees–Edwards images).
+    pub fn shear_rate(&self) -> f64 {
+        self.lees_edwards.map_or(0.0, |le| le.shear_rate)
+    }
+
+    /// Streaming velocity u(x) = γ̇ (y − y_c) x̂ of simple shear (zero without shear).
+    pub fn streaming_velocity(&self, x: DVec3) -> DVec3 {
+        DVec3::new(self.shear_rate() * (x.y - self.centre().y), 0.0, 0.0)
+    }
+
+    /// Nearest-image separation x_b − x_a. Valid when every periodic length exceeds twice
+    /// the largest interaction range, which the builders check.
+    #[inline]
+    pub fn separation(&self, xa: DVec3, xb: DVec3) -> Separation {
+        let l = self.lengths();
+        let mut d = xb - xa;
+        let mut image_velocity = DVec3::ZERO;
+        if self.periodic[1] {
+            let k = (d.y / l.y).round();
+            if k != 0.0 {
+                d.y -= k * l.y;
+                if let Some(le) = self.lees_edwards {
+                    d.x -= k * le.offset;
+                    image_velocity.x = -k * le.shear_rate * l.y;
+                }
+            }
+        }
+        if self.periodic[0] {
+            d.x -= (d.x / l.x).round() * l.x;
+        }
+        if self.periodic[2] {
+            d.z -= (d.z / l.z).round() * l.z;
+        }
+        Separation {
+            delta: d,
+            image_velocity,
+        }
+    }
+
+    /// Brings a position back into the box along periodic axes, applying the Lees–Edwards
+    /// shift and velocity jump when it crosses a sheared face.
+    #[inline]
+    pub fn wrap(&self, x: &mut DVec3, v: &mut DVec3) {
+        let l = self.lengths();
+        if self.periodic[1] {
+            let k = ((x.y - self.lo.y) / l.y).floor();
+            if k != 0.0 {
+                x.y -= k * l.y;
+                if let Some(le) = self.lees_edwards {
+                    x.x -= k * le.offset;
+                    v.x -= k * le.shear_rate * l.y;
+                }
+            }
+        }
+        for axis in [0, 2] {
+            if self.periodic[axis] {
+                let k = ((x[axis] - self.lo[axis]) / l[axis]).floor();
+                x[axis] -= k * l[axis];
+            }
+        }
+        // Round-off can leave a coordinate exactly at `hi`; keep the half-open interval.
+        for axis in 0..3 {
+            if self.periodic[axis] && x[axis] >= self.hi[axis] {
+                x[axis] = self.lo[axis];
+            }
+        }
+    }
+
+    /// Advances the Lees–Edwards offset by a time `dt`.
+    pub fn advance(&mut self, dt: f64) {
+        let lx = self.lengths().x;
+        let ly = self.lengths().y;
+        if let Some(le) = self.lees_edwards.as_mut() {
+            le.offset = (le.offset + le.shear_rate * ly * dt).rem_euclid(lx);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sheared_box() -> Domain {
+        let mut d = Domain::new(DVec3::ZERO, DVec3::splat(10.0), [true; 3], 0);
+        d.lees_edwards = Some(LeesEdwards {
+            shear_rate: 0.5,
+            offset: 3.0,
+        });
+        d
+    }
+
+    #[test]
+    fn separation_across_sheared_face_uses_shifted_image() {
+        let d = sheared_box();
+        // b near the top, a near the bottom: b's image below is at x − offset.
+        let s = d.separation(DVec3::new(5.0, 0.5, 5.0), DVec3::new(8.0, 9.5, 5.0));
+        assert!((s.delta - DVec3::new(0.0, -1.0, 0.0)).length() < 1e-12);
+        assert_eq!(s.image_velocity, DVec3::new(-5.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn wrap_applies_shift_and_velocity_jump() {
+        let d = sheared_box();
+        let mut x = DVec3::new(1.0, 10.2, 5.0);
+        let mut v = DVec3::new(2.5, 0.1, 0.0);
+        d.wrap(&mut x, &mut v);
+        assert!((x - DVec3::new(8.0, 0.2, 5.0)).length() < 1e-12);
+        assert!((v - DVec3::new(-2.5, 0.1, 0.0)).length() < 1e-12);
+    }
+
+    #[test]
+    fn wrapped_image_keeps_the_same_separation() {
+        let d = sheared_box();
+        let a = DVec3::new(4.0, 0.4, 2.0);
+        let mut b = DVec3::new(6.0, 10.3, 2.0);
+        let before = d.separation(a, b).delta;
+        let mut v = DVec3::ZERO;
+        d.wrap(&mut b, &mut v);
+        let after = d.separation(a, b).delta;
+        assert!((before - after).length() < 1e-12);
+    }
+
+    #[test]
+    fn walls_on_closed_axes_only() {
+        let d = Domain::new(DVec3::ZERO, DVec3::ONE, [true, true, false], 1);
+        assert_eq!(d.walls.len(), 2);
+        assert_eq!(d.walls[0].outward_normal(), DVec3::new(0.0, 0.0, -1.0));
+        assert!((d.walls[1].gap(DVec3::new(0.5, 0.5, 0.9)) - 0.1).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,16 @@
+//! grainflow: discrete-element simulation of inelastic, frictional granular flows.
+//!
+//! The physics follows O. R. Walton, "Numerical simulation of inelastic, frictional
+//! particle–particle interactions" (ch. 25 of *Particulate Two-Phase Flow*, 1993); equation
+//! numbers in the docs are the chapter's. See `ARCHITECTURE.md` for the map of the crate.
+#![warn(missing_docs)]
+
+pub mod contact;
+pub mod domain;
+pub mod error;
+pub mod material;
+pub mod particles;
+
+pub use domain::Domain;
+pub use error::{Error, Result};
+pub use particles::Particles;

@@ -1,0 +1,111 @@
+//! Particle state as a structure of arrays.
+//!
+//! Every per-sphere quantity lives in its own `Vec`, indexed by particle number. The hot
+//! loops (force evaluation, integration) stream through the few arrays they need, and the
+//! whole state serialises as-is into a checkpoint.
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// Moment-of-inertia factor K of a solid sphere, I = K m σ²/4 = m d²/10 (DESIGN.md §3).
+pub const SPHERE_INERTIA_FACTOR: f64 = 0.4;
+
+/// The state of all spheres.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Particles {
+    /// Centre positions.
+    pub pos: Vec<DVec3>,
+    /// Translational velocities.
+    pub vel: Vec<DVec3>,
+    /// Angular velocities.
+    pub omega: Vec<DVec3>,
+    /// Total force of the last evaluation (contacts plus gravity).
+    pub force: Vec<DVec3>,
+    /// Total torque of the last evaluation.
+    pub torque: Vec<DVec3>,
+    /// Radii.
+    pub radius: Vec<f64>,
+    /// Masses.
+    pub mass: Vec<f64>,
+    /// Moments of inertia about the centre, I = (2/5) m r².
+    pub inertia: Vec<f64>,
+    /// Index of the material of each sphere in the scenario's material table.
+    pub material: Vec<u16>,
+}
+
+impl Particles {
+    /// Number of spheres.
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// True when there are no spheres.
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    /// Appends a sphere of radius `radius` and density `density` at rest in rotation.
+    pub fn push(&mut self, pos: DVec3, vel: DVec3, radius: f64, density: f64, material: u16) {
+        let mass = density * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3);
+        self.pos.push(pos);
+        self.vel.push(vel);
+        self.omega.push(DVec3::ZERO);
+        self.force.push(DVec3::ZERO);
+        self.torque.push(DVec3::ZERO);
+        self.radius.push(radius);
+        self.mass.push(mass);
+        self.inertia
+            .push(SPHERE_INERTIA_FACTOR * mass * radius * radius);
+        self.material.push(material);
+    }
+
+    /// Translational kinetic energy Σ m v²/2.
+    pub fn kinetic_energy(&self) -> f64 {
+        self.mass
+            .iter()
+            .zip(&self.vel)
+            .map(|(m, v)| 0.5 * m * v.length_squared())
+            .sum()
+    }
+
+    /// Rotational kinetic energy Σ I ω²/2.
+    pub fn rotational_energy(&self) -> f64 {
+        self.inertia
+            .iter()
+            .zip(&self.omega)
+            .map(|(i, w)| 0.5 * i * w.length_squared())
+            .sum()
+    }
+
+    /// Total linear momentum Σ m v.
+    pub fn momentum(&self) -> DVec3 {
+        self.mass.iter().zip(&self.vel).map(|(m, v)| *m * *v).sum()
+    }
+
+    /// Total angular momentum about the origin, Σ (x × m v + I ω).
+    pub fn angular_momentum(&self) -> DVec3 {
+        (0..self.len())
+            .map(|i| {
+                self.pos[i].cross(self.mass[i] * self.vel[i]) + self.inertia[i] * self.omega[i]
+            })
+            .sum()
+    }
+
+    /// Total mass.
+    pub fn total_mass(&self) -> f64 {
+        self.mass.iter().sum()
+    }
+
+    /// Total volume of the spheres, Σ (4/3) π r³.
+    pub fn solid_volume(&self) -> f64 {
+        self.radius
+            .iter()
+            .map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3))
+            .sum()
+    }
+
+    /// Largest radius (0 for an empty set).
+    pub fn max_radius(&self) -> f64 {
+        self.radius.iter().copied().fold(0.0, f64::max)
+    }
+}
