@@ -7,10 +7,17 @@
 
 pub mod contact;
 pub mod domain;
+pub mod engine;
 pub mod error;
+pub mod hard;
+pub mod io;
 pub mod material;
+pub mod measure;
 pub mod particles;
+pub mod scenario;
+pub mod soft;
 
 pub use domain::Domain;
+pub use engine::Engine;
 pub use error::{Error, Result};
 pub use particles::Particles;

@@ -119,3 +119,38 @@ impl ContactLaw {
             + self.tangential.elastic_energy(k, &history.tangential)
     }
 }
+
+/// The contact law of every pair of materials (symmetric), indexed by material number.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PairTable {
+    materials: usize,
+    laws: Vec<ContactLaw>,
+}
+
+impl PairTable {
+    /// A table for `materials` materials with `law` for every pair.
+    pub fn uniform(materials: usize, law: ContactLaw) -> Self {
+        PairTable {
+            materials,
+            laws: vec![law; materials * materials],
+        }
+    }
+
+    /// Sets the law of the pair (a, b) and (b, a).
+    pub fn set(&mut self, a: u16, b: u16, law: ContactLaw) {
+        let (a, b) = (a as usize, b as usize);
+        self.laws[a * self.materials + b] = law;
+        self.laws[b * self.materials + a] = law;
+    }
+
+    /// The law of the pair (a, b).
+    #[inline]
+    pub fn get(&self, a: u16, b: u16) -> &ContactLaw {
+        &self.laws[a as usize * self.materials + b as usize]
+    }
+
+    /// Number of materials.
+    pub fn materials(&self) -> usize {
+        self.materials
+    }
+}

@@ -1,0 +1,3 @@
+//! Event-driven hard-sphere engine (chapter §25.2, §25.5).
+
+pub mod config;

@@ -1,0 +1,1 @@
+//! Outputs: atomic files, time series, snapshots for ParaView and OVITO, checkpoints, plots.

@@ -1,0 +1,1 @@
+//! Measurement: stress tensor, temperature, block averages.

@@ -1,0 +1,1 @@
+//! Time-driven soft-sphere engine: neighbour search, contact forces, integration.
