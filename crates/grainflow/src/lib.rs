@@ -11,6 +11,7 @@ pub mod engine;
 pub mod error;
 pub mod hard;
 pub mod io;
+pub mod lab;
 pub mod material;
 pub mod measure;
 pub mod particles;
