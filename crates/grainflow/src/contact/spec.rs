@@ -40,10 +40,11 @@ pub enum NormalSpec {
 }
 
 /// A tangential model and its parameters, as written in a scenario.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
 pub enum TangentialSpec {
     /// Smooth spheres.
+    #[default]
     None,
     /// Coulomb-capped spring with history.
     Coulomb {
@@ -55,12 +56,6 @@ pub enum TangentialSpec {
         /// Friction coefficient μ ≥ 0.
         friction: f64,
     },
-}
-
-impl Default for TangentialSpec {
-    fn default() -> Self {
-        TangentialSpec::None
-    }
 }
 
 /// A complete contact-law specification for one pair of materials.

@@ -1,0 +1,156 @@
+//! A uniform cell grid over the box, with stencils that follow periodic and Lees–Edwards
+//! images. Used to build the Verlet lists in O(N).
+
+use crate::Domain;
+use glam::DVec3;
+
+/// Particles binned into cells no smaller than the interaction range.
+pub struct CellGrid {
+    /// Cells per axis.
+    dims: [usize; 3],
+    /// Cell edge per axis.
+    width: DVec3,
+    /// `start[c]..start[c + 1]` indexes `particles` for cell `c`.
+    start: Vec<u32>,
+    /// Particle numbers, grouped by cell.
+    particles: Vec<u32>,
+    /// Cell of each particle.
+    cell_of: Vec<u32>,
+}
+
+impl CellGrid {
+    /// Bins `positions` into cells of edge at least `range`.
+    pub fn build(domain: &Domain, positions: &[DVec3], range: f64) -> Self {
+        let l = domain.lengths();
+        let mut dims = [1usize; 3];
+        for (axis, dim) in dims.iter_mut().enumerate() {
+            *dim = ((l[axis] / range).floor() as usize).clamp(1, 1 << 10);
+        }
+        let width = DVec3::new(
+            l.x / dims[0] as f64,
+            l.y / dims[1] as f64,
+            l.z / dims[2] as f64,
+        );
+        let ncell = dims[0] * dims[1] * dims[2];
+        let mut grid = CellGrid {
+            dims,
+            width,
+            start: vec![0; ncell + 1],
+            particles: Vec::new(),
+            cell_of: Vec::new(),
+        };
+        grid.cell_of = positions
+            .iter()
+            .map(|&x| grid.cell_index(domain, x) as u32)
+            .collect();
+        // Counting sort: particles keep ascending order within a cell.
+        for &c in &grid.cell_of {
+            grid.start[c as usize + 1] += 1;
+        }
+        for c in 0..ncell {
+            grid.start[c + 1] += grid.start[c];
+        }
+        let mut fill = grid.start.clone();
+        grid.particles = vec![0; positions.len()];
+        for (i, &c) in grid.cell_of.iter().enumerate() {
+            grid.particles[fill[c as usize] as usize] = i as u32;
+            fill[c as usize] += 1;
+        }
+        grid
+    }
+
+    fn coords(&self, domain: &Domain, x: DVec3) -> [usize; 3] {
+        let mut c = [0usize; 3];
+        for axis in 0..3 {
+            let f = ((x[axis] - domain.lo[axis]) / self.width[axis]).floor();
+            c[axis] = (f.max(0.0) as usize).min(self.dims[axis] - 1);
+        }
+        c
+    }
+
+    fn cell_index(&self, domain: &Domain, x: DVec3) -> usize {
+        let [i, j, k] = self.coords(domain, x);
+        (k * self.dims[1] + j) * self.dims[0] + i
+    }
+
+    /// Particles in cell `c`.
+    pub fn members(&self, c: usize) -> &[u32] {
+        &self.particles[self.start[c] as usize..self.start[c + 1] as usize]
+    }
+
+    /// Cell of particle `i`.
+    pub fn cell_of(&self, i: usize) -> usize {
+        self.cell_of[i] as usize
+    }
+
+    /// The cells whose particles may be within range of a particle in cell `c`, each listed
+    /// once, in ascending order. Across a sheared y face the x window widens by one cell and
+    /// slides with the Lees–Edwards offset.
+    pub fn stencil(&self, domain: &Domain, c: usize) -> Vec<usize> {
+        let [nx, ny, nz] = self.dims;
+        let (ci, cj, ck) = (c % nx, (c / nx) % ny, c / (nx * ny));
+        let offset_cells = domain
+            .lees_edwards
+            .map_or(0.0, |le| le.offset / self.width.x);
+        let mut cells = Vec::with_capacity(36);
+        for dk in -1i64..=1 {
+            let Some(k) = wrap_index(ck as i64 + dk, nz, domain.periodic[2]) else {
+                continue;
+            };
+            for dj in -1i64..=1 {
+                let raw_j = cj as i64 + dj;
+                let Some(j) = wrap_index(raw_j, ny, domain.periodic[1]) else {
+                    continue;
+                };
+                // Which image row of y we reached: +1 above the top, −1 below the bottom.
+                let crossing = if raw_j >= ny as i64 {
+                    1.0
+                } else if raw_j < 0 {
+                    -1.0
+                } else {
+                    0.0
+                };
+                let (lo_i, hi_i) = if crossing != 0.0 && domain.lees_edwards.is_some() {
+                    // Image of cell m across the face sits at m + crossing × offset.
+                    let shift = crossing * offset_cells;
+                    (
+                        (ci as f64 - 1.0 - shift).floor() as i64,
+                        (ci as f64 + 1.0 - shift).floor() as i64 + 1,
+                    )
+                } else {
+                    (ci as i64 - 1, ci as i64 + 1)
+                };
+                for raw_i in lo_i..=hi_i {
+                    let Some(i) = wrap_index(raw_i, nx, domain.periodic[0]) else {
+                        continue;
+                    };
+                    cells.push((k * ny + j) * nx + i);
+                }
+            }
+        }
+        cells.sort_unstable();
+        cells.dedup();
+        cells
+    }
+
+    /// Number of cells.
+    pub fn len(&self) -> usize {
+        self.start.len() - 1
+    }
+
+    /// True when the grid has no cells (never, once built).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+fn wrap_index(i: i64, n: usize, periodic: bool) -> Option<usize> {
+    let n = n as i64;
+    if periodic {
+        Some(i.rem_euclid(n) as usize)
+    } else if (0..n).contains(&i) {
+        Some(i as usize)
+    } else {
+        None
+    }
+}

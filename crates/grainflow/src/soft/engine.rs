@@ -1,0 +1,352 @@
+//! The soft-sphere engine: state, the velocity-Verlet step, and what it reports.
+
+use super::forces::{self, ContactSlot};
+use super::verlet::VerletList;
+use crate::contact::{ContactHistory, PairTable};
+use crate::{Domain, Engine, Particles};
+use glam::DVec3;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Fixed settings of a soft-sphere run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SoftSettings {
+    /// Time step Δt.
+    pub dt: f64,
+    /// Verlet skin: pairs closer than R_a + R_b + skin are listed.
+    pub skin: f64,
+}
+
+/// A contact between two spheres, as reported to measurement and to the laboratory.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairContact {
+    /// First sphere.
+    pub a: usize,
+    /// Second sphere.
+    pub b: usize,
+    /// x_b − x_a (nearest image).
+    pub delta: DVec3,
+    /// Overlap α.
+    pub overlap: f64,
+    /// Force on b from the last evaluation.
+    pub force: DVec3,
+    /// The contact's memory.
+    pub history: ContactHistory,
+}
+
+/// Time-driven DEM of soft spheres (chapter §25.3–25.4).
+///
+/// Each step is velocity Verlet for translation and rotation: half kick with the old forces,
+/// drift, forces at the new positions (with the half-step velocities, as LAMMPS
+/// `fix nve/sphere` does), second half kick. The whole state, contact histories and the
+/// neighbour list included, serialises into a checkpoint from which a run continues
+/// bit for bit.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SoftEngine {
+    particles: Particles,
+    domain: Domain,
+    laws: PairTable,
+    settings: SoftSettings,
+    step: u64,
+    list: VerletList,
+    history: Vec<ContactHistory>,
+    wall_history: Vec<ContactHistory>,
+    /// Displacement of each sphere since the list was built.
+    displacement: Vec<DVec3>,
+    /// Simulated time since the list was built (Lees–Edwards images drift with it).
+    time_since_build: f64,
+    rebuilds: u64,
+    #[serde(skip)]
+    pair_slots: Vec<ContactSlot>,
+    #[serde(skip)]
+    wall_slots: Vec<ContactSlot>,
+    /// Set when the spheres were edited from outside; forces are re-derived before stepping.
+    #[serde(skip)]
+    forces_stale: bool,
+}
+
+impl SoftEngine {
+    /// A new engine at time 0; evaluates the initial forces (without advancing any history).
+    pub fn new(
+        particles: Particles,
+        domain: Domain,
+        laws: PairTable,
+        settings: SoftSettings,
+    ) -> Self {
+        let n = particles.len();
+        let list = VerletList::build(&particles, &domain, settings.skin);
+        let mut engine = SoftEngine {
+            history: vec![ContactHistory::default(); list.len()],
+            wall_history: vec![ContactHistory::default(); n * domain.walls.len()],
+            displacement: vec![DVec3::ZERO; n],
+            particles,
+            domain,
+            laws,
+            settings,
+            step: 0,
+            list,
+            time_since_build: 0.0,
+            rebuilds: 0,
+            pair_slots: Vec::new(),
+            wall_slots: Vec::new(),
+            forces_stale: false,
+        };
+        engine.compute_forces(0.0);
+        engine
+    }
+
+    /// Steps taken.
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+
+    /// The run's settings.
+    pub fn settings(&self) -> &SoftSettings {
+        &self.settings
+    }
+
+    /// The contact laws.
+    pub fn laws(&self) -> &PairTable {
+        &self.laws
+    }
+
+    /// Number of neighbour-list builds since the start.
+    pub fn rebuild_count(&self) -> u64 {
+        self.rebuilds
+    }
+
+    /// Mutable access to the spheres (for the laboratory, which sets up impacts). Forces
+    /// are re-evaluated, without advancing histories, before the next step.
+    pub fn particles_mut(&mut self) -> &mut Particles {
+        self.forces_stale = true;
+        &mut self.particles
+    }
+
+    /// Rebuilds the neighbour list at the next step even if no sphere moved far (tests use
+    /// it to show rebuilds never change a force).
+    pub fn force_rebuild(&mut self) {
+        self.time_since_build = f64::INFINITY;
+    }
+
+    /// Advances one time step.
+    pub fn step(&mut self) {
+        let dt = self.settings.dt;
+        if self.forces_stale {
+            self.compute_forces(0.0);
+            self.forces_stale = false;
+        }
+        self.half_kick();
+        self.drift(dt);
+        self.domain.advance(dt);
+        self.time_since_build += dt;
+        if self.needs_rebuild() {
+            self.rebuild();
+        }
+        self.compute_forces(dt);
+        self.half_kick();
+        self.step += 1;
+    }
+
+    fn resize_slots(&mut self) {
+        self.pair_slots
+            .resize(self.list.len(), ContactSlot::default());
+        self.wall_slots.resize(
+            self.particles.len() * self.domain.walls.len(),
+            ContactSlot::default(),
+        );
+    }
+
+    fn half_kick(&mut self) {
+        let h = 0.5 * self.settings.dt;
+        let p = &mut self.particles;
+        let (force, torque, mass, inertia) = (&p.force, &p.torque, &p.mass, &p.inertia);
+        p.vel
+            .par_iter_mut()
+            .zip(p.omega.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (v, w))| {
+                *v += force[i] * (h / mass[i]);
+                *w += torque[i] * (h / inertia[i]);
+            });
+    }
+
+    fn drift(&mut self, dt: f64) {
+        let domain = &self.domain;
+        let p = &mut self.particles;
+        p.pos
+            .par_iter_mut()
+            .zip(p.vel.par_iter_mut())
+            .zip(self.displacement.par_iter_mut())
+            .for_each(|((x, v), disp)| {
+                let dx = *v * dt;
+                *x += dx;
+                *disp += dx;
+                domain.wrap(x, v);
+            });
+    }
+
+    fn needs_rebuild(&self) -> bool {
+        let max2 = self
+            .displacement
+            .par_iter()
+            .map(|d| d.length_squared())
+            .reduce(|| 0.0, f64::max);
+        let l_y = self.domain.lengths().y;
+        let image_drift = self.domain.shear_rate().abs() * l_y * self.time_since_build;
+        2.0 * max2.sqrt() + image_drift > self.settings.skin
+    }
+
+    fn rebuild(&mut self) {
+        let list = VerletList::build(&self.particles, &self.domain, self.settings.skin);
+        self.history = list.carry_history(&self.list, &self.history);
+        self.list = list;
+        self.displacement.iter_mut().for_each(|d| *d = DVec3::ZERO);
+        self.time_since_build = 0.0;
+        self.rebuilds += 1;
+    }
+
+    /// Evaluates all contact forces; `dt` is the step over which histories advance.
+    fn compute_forces(&mut self, dt: f64) {
+        self.resize_slots();
+        let p = &self.particles;
+        forces::pair_forces(
+            p,
+            &self.domain,
+            &self.laws,
+            &self.list,
+            dt,
+            &mut self.history,
+            &mut self.pair_slots,
+        );
+        forces::wall_forces(
+            p,
+            &self.domain,
+            &self.laws,
+            dt,
+            &mut self.wall_history,
+            &mut self.wall_slots,
+        );
+        forces::gather(
+            &mut self.particles,
+            &self.domain,
+            &self.list,
+            &self.pair_slots,
+            &self.wall_slots,
+        );
+    }
+
+    /// Sphere–sphere contacts now touching, in canonical order.
+    pub fn pair_contacts(&self) -> Vec<PairContact> {
+        (0..self.list.len())
+            .filter_map(|k| {
+                let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
+                let (kin, _, _) =
+                    forces::pair_kinematics(&self.particles, &self.domain, a, b, 0.0)?;
+                Some(PairContact {
+                    a,
+                    b,
+                    delta: self
+                        .domain
+                        .separation(self.particles.pos[a], self.particles.pos[b])
+                        .delta,
+                    overlap: kin.overlap,
+                    force: self.pair_slots.get(k).map_or(DVec3::ZERO, |s| s.force),
+                    history: self.history[k],
+                })
+            })
+            .collect()
+    }
+
+    /// Total force exerted by the spheres on each wall (in `Domain::walls` order).
+    pub fn wall_forces(&self) -> Vec<DVec3> {
+        let nw = self.domain.walls.len();
+        let mut totals = vec![DVec3::ZERO; nw];
+        for (k, s) in self.wall_slots.iter().enumerate() {
+            totals[k % nw] += s.force;
+        }
+        totals
+    }
+
+    /// Number of touching sphere–sphere and sphere–wall contacts.
+    pub fn contact_count(&self) -> usize {
+        self.pair_slots
+            .iter()
+            .chain(&self.wall_slots)
+            .filter(|s| s.force != DVec3::ZERO)
+            .count()
+    }
+
+    /// Elastic energy stored in all contacts, and the largest overlap relative to the
+    /// smaller diameter of its pair.
+    fn contact_energy_and_overlap(&self) -> (f64, f64) {
+        let p = &self.particles;
+        let per_pair: Vec<(f64, f64)> = (0..self.list.len())
+            .into_par_iter()
+            .map(|k| {
+                let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
+                match forces::pair_kinematics(p, &self.domain, a, b, 0.0) {
+                    None => (0.0, 0.0),
+                    Some((kin, _, _)) => {
+                        let law = self.laws.get(p.material[a], p.material[b]);
+                        (
+                            law.elastic_energy(&kin, &self.history[k]),
+                            kin.overlap / (2.0 * p.radius[a].min(p.radius[b])),
+                        )
+                    }
+                }
+            })
+            .collect();
+        let nw = self.domain.walls.len();
+        let per_wall = (0..p.len() * nw).filter_map(|k| {
+            let (a, w) = (k / nw, k % nw);
+            let (kin, _) = forces::wall_kinematics(p, &self.domain, a, w, 0.0)?;
+            let law = self.laws.get(p.material[a], self.domain.walls[w].material);
+            Some((
+                law.elastic_energy(&kin, &self.wall_history[k]),
+                kin.overlap / (2.0 * p.radius[a]),
+            ))
+        });
+        per_pair
+            .into_iter()
+            .chain(per_wall)
+            .fold((0.0, 0.0), |(e, m), (de, o)| (e + de, m.max(o)))
+    }
+}
+
+impl Engine for SoftEngine {
+    fn name(&self) -> &'static str {
+        "soft"
+    }
+
+    fn time(&self) -> f64 {
+        self.step as f64 * self.settings.dt
+    }
+
+    fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    fn domain(&self) -> &Domain {
+        &self.domain
+    }
+
+    fn advance_to(&mut self, t: f64) {
+        let target = (t / self.settings.dt).round() as u64;
+        while self.step < target {
+            self.step();
+        }
+    }
+
+    fn thermo(&self) -> Vec<(&'static str, f64)> {
+        let (elastic, max_overlap) = self.contact_energy_and_overlap();
+        vec![
+            ("step", self.step as f64),
+            ("time", self.time()),
+            ("kinetic_energy", self.particles.kinetic_energy()),
+            ("rotational_energy", self.particles.rotational_energy()),
+            ("elastic_energy", elastic),
+            ("contacts", self.contact_count() as f64),
+            ("max_overlap_ratio", max_overlap),
+        ]
+    }
+}

@@ -1,0 +1,216 @@
+//! Contact forces, computed without atomics and independent of the thread count.
+//!
+//! Pass 1 runs over pairs (and over sphere–wall contacts) and writes each contact's force
+//! and torques into its own slot. Pass 2 runs over spheres and gathers the slots of the
+//! contacts it takes part in, in a fixed order. No sum ever depends on how work was split.
+//!
+//! Lever arms: the force of a contact acts at one point on the line of centres, at
+//! l_a = R_a d/(R_a + R_b) from a and l_b = R_b d/(R_a + R_b) from b (d the distance), so the
+//! torques of the pair cancel the moment of the pair of forces exactly and total angular
+//! momentum is conserved. The same arms give the surface velocities:
+//! v_rel = v_b − v_a − (l_a ω_a + l_b ω_b) × n̂.
+
+use super::verlet::VerletList;
+use crate::contact::{ContactHistory, ContactKinematics, PairTable};
+use crate::{Domain, Particles};
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// Pairs per parallel work unit.
+const CHUNK: usize = 4096;
+
+/// What one contact contributes: force on its second partner and the torques on both.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactSlot {
+    /// Force on b (a receives −force). Zero when the pair is not touching.
+    pub force: DVec3,
+    /// Torque on a.
+    pub torque_a: DVec3,
+    /// Torque on b (walls: unused).
+    pub torque_b: DVec3,
+}
+
+/// Geometry and kinematics of a pair (a, b) at the current state, or `None` when apart.
+#[inline]
+pub fn pair_kinematics(
+    p: &Particles,
+    domain: &Domain,
+    a: usize,
+    b: usize,
+    dt: f64,
+) -> Option<(ContactKinematics, f64, f64)> {
+    let sep = domain.separation(p.pos[a], p.pos[b]);
+    let (ra, rb) = (p.radius[a], p.radius[b]);
+    let d2 = sep.delta.length_squared();
+    let sum = ra + rb;
+    if d2 >= sum * sum {
+        return None;
+    }
+    let d = d2.sqrt();
+    let n = sep.delta / d;
+    let (la, lb) = (ra * d / sum, rb * d / sum);
+    let v_rel =
+        p.vel[b] + sep.image_velocity - p.vel[a] - (la * p.omega[a] + lb * p.omega[b]).cross(n);
+    let vn = v_rel.dot(n);
+    let (ma, mb) = (p.mass[a], p.mass[b]);
+    Some((
+        ContactKinematics {
+            overlap: sum - d,
+            overlap_rate: -vn,
+            normal: n,
+            slip_velocity: v_rel - vn * n,
+            radius: ra * rb / sum,
+            mass: ma * mb / (ma + mb),
+            dt,
+        },
+        la,
+        lb,
+    ))
+}
+
+/// Pass 1 over pairs: fills `slots` (one per pair) and updates the pairs' histories.
+/// Pairs not in contact get an empty history and a zero slot.
+pub fn pair_forces(
+    p: &Particles,
+    domain: &Domain,
+    laws: &PairTable,
+    list: &VerletList,
+    dt: f64,
+    history: &mut [ContactHistory],
+    slots: &mut [ContactSlot],
+) {
+    slots
+        .par_chunks_mut(CHUNK)
+        .zip(history.par_chunks_mut(CHUNK))
+        .enumerate()
+        .for_each(|(chunk, (slots, history))| {
+            let base = chunk * CHUNK;
+            for (off, (slot, hist)) in slots.iter_mut().zip(history.iter_mut()).enumerate() {
+                let k = base + off;
+                let (a, b) = (list.first[k] as usize, list.second[k] as usize);
+                match pair_kinematics(p, domain, a, b, dt) {
+                    None => {
+                        *hist = ContactHistory::default();
+                        *slot = ContactSlot::default();
+                    }
+                    Some((kin, la, lb)) => {
+                        let law = laws.get(p.material[a], p.material[b]);
+                        let f = law.force(&kin, hist).total(kin.normal);
+                        let c = kin.normal.cross(f);
+                        *slot = ContactSlot {
+                            force: f,
+                            torque_a: -la * c,
+                            torque_b: -lb * c,
+                        };
+                    }
+                }
+            }
+        });
+}
+
+/// Kinematics of sphere `a` against wall `w` (the wall is partner b: infinite mass and
+/// radius, at rest), with the lever arm from the centre, or `None` when apart.
+#[inline]
+pub fn wall_kinematics(
+    p: &Particles,
+    domain: &Domain,
+    a: usize,
+    w: usize,
+    dt: f64,
+) -> Option<(ContactKinematics, f64)> {
+    let wall = &domain.walls[w];
+    let gap = wall.gap(p.pos[a]);
+    let overlap = p.radius[a] - gap;
+    if overlap <= 0.0 {
+        return None;
+    }
+    let n = wall.outward_normal();
+    let v_rel = -p.vel[a] - (gap * p.omega[a]).cross(n);
+    let vn = v_rel.dot(n);
+    Some((
+        ContactKinematics {
+            overlap,
+            overlap_rate: -vn,
+            normal: n,
+            slip_velocity: v_rel - vn * n,
+            radius: p.radius[a],
+            mass: p.mass[a],
+            dt,
+        },
+        gap,
+    ))
+}
+
+/// Pass 1 over sphere–wall contacts: slot `a * walls + w` for sphere a and wall w.
+pub fn wall_forces(
+    p: &Particles,
+    domain: &Domain,
+    laws: &PairTable,
+    dt: f64,
+    history: &mut [ContactHistory],
+    slots: &mut [ContactSlot],
+) {
+    let nw = domain.walls.len();
+    if nw == 0 {
+        return;
+    }
+    slots
+        .par_chunks_mut(nw)
+        .zip(history.par_chunks_mut(nw))
+        .enumerate()
+        .for_each(|(a, (slots, history))| {
+            for (w, (slot, hist)) in slots.iter_mut().zip(history.iter_mut()).enumerate() {
+                match wall_kinematics(p, domain, a, w, dt) {
+                    None => {
+                        *hist = ContactHistory::default();
+                        *slot = ContactSlot::default();
+                    }
+                    Some((kin, lever)) => {
+                        let law = laws.get(p.material[a], domain.walls[w].material);
+                        let f = law.force(&kin, hist).total(kin.normal);
+                        *slot = ContactSlot {
+                            force: f,
+                            torque_a: -lever * kin.normal.cross(f),
+                            torque_b: DVec3::ZERO,
+                        };
+                    }
+                }
+            }
+        });
+}
+
+/// Pass 2: total force (contacts plus gravity) and torque on every sphere, gathered from
+/// the slots in a fixed order.
+pub fn gather(
+    p: &mut Particles,
+    domain: &Domain,
+    list: &VerletList,
+    pair_slots: &[ContactSlot],
+    wall_slots: &[ContactSlot],
+) {
+    let nw = domain.walls.len();
+    let g = domain.gravity;
+    let (mass, force, torque) = (&p.mass, &mut p.force, &mut p.torque);
+    force
+        .par_iter_mut()
+        .zip(torque.par_iter_mut())
+        .enumerate()
+        .for_each(|(i, (f, t))| {
+            let mut fi = mass[i] * g;
+            let mut ti = DVec3::ZERO;
+            for k in list.row_of(i) {
+                fi -= pair_slots[k].force;
+                ti += pair_slots[k].torque_a;
+            }
+            for &k in list.reverse_of(i) {
+                fi += pair_slots[k as usize].force;
+                ti += pair_slots[k as usize].torque_b;
+            }
+            for s in &wall_slots[i * nw..(i + 1) * nw] {
+                fi -= s.force;
+                ti += s.torque_a;
+            }
+            *f = fi;
+            *t = ti;
+        });
+}
