@@ -56,6 +56,7 @@ pub struct SoftEngine {
     /// Simulated time since the list was built (Lees–Edwards images drift with it).
     time_since_build: f64,
     rebuilds: u64,
+    rebuild_requested: bool,
     #[serde(skip)]
     pair_slots: Vec<ContactSlot>,
     #[serde(skip)]
@@ -87,6 +88,7 @@ impl SoftEngine {
             list,
             time_since_build: 0.0,
             rebuilds: 0,
+            rebuild_requested: false,
             pair_slots: Vec::new(),
             wall_slots: Vec::new(),
             forces_stale: false,
@@ -125,7 +127,7 @@ impl SoftEngine {
     /// Rebuilds the neighbour list at the next step even if no sphere moved far (tests use
     /// it to show rebuilds never change a force).
     pub fn force_rebuild(&mut self) {
-        self.time_since_build = f64::INFINITY;
+        self.rebuild_requested = true;
     }
 
     /// Advances one time step.
@@ -139,7 +141,7 @@ impl SoftEngine {
         self.drift(dt);
         self.domain.advance(dt);
         self.time_since_build += dt;
-        if self.needs_rebuild() {
+        if self.rebuild_requested || self.needs_rebuild() {
             self.rebuild();
         }
         self.compute_forces(dt);
@@ -203,6 +205,7 @@ impl SoftEngine {
         self.displacement.iter_mut().for_each(|d| *d = DVec3::ZERO);
         self.time_since_build = 0.0;
         self.rebuilds += 1;
+        self.rebuild_requested = false;
     }
 
     /// Evaluates all contact forces; `dt` is the step over which histories advance.

@@ -1,0 +1,96 @@
+//! Shared set-ups for the soft-engine tests.
+#![allow(dead_code)]
+
+use glam::DVec3;
+use grainflow::contact::normal::linear::{damping_ratio_for_restitution, Damping};
+use grainflow::contact::normal::LinearSpringDashpot;
+use grainflow::contact::tangential::CoulombSpring;
+use grainflow::contact::{ContactLaw, NormalModel, PairTable, TangentialModel};
+use grainflow::soft::{SoftEngine, SoftSettings};
+use grainflow::{Domain, Particles};
+use rand::{Rng, SeedableRng};
+
+/// Density that gives a sphere of diameter 1 unit mass.
+pub const UNIT_DENSITY: f64 = 6.0 / std::f64::consts::PI;
+
+/// Linear spring–dashpot with restitution `e` and a Coulomb spring with friction `mu`.
+pub fn linear_law(k: f64, e: f64, mu: f64) -> ContactLaw {
+    ContactLaw {
+        normal: NormalModel::Linear(LinearSpringDashpot {
+            stiffness: k,
+            damping: Damping::Ratio(damping_ratio_for_restitution(e)),
+        }),
+        tangential: if mu > 0.0 {
+            TangentialModel::CoulombSpring(CoulombSpring {
+                stiffness: 2.0 / 7.0 * k,
+                damping: 0.0,
+                friction: mu,
+            })
+        } else {
+            TangentialModel::None
+        },
+    }
+}
+
+/// `n³` unit spheres on a simple cubic lattice of spacing `a` in a periodic box, with
+/// Gaussian velocities of standard deviation `v` and random spins, zero total momentum.
+pub fn lattice_gas(n: usize, a: f64, v: f64, seed: u64) -> (Particles, Domain) {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let l = n as f64 * a;
+    let domain = Domain::new(DVec3::ZERO, DVec3::splat(l), [true; 3], 0);
+    let mut p = Particles::default();
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                let x = (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * a;
+                let vel = DVec3::new(
+                    rng.gen_range(-1.0..1.0),
+                    rng.gen_range(-1.0..1.0),
+                    rng.gen_range(-1.0..1.0),
+                ) * v;
+                p.push(x, vel, 0.5, UNIT_DENSITY, 0);
+                *p.omega.last_mut().unwrap() = DVec3::new(
+                    rng.gen_range(-1.0..1.0),
+                    rng.gen_range(-1.0..1.0),
+                    rng.gen_range(-1.0..1.0),
+                ) * v;
+            }
+        }
+    }
+    let mean = p.momentum() / p.total_mass();
+    p.vel.iter_mut().for_each(|u| *u -= mean);
+    (p, domain)
+}
+
+/// A soft engine with one law for every pair.
+pub fn engine(p: Particles, d: Domain, law: ContactLaw, dt: f64, skin: f64) -> SoftEngine {
+    SoftEngine::new(p, d, PairTable::uniform(1, law), SoftSettings { dt, skin })
+}
+
+/// Steps until the contact between spheres 0 and 1 (or sphere 0 and wall 0) has ended,
+/// returning the contact time, linearly interpolated where the overlap changes sign.
+pub fn run_impact(
+    engine: &mut SoftEngine,
+    overlap: impl Fn(&SoftEngine) -> f64,
+    max_steps: usize,
+) -> f64 {
+    let dt = engine.settings().dt;
+    let mut started = None;
+    let mut last = overlap(engine);
+    for s in 0..max_steps {
+        engine.step();
+        let now = overlap(engine);
+        let t = (s + 1) as f64 * dt;
+        if started.is_none() && now > 0.0 {
+            started = Some(t - dt * now / (now - last));
+        }
+        if let Some(t0) = started {
+            if now <= 0.0 {
+                let t_end = t - dt * (-now) / (last - now);
+                return t_end - t0;
+            }
+        }
+        last = now;
+    }
+    panic!("impact did not end within {max_steps} steps");
+}
