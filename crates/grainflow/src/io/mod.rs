@@ -1,1 +1,29 @@
 //! Outputs: atomic files, time series, snapshots for ParaView and OVITO, checkpoints, plots.
+//!
+//! Every file a run writes goes through [`atomic::write_atomic`] or
+//! [`atomic::write_atomic_with`] (DESIGN.md §6): the bytes land in a temporary file next to
+//! the target, are flushed to disk, and the temporary is renamed over the target, so a run
+//! killed at any moment leaves either the old file or the new one, never a torn one.
+//!
+//! | file | module | reader |
+//! |---|---|---|
+//! | `thermo.csv` | [`thermo`] | pandas, gnuplot, spreadsheets |
+//! | `summary.json` | [`summary`] | any JSON reader |
+//! | `snapshot.*.vtu`, `snapshots.pvd`, `box.vtu` | [`vtk`] | ParaView |
+//! | `dump.*.lammpstrj` | [`dump`] | OVITO (wildcard sequence) |
+//! | `checkpoint.bin` | [`checkpoint`] | `grainflow` itself |
+//! | `*.png` | [`plot`] | people |
+
+pub mod atomic;
+mod cell;
+pub mod checkpoint;
+pub mod dump;
+mod naming;
+mod number;
+// pub mod plot;
+pub mod summary;
+pub mod thermo;
+pub mod vtk;
+
+pub use atomic::{write_atomic, write_atomic_with};
+pub use naming::numbered_file_name;

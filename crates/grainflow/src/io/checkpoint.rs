@@ -1,0 +1,122 @@
+//! Checkpoints: the whole run state in one file that a later run can continue from.
+//!
+//! Layout (all integers little-endian):
+//!
+//! | bytes | content |
+//! |---|---|
+//! | 14 | magic `GRAINFLOW-CKPT` |
+//! | 4 | format version ([`FORMAT_VERSION`]) |
+//! | 8 | scenario fingerprint ([`fingerprint`] of the scenario text) |
+//! | 8 | payload length |
+//! | 8 | FNV-1a 64 checksum of the payload |
+//! | … | payload: the state in postcard encoding |
+//!
+//! postcard (DESIGN.md §7) stores every `f64` as its 8 raw bytes, so a continued run starts
+//! from bit-for-bit the same state. The fingerprint ties the file to the scenario that
+//! wrote it: continuing with an edited scenario would silently mix two runs. The length
+//! and checksum catch a file cut short or damaged on disk (the write itself is atomic, so
+//! a run killed while saving leaves the previous checkpoint intact).
+
+use std::path::Path;
+
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+use crate::io::atomic::write_atomic;
+
+/// First bytes of every checkpoint.
+pub const MAGIC: &[u8; 14] = b"GRAINFLOW-CKPT";
+/// Version of the layout above; bump it when the layout or the encoding changes.
+pub const FORMAT_VERSION: u32 = 1;
+
+const HEADER_LEN: usize = MAGIC.len() + 4 + 8 + 8 + 8;
+
+/// A stable 64-bit hash of the scenario text (FNV-1a 64).
+///
+/// Stable across Rust versions, platforms and runs, unlike `std`'s `DefaultHasher`, whose
+/// algorithm may change, so a checkpoint written today still matches its scenario after an
+/// upgrade.
+pub fn fingerprint(text: &str) -> u64 {
+    fnv1a(text.as_bytes())
+}
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    const OFFSET_BASIS: u64 = 0xcbf2_9ce4_8422_2325;
+    const PRIME: u64 = 0x0000_0100_0000_01b3;
+    bytes.iter().fold(OFFSET_BASIS, |hash, &byte| {
+        (hash ^ u64::from(byte)).wrapping_mul(PRIME)
+    })
+}
+
+/// Writes `state` to `path` atomically, tagged with the scenario `fingerprint`.
+pub fn save<T: Serialize + ?Sized>(path: &Path, state: &T, fingerprint: u64) -> Result<()> {
+    let payload = postcard::to_stdvec(state).map_err(|e| Error::Checkpoint {
+        path: path.into(),
+        message: format!("cannot encode the state: {e}"),
+    })?;
+    let mut bytes = Vec::with_capacity(HEADER_LEN + payload.len());
+    bytes.extend_from_slice(MAGIC);
+    bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    bytes.extend_from_slice(&fingerprint.to_le_bytes());
+    bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    bytes.extend_from_slice(&fnv1a(&payload).to_le_bytes());
+    bytes.extend_from_slice(&payload);
+    write_atomic(path, &bytes)
+}
+
+/// Reads the state saved at `path`, checking that it is a grainflow checkpoint of this
+/// format version, written for the scenario with `fingerprint`, complete and undamaged.
+///
+/// Every failure other than an unreadable file is an [`Error::Checkpoint`] saying which
+/// check failed.
+pub fn load<T: DeserializeOwned>(path: &Path, fingerprint: u64) -> Result<T> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let fail = |message: String| Error::Checkpoint {
+        path: path.into(),
+        message,
+    };
+    let prefix = &bytes[..bytes.len().min(MAGIC.len())];
+    if prefix != &MAGIC[..prefix.len()] {
+        return Err(fail(
+            "not a grainflow checkpoint (wrong magic bytes)".into(),
+        ));
+    }
+    if bytes.len() < HEADER_LEN {
+        return Err(fail(format!(
+            "truncated: {} bytes, shorter than the {HEADER_LEN}-byte header",
+            bytes.len()
+        )));
+    }
+    let word = |at: usize| u64::from_le_bytes(bytes[at..at + 8].try_into().expect("8 bytes"));
+    let version = u32::from_le_bytes(bytes[14..18].try_into().expect("4 bytes"));
+    let (written_fingerprint, length, checksum) = (word(18), word(26), word(34));
+    if version != FORMAT_VERSION {
+        return Err(fail(format!(
+            "checkpoint format version {version}, this build reads version {FORMAT_VERSION}"
+        )));
+    }
+    if written_fingerprint != fingerprint {
+        return Err(fail(format!(
+            "checkpoint was written by a different scenario (fingerprint {written_fingerprint:016x}, \
+             this scenario {fingerprint:016x}); continue only with the unchanged scenario file"
+        )));
+    }
+    let payload = &bytes[HEADER_LEN..];
+    if (payload.len() as u64) < length {
+        return Err(fail(format!(
+            "truncated: header announces {length} bytes of state, file has {}",
+            payload.len()
+        )));
+    }
+    if payload.len() as u64 != length || fnv1a(payload) != checksum {
+        return Err(fail(
+            "damaged: the state does not match its checksum".into(),
+        ));
+    }
+    postcard::from_bytes(payload).map_err(|e| {
+        fail(format!(
+            "cannot decode the state (written by another build?): {e}"
+        ))
+    })
+}

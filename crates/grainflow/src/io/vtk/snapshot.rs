@@ -1,0 +1,57 @@
+//! One snapshot of the spheres as a `.vtu` file.
+
+use std::path::Path;
+
+use glam::DVec3;
+
+use super::xml::{write_unstructured_grid, PointArray, UniformCells, VTK_VERTEX};
+use crate::domain::Domain;
+use crate::error::Result;
+use crate::io::atomic::write_atomic_with;
+use crate::particles::Particles;
+
+/// Writes the spheres at simulation time `time` to `path` atomically.
+///
+/// Each sphere is a point (its centre) with a `VTK_VERTEX` cell. Point arrays:
+/// `radius`, `diameter`, `velocity`, `omega`, `force`, `material` (index into the
+/// scenario's material table) and `id` (the sphere's index in [`Particles`], 0-based; the
+/// LAMMPS dump writes it plus one). In a Lees–Edwards box there is also
+/// `velocity_fluctuation`, v − γ̇ (y − y_c) x̂, the velocity relative to the mean shear
+/// flow, which is what granular temperature measures. Field data: `TimeValue` (which
+/// ParaView shows as the time of a lone file) and, when sheared, `shear_offset`.
+pub fn write_vtu(path: &Path, particles: &Particles, domain: &Domain, time: f64) -> Result<()> {
+    let diameter: Vec<f64> = particles.radius.iter().map(|r| 2.0 * r).collect();
+    let connectivity: Vec<u64> = (0..particles.len() as u64).collect();
+    let fluctuation: Option<Vec<DVec3>> = domain.lees_edwards.map(|_| {
+        particles
+            .pos
+            .iter()
+            .zip(&particles.vel)
+            .map(|(x, v)| *v - domain.streaming_velocity(*x))
+            .collect()
+    });
+
+    let mut point_data = vec![
+        PointArray::Scalar("radius", &particles.radius),
+        PointArray::Scalar("diameter", &diameter),
+        PointArray::Vector("velocity", &particles.vel),
+        PointArray::Vector("omega", &particles.omega),
+        PointArray::Vector("force", &particles.force),
+        PointArray::UInt16("material", &particles.material),
+        PointArray::Index("id"),
+    ];
+    let mut field_data = vec![("TimeValue", time)];
+    if let (Some(le), Some(fluctuation)) = (domain.lees_edwards, &fluctuation) {
+        point_data.push(PointArray::Vector("velocity_fluctuation", fluctuation));
+        field_data.push(("shear_offset", le.offset));
+    }
+
+    let cells = UniformCells {
+        cell_type: VTK_VERTEX,
+        connectivity: &connectivity,
+        points_per_cell: 1,
+    };
+    write_atomic_with(path, |w| {
+        write_unstructured_grid(w, &field_data, &particles.pos, &point_data, &cells)
+    })
+}
