@@ -20,7 +20,7 @@ pub mod checkpoint;
 pub mod dump;
 mod naming;
 mod number;
-// pub mod plot;
+pub mod plot;
 pub mod summary;
 pub mod thermo;
 pub mod vtk;

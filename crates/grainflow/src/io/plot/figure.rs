@@ -1,0 +1,291 @@
+//! x–y figures: lines and markers, error bars, linear or logarithmic axes, a legend.
+
+use std::ops::Range;
+use std::path::Path;
+
+use plotters::coord::ranged1d::{AsRangedCoord, Ranged, ValueFormatter};
+use plotters::coord::Shift;
+use plotters::prelude::{
+    ChartBuilder, Circle, DrawingArea, DrawingBackend, EmptyElement, IntoLogRange, LineSeries,
+    PathElement, SeriesLabelPosition,
+};
+use plotters::style::{Color, IntoFont, RGBColor, BLACK, WHITE};
+
+use super::colour::series_colour;
+use super::render::{save_png, DrawResult};
+use crate::error::Result;
+
+/// How a [`Series`] is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SeriesStyle {
+    /// Points joined in order by a line.
+    Line,
+    /// A filled circle at each point.
+    Markers,
+    /// Both.
+    LineAndMarkers,
+}
+
+/// One data set of a [`Figure`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    /// Legend text (an empty label keeps the series out of the legend).
+    pub label: String,
+    /// The (x, y) points.
+    pub points: Vec<(f64, f64)>,
+    /// Optional symmetric error of each y, drawn as a capped bar y ± err.
+    pub y_err: Option<Vec<f64>>,
+    /// Line, markers or both.
+    pub style: SeriesStyle,
+}
+
+impl Series {
+    /// A series without error bars.
+    pub fn new(label: impl Into<String>, points: Vec<(f64, f64)>, style: SeriesStyle) -> Self {
+        Series {
+            label: label.into(),
+            points,
+            y_err: None,
+            style,
+        }
+    }
+
+    /// The same series with error bars `y_err` (one per point).
+    pub fn with_y_err(mut self, y_err: Vec<f64>) -> Self {
+        self.y_err = Some(y_err);
+        self
+    }
+
+    fn error(&self, i: usize) -> f64 {
+        self.y_err.as_ref().map_or(0.0, |e| e[i])
+    }
+}
+
+/// A plot of one or more series against common axes.
+///
+/// Axis ranges are chosen from the data (including the error bars) with a small margin.
+/// On a logarithmic axis, points with a coordinate ≤ 0 cannot be drawn and are left out,
+/// and an error bar reaching below zero is cut at the bottom of the axis.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Figure {
+    /// Title above the plot.
+    pub title: String,
+    /// x-axis label.
+    pub x_label: String,
+    /// y-axis label.
+    pub y_label: String,
+    /// Logarithmic x axis.
+    pub x_log: bool,
+    /// Logarithmic y axis.
+    pub y_log: bool,
+    /// The data sets, drawn in order with colours from a ten-colour palette.
+    pub series: Vec<Series>,
+}
+
+impl Figure {
+    /// An empty figure with linear axes.
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Self {
+        Figure {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            x_log: false,
+            y_log: false,
+            series: Vec::new(),
+        }
+    }
+
+    /// Draws the figure as a `width` × `height` pixel PNG at `path`, atomically.
+    ///
+    /// # Panics
+    /// If a series has `y_err` of a different length than its points.
+    pub fn save_png(&self, path: &Path, width: u32, height: u32) -> Result<()> {
+        for s in &self.series {
+            if let Some(e) = &s.y_err {
+                assert_eq!(
+                    e.len(),
+                    s.points.len(),
+                    "series `{}`: one y_err per point",
+                    s.label
+                );
+            }
+        }
+        let x = axis_range(
+            self.series
+                .iter()
+                .flat_map(|s| s.points.iter().map(|p| p.0)),
+            self.x_log,
+        );
+        let y = axis_range(
+            self.series.iter().flat_map(|s| {
+                s.points
+                    .iter()
+                    .enumerate()
+                    .flat_map(|(i, p)| [p.1 - s.error(i), p.1 + s.error(i)])
+            }),
+            self.y_log,
+        );
+        save_png(path, width, height, |area| match (self.x_log, self.y_log) {
+            (false, false) => self.draw(area, x, y),
+            (true, false) => self.draw(area, x.log_scale(), y),
+            (false, true) => self.draw(area, x, y.log_scale()),
+            (true, true) => self.draw(area, x.log_scale(), y.log_scale()),
+        })
+    }
+
+    fn draw<DB, X, Y>(&self, area: &DrawingArea<DB, Shift>, x: X, y: Y) -> DrawResult<DB>
+    where
+        DB: DrawingBackend,
+        X: AsRangedCoord<Value = f64>,
+        Y: AsRangedCoord<Value = f64>,
+        X::CoordDescType: ValueFormatter<f64>,
+        Y::CoordDescType: ValueFormatter<f64>,
+    {
+        let mut chart = ChartBuilder::on(area)
+            .caption(&self.title, ("sans-serif", 24).into_font())
+            .margin(16)
+            .x_label_area_size(48)
+            .y_label_area_size(72)
+            .build_cartesian_2d(x, y)?;
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .axis_desc_style(("sans-serif", 18))
+            .label_style(("sans-serif", 14))
+            .x_label_formatter(&|v| tick_label(*v))
+            .y_label_formatter(&|v| tick_label(*v))
+            .light_line_style(WHITE.mix(0.0))
+            .bold_line_style(BLACK.mix(0.12))
+            .draw()?;
+
+        let (x_log, y_log) = (self.x_log, self.y_log);
+        let y_floor = chart.y_range().start;
+        let drawable = |&(px, py): &(f64, f64)| {
+            px.is_finite() && py.is_finite() && (!x_log || px > 0.0) && (!y_log || py > 0.0)
+        };
+        let mut any_label = false;
+        for (k, s) in self.series.iter().enumerate() {
+            let colour = series_colour(k);
+            let points: Vec<(f64, f64)> = s.points.iter().copied().filter(drawable).collect();
+            let with_line = s.style != SeriesStyle::Markers;
+            let with_markers = s.style != SeriesStyle::Line;
+            let markers = || points.iter().map(|&p| Circle::new(p, 3, colour.filled()));
+            let annotation = if with_line {
+                chart.draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))?
+            } else {
+                chart.draw_series(markers())?
+            };
+            if !s.label.is_empty() {
+                any_label = true;
+                let line_style = colour
+                    .mix(if with_line { 1.0 } else { 0.0 })
+                    .stroke_width(2);
+                let marker_style = colour.mix(if with_markers { 1.0 } else { 0.0 }).filled();
+                annotation.label(s.label.as_str()).legend(move |(lx, ly)| {
+                    EmptyElement::at((lx, ly))
+                        + PathElement::new(vec![(0, 0), (20, 0)], line_style)
+                        + Circle::new((10, 0), 3, marker_style)
+                });
+            }
+            if with_line && with_markers {
+                chart.draw_series(markers())?;
+            }
+            if s.y_err.is_some() {
+                let bars = s.points.iter().enumerate().filter(|(_, p)| drawable(p));
+                for (i, &(px, py)) in bars {
+                    let e = s.error(i).abs();
+                    let low = py - e;
+                    let low = if y_log && low <= 0.0 { y_floor } else { low };
+                    draw_error_bar(&mut chart, px, low, py + e, colour)?;
+                }
+            }
+        }
+        if any_label {
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .label_font(("sans-serif", 14))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK.mix(0.4))
+                .draw()?;
+        }
+        Ok(())
+    }
+}
+
+/// A vertical bar from `low` to `high` at `x` with 8-pixel caps.
+fn draw_error_bar<DB: DrawingBackend, X: Ranged<ValueType = f64>, Y: Ranged<ValueType = f64>>(
+    chart: &mut plotters::chart::ChartContext<
+        '_,
+        DB,
+        plotters::coord::cartesian::Cartesian2d<X, Y>,
+    >,
+    x: f64,
+    low: f64,
+    high: f64,
+    colour: RGBColor,
+) -> DrawResult<DB> {
+    let style = colour.stroke_width(1);
+    chart.draw_series(std::iter::once(PathElement::new(
+        vec![(x, low), (x, high)],
+        style,
+    )))?;
+    chart
+        .draw_series([low, high].map(|end| {
+            EmptyElement::at((x, end)) + PathElement::new(vec![(-4, 0), (4, 0)], style)
+        }))?;
+    Ok(())
+}
+
+/// The range of an axis covering `values` with a 5 % margin each side (in log space for a
+/// logarithmic axis, where only positive values count).
+fn axis_range(values: impl Iterator<Item = f64>, log: bool) -> Range<f64> {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite() && (!log || *v > 0.0))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    if log {
+        let (lo, hi) = if lo > hi { (1.0, 10.0) } else { (lo, hi) };
+        let (lo, hi) = (lo.log10(), hi.log10());
+        let (lo, hi) = if hi - lo < 1e-12 {
+            (lo - 0.5, hi + 0.5)
+        } else {
+            (lo, hi)
+        };
+        let pad = 0.05 * (hi - lo);
+        10f64.powf(lo - pad)..10f64.powf(hi + pad)
+    } else {
+        let (lo, hi) = if lo > hi { (0.0, 1.0) } else { (lo, hi) };
+        let (lo, hi) = if hi - lo <= 1e-12 * hi.abs().max(lo.abs()) {
+            let half = 0.5 * lo.abs().max(1e-300).max(if lo == 0.0 { 1.0 } else { 0.0 });
+            (lo - half, hi + half)
+        } else {
+            (lo, hi)
+        };
+        let pad = 0.05 * (hi - lo);
+        lo - pad..hi + pad
+    }
+}
+
+/// Tick text: up to six significant digits, exponent notation outside [1e-3, 1e5).
+fn tick_label(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let magnitude = v.abs();
+    if (1e-3..1e5).contains(&magnitude) {
+        let scale = 10f64.powi(5 - magnitude.log10().floor() as i32);
+        format!("{}", (v * scale).round() / scale)
+    } else {
+        let text = format!("{v:.2e}");
+        let (mantissa, exponent) = text.split_once('e').expect("exponent format");
+        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+        format!("{mantissa}e{exponent}")
+    }
+}
