@@ -85,6 +85,8 @@ fn disk_plot_is_a_png_coloured_by_value() {
             disks.push((x, y, 0.45 - 0.02 * j as f64, x + y));
         }
     }
+    // A disk crossing the left edge (periodic image) is cut at the axis.
+    disks.push((0.0, 6.6, 0.4, f64::NAN));
     let plot = DiskPlot {
         title: "slice z = 0".into(),
         disks,

@@ -26,7 +26,8 @@ const Y_LABEL_AREA: u32 = 64;
 ///
 /// The plot keeps equal scales on both axes, so a disk of radius r is a circle of radius r
 /// in the units of the axes; the plot area is centred in the image and the unused space
-/// is left blank.
+/// is left blank. Disks crossing the edge of the ranges are cut there (draw periodic images
+/// as extra disks to show them whole on both sides); a NaN value is drawn grey.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DiskPlot {
     /// Title above the plot.

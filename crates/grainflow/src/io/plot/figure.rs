@@ -56,8 +56,9 @@ impl Series {
         self
     }
 
+    /// Size of the error bar of point `i` (0 without error bars; the sign is ignored).
     fn error(&self, i: usize) -> f64 {
-        self.y_err.as_ref().map_or(0.0, |e| e[i])
+        self.y_err.as_ref().map_or(0.0, |e| e[i].abs())
     }
 }
 
@@ -198,7 +199,7 @@ impl Figure {
             if s.y_err.is_some() {
                 let bars = s.points.iter().enumerate().filter(|(_, p)| drawable(p));
                 for (i, &(px, py)) in bars {
-                    let e = s.error(i).abs();
+                    let e = s.error(i);
                     let low = py - e;
                     let low = if y_log && low <= 0.0 { y_floor } else { low };
                     draw_error_bar(&mut chart, px, low, py + e, colour)?;
@@ -263,7 +264,8 @@ fn axis_range(values: impl Iterator<Item = f64>, log: bool) -> Range<f64> {
     } else {
         let (lo, hi) = if lo > hi { (0.0, 1.0) } else { (lo, hi) };
         let (lo, hi) = if hi - lo <= 1e-12 * hi.abs().max(lo.abs()) {
-            let half = 0.5 * lo.abs().max(1e-300).max(if lo == 0.0 { 1.0 } else { 0.0 });
+            // A single value v (or all equal): centre it in a range of width |v| (1 for v = 0).
+            let half = if lo == 0.0 { 0.5 } else { 0.5 * lo.abs() };
             (lo - half, hi + half)
         } else {
             (lo, hi)
