@@ -291,3 +291,40 @@ fn tick_label(v: f64) -> String {
         format!("{mantissa}e{exponent}")
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{axis_range, tick_label};
+
+    #[test]
+    fn tick_labels_are_short() {
+        assert_eq!(tick_label(0.1 + 0.2), "0.3");
+        assert_eq!(tick_label(12345.0), "12345");
+        assert_eq!(tick_label(1e-5), "1e-5");
+        assert_eq!(tick_label(-2.5e7), "-2.5e7");
+        assert_eq!(tick_label(0.0), "0");
+    }
+
+    #[test]
+    fn log_range_ignores_non_positive_values() {
+        let r = axis_range([-3.0, 0.0, 1e-2, 1e2].into_iter(), true);
+        assert!(r.start > 0.0 && r.start < 1e-2 && r.end > 1e2);
+        // Symmetric padding in log space: start · end = 1e-2 · 1e2.
+        assert!((r.start * r.end - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn degenerate_ranges_are_widened() {
+        let close = |r: std::ops::Range<f64>, lo: f64, hi: f64| {
+            assert!(
+                (r.start - lo).abs() < 1e-12 && (r.end - hi).abs() < 1e-12,
+                "{r:?}"
+            );
+        };
+        close(axis_range([2.0, 2.0].into_iter(), false), 0.9, 3.1);
+        close(axis_range([0.0].into_iter(), false), -0.55, 0.55);
+        close(axis_range(std::iter::empty(), false), -0.05, 1.05);
+        let r = axis_range([5.0].into_iter(), true);
+        assert!(r.start < 5.0 && r.end > 5.0);
+    }
+}
