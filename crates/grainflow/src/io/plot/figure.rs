@@ -56,8 +56,9 @@ impl Series {
         self
     }
 
+    /// Size of the error bar of point `i` (0 without error bars; the sign is ignored).
     fn error(&self, i: usize) -> f64 {
-        self.y_err.as_ref().map_or(0.0, |e| e[i])
+        self.y_err.as_ref().map_or(0.0, |e| e[i].abs())
     }
 }
 
@@ -198,7 +199,7 @@ impl Figure {
             if s.y_err.is_some() {
                 let bars = s.points.iter().enumerate().filter(|(_, p)| drawable(p));
                 for (i, &(px, py)) in bars {
-                    let e = s.error(i).abs();
+                    let e = s.error(i);
                     let low = py - e;
                     let low = if y_log && low <= 0.0 { y_floor } else { low };
                     draw_error_bar(&mut chart, px, low, py + e, colour)?;
@@ -263,7 +264,8 @@ fn axis_range(values: impl Iterator<Item = f64>, log: bool) -> Range<f64> {
     } else {
         let (lo, hi) = if lo > hi { (0.0, 1.0) } else { (lo, hi) };
         let (lo, hi) = if hi - lo <= 1e-12 * hi.abs().max(lo.abs()) {
-            let half = 0.5 * lo.abs().max(1e-300).max(if lo == 0.0 { 1.0 } else { 0.0 });
+            // A single value v (or all equal): centre it in a range of width |v| (1 for v = 0).
+            let half = if lo == 0.0 { 0.5 } else { 0.5 * lo.abs() };
             (lo - half, hi + half)
         } else {
             (lo, hi)
@@ -287,5 +289,42 @@ fn tick_label(v: f64) -> String {
         let (mantissa, exponent) = text.split_once('e').expect("exponent format");
         let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
         format!("{mantissa}e{exponent}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{axis_range, tick_label};
+
+    #[test]
+    fn tick_labels_are_short() {
+        assert_eq!(tick_label(0.1 + 0.2), "0.3");
+        assert_eq!(tick_label(12345.0), "12345");
+        assert_eq!(tick_label(1e-5), "1e-5");
+        assert_eq!(tick_label(-2.5e7), "-2.5e7");
+        assert_eq!(tick_label(0.0), "0");
+    }
+
+    #[test]
+    fn log_range_ignores_non_positive_values() {
+        let r = axis_range([-3.0, 0.0, 1e-2, 1e2].into_iter(), true);
+        assert!(r.start > 0.0 && r.start < 1e-2 && r.end > 1e2);
+        // Symmetric padding in log space: start · end = 1e-2 · 1e2.
+        assert!((r.start * r.end - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn degenerate_ranges_are_widened() {
+        let close = |r: std::ops::Range<f64>, lo: f64, hi: f64| {
+            assert!(
+                (r.start - lo).abs() < 1e-12 && (r.end - hi).abs() < 1e-12,
+                "{r:?}"
+            );
+        };
+        close(axis_range([2.0, 2.0].into_iter(), false), 0.9, 3.1);
+        close(axis_range([0.0].into_iter(), false), -0.55, 0.55);
+        close(axis_range(std::iter::empty(), false), -0.05, 1.05);
+        let r = axis_range([5.0].into_iter(), true);
+        assert!(r.start < 5.0 && r.end > 5.0);
     }
 }
