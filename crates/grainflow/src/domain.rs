@@ -143,17 +143,18 @@ impl Domain {
         DVec3::new(self.shear_rate() * (x.y - self.centre().y), 0.0, 0.0)
     }
 
-    /// Nearest-image separation x_b − x_a. Valid when every periodic length exceeds twice
-    /// the largest interaction range, which the builders check.
-    #[inline]
+    /// Nearest-image separation x_b − x_a. Valid for positions inside the box (as the
+    /// engines keep them) when every periodic length exceeds twice the largest interaction
+    /// range, which the scenario builder checks. Uses comparisons rather than `round`, which
+    /// is a library call on baseline x86-64 and was a sixth of the force loop's time.
+    #[inline(always)]
     pub fn separation(&self, xa: DVec3, xb: DVec3) -> Separation {
         let l = self.lengths();
         let mut d = xb - xa;
         let mut image_velocity = DVec3::ZERO;
         if self.periodic[1] {
-            let k = (d.y / l.y).round();
+            let k = nearest_image(&mut d.y, l.y);
             if k != 0.0 {
-                d.y -= k * l.y;
                 if let Some(le) = self.lees_edwards {
                     d.x -= k * le.offset;
                     image_velocity.x = -k * le.shear_rate * l.y;
@@ -161,43 +162,33 @@ impl Domain {
             }
         }
         if self.periodic[0] {
-            d.x -= (d.x / l.x).round() * l.x;
+            nearest_image(&mut d.x, l.x);
         }
         if self.periodic[2] {
-            d.z -= (d.z / l.z).round() * l.z;
+            nearest_image(&mut d.z, l.z);
         }
-        Separation {
-            delta: d,
-            image_velocity,
-        }
+        Separation { delta: d, image_velocity }
     }
 
     /// Brings a position back into the box along periodic axes, applying the Lees–Edwards
-    /// shift and velocity jump when it crosses a sheared face.
+    /// shift and velocity jump when it crosses a sheared face. A sphere may be at most a few box lengths out (it moves far less than one in a step).
     #[inline]
     pub fn wrap(&self, x: &mut DVec3, v: &mut DVec3) {
         let l = self.lengths();
         if self.periodic[1] {
-            let k = ((x.y - self.lo.y) / l.y).floor();
+            let k = into_interval(&mut x.y, self.lo.y, self.hi.y, l.y);
             if k != 0.0 {
-                x.y -= k * l.y;
                 if let Some(le) = self.lees_edwards {
                     x.x -= k * le.offset;
                     v.x -= k * le.shear_rate * l.y;
                 }
             }
         }
-        for axis in [0, 2] {
-            if self.periodic[axis] {
-                let k = ((x[axis] - self.lo[axis]) / l[axis]).floor();
-                x[axis] -= k * l[axis];
-            }
+        if self.periodic[0] {
+            into_interval(&mut x.x, self.lo.x, self.hi.x, l.x);
         }
-        // Round-off can leave a coordinate exactly at `hi`; keep the half-open interval.
-        for axis in 0..3 {
-            if self.periodic[axis] && x[axis] >= self.hi[axis] {
-                x[axis] = self.lo[axis];
-            }
+        if self.periodic[2] {
+            into_interval(&mut x.z, self.lo.z, self.hi.z, l.z);
         }
     }
 
@@ -209,6 +200,45 @@ impl Domain {
             le.offset = (le.offset + le.shear_rate * ly * dt).rem_euclid(lx);
         }
     }
+}
+
+/// Replaces `d` by its nearest periodic image for a period `l` (|d| < 2.5 l) and returns
+/// how many periods were removed (+1 when `d` was above +l/2).
+#[inline]
+fn nearest_image(d: &mut f64, l: f64) -> f64 {
+    let half = 0.5 * l;
+    let mut k = 0.0;
+    // Bounded, so a non-finite coordinate of a blown-up run cannot hang the loop.
+    for _ in 0..3 {
+        if *d > half {
+            *d -= l;
+            k += 1.0;
+        } else if *d < -half {
+            *d += l;
+            k -= 1.0;
+        }
+    }
+    k
+}
+
+/// Moves `x` into [lo, hi) by whole periods `l`, returning how many were removed.
+#[inline]
+fn into_interval(x: &mut f64, lo: f64, hi: f64, l: f64) -> f64 {
+    let mut k = 0.0;
+    for _ in 0..3 {
+        if *x >= hi {
+            *x -= l;
+            k += 1.0;
+        } else if *x < lo {
+            *x += l;
+            k -= 1.0;
+        }
+    }
+    // Round-off can leave lo − tiny + l == hi; keep the half-open interval.
+    if *x >= hi {
+        *x = lo;
+    }
+    k
 }
 
 #[cfg(test)]

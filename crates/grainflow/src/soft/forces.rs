@@ -31,7 +31,7 @@ pub struct ContactSlot {
 }
 
 /// Geometry and kinematics of a pair (a, b) at the current state, or `None` when apart.
-#[inline]
+#[inline(always)]
 pub fn pair_kinematics(
     p: &Particles,
     domain: &Domain,
@@ -90,8 +90,13 @@ pub fn pair_forces(
                 let (a, b) = (list.first[k] as usize, list.second[k] as usize);
                 match pair_kinematics(p, domain, a, b, dt) {
                     None => {
-                        *hist = ContactHistory::default();
-                        *slot = ContactSlot::default();
+                        // Most listed pairs are apart and stay so: write only what changes.
+                        if *hist != ContactHistory::default() {
+                            *hist = ContactHistory::default();
+                        }
+                        if *slot != ContactSlot::default() {
+                            *slot = ContactSlot::default();
+                        }
                     }
                     Some((kin, la, lb)) => {
                         let law = laws.get(p.material[a], p.material[b]);
