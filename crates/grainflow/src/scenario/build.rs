@@ -1,0 +1,343 @@
+//! Scenario → initial state: materials, laws, box, particle sets, settings, checks.
+//!
+//! The particle sets are built in file order. Every random choice draws from ChaCha8
+//! seeded with `run.seed`, set `i` using stream 2i for positions and diameters and stream
+//! 2i + 1 for velocities, so that a set's spheres do not change when another set's
+//! parameters do (as long as the spheres placed before it stay the same).
+
+use super::diameter::DiameterSampler;
+use super::grid::OverlapGrid;
+use super::insert::{insert_random, InsertFailure, TRIES_PER_SPHERE};
+use super::lattice::Lattice;
+use super::schema::{EngineKind, ParticleSetSpec, Region, ScenarioSpec, SphereSpec};
+use super::settings::{OutputSettings, RunSettings};
+use super::velocity::VelocitySpec;
+use super::{laws, timestep, validate};
+use crate::contact::PairTable;
+use crate::domain::Domain;
+use crate::error::{check_range, InvalidParameter, Range};
+use crate::hard::config::HardConfig;
+use crate::material::Material;
+use crate::particles::Particles;
+use glam::DVec3;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// Everything a run starts from.
+#[derive(Clone, Debug)]
+pub struct Built {
+    /// The spheres, with initial positions and velocities (streaming profile included).
+    pub particles: Particles,
+    /// The box, walls, gravity and Lees–Edwards images.
+    pub domain: Domain,
+    /// Contact law of every pair of materials.
+    pub laws: PairTable,
+    /// The material table that `Particles::material` and walls index.
+    pub materials: Vec<Material>,
+    /// `[run]`.
+    pub run: RunSettings,
+    /// `[output]`.
+    pub output: OutputSettings,
+    /// `[hard]`.
+    pub hard: HardConfig,
+}
+
+/// A particle set checked and ready to place.
+enum Placement<'a> {
+    Lattice(Lattice, f64),
+    Random(Region, u64, DiameterSampler),
+    List(&'a [SphereSpec]),
+}
+
+struct Set<'a> {
+    key: String,
+    material: u16,
+    placement: Placement<'a>,
+    velocity: Option<&'a VelocitySpec>,
+}
+
+fn rng(seed: u64, stream: u64) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(stream);
+    rng
+}
+
+fn resolve<'a>(
+    i: usize,
+    spec: &'a ParticleSetSpec,
+    materials: &[Material],
+    domain: &Domain,
+) -> Result<Set<'a>, InvalidParameter> {
+    let key = format!("particles[{i}]");
+    let sub = |k: &str| format!("{key}.{k}");
+    let (material, placement, velocity) = match spec {
+        ParticleSetSpec::Lattice {
+            lattice,
+            region,
+            spacing,
+            solid_fraction,
+            diameter,
+            material,
+            velocity,
+        } => {
+            let d = check_range(&sub("diameter"), *diameter, Range::Positive)?;
+            let region = validate::region(&key, *region, domain)?;
+            let (spacing_key, given, a) = match (spacing, solid_fraction) {
+                (Some(a), None) => (
+                    "spacing",
+                    *a,
+                    check_range(&sub("spacing"), *a, Range::Positive)?,
+                ),
+                (None, Some(nu)) => {
+                    let nu = check_range(&sub("solid_fraction"), *nu, Range::OpenClosed(0.0, 1.0))?;
+                    (
+                        "solid_fraction",
+                        nu,
+                        lattice.spacing_for_solid_fraction(d, nu),
+                    )
+                }
+                _ => {
+                    return Err(InvalidParameter::new(
+                        sub("spacing"),
+                        format!("{spacing:?}"),
+                        "give exactly one of `spacing` and `solid_fraction`",
+                    ))
+                }
+            };
+            let fitted = Lattice::fit(*lattice, &region, a);
+            let nearest = lattice.nearest_distance(fitted.cell);
+            if nearest < d * (1.0 - 1e-9) {
+                return Err(InvalidParameter::new(
+                    sub(spacing_key),
+                    given,
+                    format!(
+                        "spheres of diameter {d} would overlap: the lattice fitted to the region \
+                         has cell edges {:?} and neighbours {nearest} apart",
+                        fitted.cell.to_array()
+                    ),
+                ));
+            }
+            (material, Placement::Lattice(fitted, d), Some(velocity))
+        }
+        ParticleSetSpec::Random {
+            count,
+            region,
+            diameter,
+            material,
+            velocity,
+        } => {
+            if *count == 0 {
+                return Err(InvalidParameter::new(sub("count"), 0, "must be ≥ 1"));
+            }
+            let sampler = diameter.sampler().map_err(|e| e.within(&sub("diameter")))?;
+            let region = validate::region(&key, *region, domain)?;
+            (
+                material,
+                Placement::Random(region, *count, sampler),
+                Some(velocity),
+            )
+        }
+        ParticleSetSpec::List { material, spheres } => {
+            if spheres.is_empty() {
+                return Err(InvalidParameter::new(
+                    sub("spheres"),
+                    "[]",
+                    "must list at least one sphere",
+                ));
+            }
+            (material, Placement::List(spheres), None)
+        }
+    };
+    if let Some(v) = velocity {
+        v.validate().map_err(|e| e.within(&sub("velocity")))?;
+    }
+    Ok(Set {
+        material: laws::material_index(materials, &sub("material"), material)?,
+        key,
+        placement,
+        velocity,
+    })
+}
+
+fn vector(v: DVec3) -> String {
+    format!("[{}, {}, {}]", v.x, v.y, v.z)
+}
+
+/// Places set `i` into `particles`.
+fn place(
+    i: usize,
+    set: &Set,
+    seed: u64,
+    domain: &Domain,
+    grid: &mut OverlapGrid,
+    particles: &mut Particles,
+    density: f64,
+) -> Result<(), InvalidParameter> {
+    let key = &set.key;
+    let start = particles.len();
+    let overlap = |k: &str, x: DVec3| {
+        InvalidParameter::new(
+            k,
+            format!("sphere at {}", vector(x)),
+            "overlaps a sphere placed before it",
+        )
+    };
+    match &set.placement {
+        Placement::Lattice(lattice, d) => {
+            let r = 0.5 * d;
+            for x in lattice.points() {
+                validate::inside_walls(&format!("{key}.region"), domain, x, r)?;
+                if grid.overlaps(domain, x, r) {
+                    return Err(overlap(key, x));
+                }
+                grid.insert(x, r);
+                particles.push(x, DVec3::ZERO, r, density, set.material);
+            }
+        }
+        Placement::Random(region, count, sampler) => {
+            let mut rng = rng(seed, 2 * i as u64);
+            let diameters = (0..*count)
+                .map(|_| sampler.sample(&mut rng))
+                .collect::<Option<Vec<f64>>>()
+                .ok_or_else(|| {
+                    InvalidParameter::new(
+                        format!("{key}.diameter"),
+                        "lognormal",
+                        "draws keep falling outside [min, max]: widen the bounds",
+                    )
+                })?;
+            let placed =
+                insert_random(domain, grid, region, diameters, &mut rng).map_err(|f| match f {
+                    InsertFailure::TooLarge { diameter } => InvalidParameter::new(
+                        format!("{key}.diameter"),
+                        diameter,
+                        "a sphere this large does not fit inside the region between the walls",
+                    ),
+                    InsertFailure::Full { placed } => InvalidParameter::new(
+                        format!("{key}.count"),
+                        count,
+                        format!(
+                        "only {placed} spheres could be placed ({TRIES_PER_SPHERE} random tries \
+                         failed for the next): use a larger region or fewer spheres"
+                    ),
+                    ),
+                })?;
+            for (x, r) in placed {
+                particles.push(x, DVec3::ZERO, r, density, set.material);
+            }
+        }
+        Placement::List(spheres) => {
+            for (j, s) in spheres.iter().enumerate() {
+                let k = format!("{key}.spheres[{j}]");
+                let r = 0.5 * check_range(&format!("{k}.diameter"), s.diameter, Range::Positive)?;
+                let inside = (0..3).all(|a| s.pos[a] >= domain.lo[a] && s.pos[a] <= domain.hi[a]);
+                if !inside || !s.pos.is_finite() {
+                    return Err(InvalidParameter::new(
+                        format!("{k}.pos"),
+                        vector(s.pos),
+                        format!(
+                            "must lie inside the box lo = {}, hi = {}",
+                            vector(domain.lo),
+                            vector(domain.hi)
+                        ),
+                    ));
+                }
+                validate::inside_walls(&format!("{k}.pos"), domain, s.pos, r)?;
+                if grid.overlaps(domain, s.pos, r) {
+                    return Err(overlap(&format!("{k}.pos"), s.pos));
+                }
+                for (name, v) in [("vel", s.vel), ("omega", s.omega)] {
+                    if !v.is_finite() {
+                        return Err(InvalidParameter::new(
+                            format!("{k}.{name}"),
+                            vector(v),
+                            "must be finite",
+                        ));
+                    }
+                }
+                grid.insert(s.pos, r);
+                let mut x = s.pos;
+                let mut v = s.vel;
+                domain.wrap(&mut x, &mut v);
+                particles.push(x, v, r, density, set.material);
+                *particles.omega.last_mut().expect("just pushed") = s.omega;
+            }
+        }
+    }
+    if let Some(spec) = set.velocity {
+        let mut rng = rng(seed, 2 * i as u64 + 1);
+        let v = spec.sample(&particles.mass[start..], &mut rng);
+        particles.vel[start..].copy_from_slice(&v);
+    }
+    Ok(())
+}
+
+/// Largest diameter a set is expected to hold (sizes the overlap grid only).
+fn nominal_diameter(set: &Set) -> f64 {
+    match &set.placement {
+        Placement::Lattice(_, d) => *d,
+        Placement::Random(_, _, sampler) => sampler.nominal_max(),
+        Placement::List(spheres) => spheres.iter().map(|s| s.diameter).fold(0.0, f64::max),
+    }
+}
+
+/// Builds the initial state; error keys are full paths.
+pub fn build(spec: &ScenarioSpec) -> Result<Built, InvalidParameter> {
+    validate::check_materials(&spec.materials)?;
+    let materials = spec.materials.clone();
+    let laws = laws::pair_table(&materials, &spec.interactions)?;
+    let domain = validate::domain(&spec.domain, &materials)?;
+    if spec.particles.is_empty() {
+        return Err(InvalidParameter::new(
+            "particles",
+            "[]",
+            "at least one [[particles]] set is needed",
+        ));
+    }
+    let sets = spec
+        .particles
+        .iter()
+        .enumerate()
+        .map(|(i, s)| resolve(i, s, &materials, &domain))
+        .collect::<Result<Vec<_>, _>>()?;
+    let cell = sets.iter().map(nominal_diameter).fold(0.0, f64::max);
+    let mut grid = OverlapGrid::new(&domain, cell);
+    let mut particles = Particles::default();
+    for (i, set) in sets.iter().enumerate() {
+        let density = materials[set.material as usize].density;
+        place(
+            i,
+            set,
+            spec.run.seed,
+            &domain,
+            &mut grid,
+            &mut particles,
+            density,
+        )?;
+    }
+    if domain.lees_edwards.is_some() {
+        for (x, v) in particles.pos.iter().zip(particles.vel.iter_mut()) {
+            *v += domain.streaming_velocity(*x);
+        }
+    }
+    let max_diameter = 2.0 * particles.max_radius();
+    let run = spec
+        .run
+        .settings(max_diameter)
+        .map_err(|e| e.within("run"))?;
+    let output = spec.output.settings(&run).map_err(|e| e.within("output"))?;
+    validate::periodic_lengths(&domain, max_diameter, run.skin)?;
+    if run.engine == EngineKind::Soft && !run.force_timestep {
+        timestep::check(run.timestep, &particles, &domain, &laws, &materials)
+            .map_err(|e| e.within("run"))?;
+    }
+    Ok(Built {
+        particles,
+        domain,
+        laws,
+        materials,
+        run,
+        output,
+        hard: spec.hard.clone(),
+    })
+}

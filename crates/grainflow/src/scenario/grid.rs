@@ -1,0 +1,116 @@
+//! A hashed cell grid of the spheres placed so far, to refuse overlaps while building.
+//!
+//! Cells have a fixed edge; a query for a sphere of radius r searches every cell within
+//! r + (largest radius stored) of its centre, so spheres of any size mix. Distances are
+//! nearest-image distances of the [`Domain`] (periodic axes wrap).
+
+use crate::domain::Domain;
+use glam::DVec3;
+use std::collections::HashMap;
+
+/// Relative tolerance on contact: spheres that just touch do not overlap.
+const TOUCH_TOLERANCE: f64 = 1e-9;
+
+/// Spheres placed so far, hashed by cell.
+#[derive(Clone, Debug)]
+pub struct OverlapGrid {
+    cell: f64,
+    counts: [i64; 3],
+    periodic: [bool; 3],
+    lo: DVec3,
+    max_radius: f64,
+    cells: HashMap<[i64; 3], Vec<(DVec3, f64)>>,
+}
+
+impl OverlapGrid {
+    /// An empty grid over `domain` with cells of about `cell` edge.
+    pub fn new(domain: &Domain, cell: f64) -> Self {
+        let l = domain.lengths();
+        let counts = l.to_array().map(|l| ((l / cell).floor() as i64).max(1));
+        OverlapGrid {
+            cell,
+            counts,
+            periodic: domain.periodic,
+            lo: domain.lo,
+            max_radius: 0.0,
+            cells: HashMap::new(),
+        }
+    }
+
+    fn index(&self, x: DVec3) -> [i64; 3] {
+        let mut c = [0; 3];
+        for (axis, c) in c.iter_mut().enumerate() {
+            let i = ((x[axis] - self.lo[axis]) / self.cell).floor() as i64;
+            *c = if self.periodic[axis] {
+                i.rem_euclid(self.counts[axis])
+            } else {
+                i
+            };
+        }
+        c
+    }
+
+    /// Adds a sphere.
+    pub fn insert(&mut self, x: DVec3, radius: f64) {
+        self.max_radius = self.max_radius.max(radius);
+        let key = self.index(x);
+        self.cells.entry(key).or_default().push((x, radius));
+    }
+
+    /// True when a sphere at `x` of radius `radius` would overlap a stored one.
+    pub fn overlaps(&self, domain: &Domain, x: DVec3, radius: f64) -> bool {
+        let reach = radius + self.max_radius;
+        let span = (reach / self.cell).ceil() as i64;
+        let centre = self.index(x);
+        let mut ranges = [(0, 0); 3];
+        for axis in 0..3 {
+            ranges[axis] = if self.periodic[axis] && 2 * span + 1 >= self.counts[axis] {
+                (0, self.counts[axis] - 1)
+            } else {
+                (centre[axis] - span, centre[axis] + span)
+            };
+        }
+        for i in ranges[0].0..=ranges[0].1 {
+            for j in ranges[1].0..=ranges[1].1 {
+                for k in ranges[2].0..=ranges[2].1 {
+                    let key = self.wrap_key([i, j, k]);
+                    let Some(spheres) = self.cells.get(&key) else {
+                        continue;
+                    };
+                    for &(y, r) in spheres {
+                        let contact = (radius + r) * (1.0 - TOUCH_TOLERANCE);
+                        if domain.separation(x, y).delta.length_squared() < contact * contact {
+                            return true;
+                        }
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    fn wrap_key(&self, mut key: [i64; 3]) -> [i64; 3] {
+        for (axis, k) in key.iter_mut().enumerate() {
+            if self.periodic[axis] {
+                *k = k.rem_euclid(self.counts[axis]);
+            }
+        }
+        key
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finds_overlaps_across_a_periodic_face_but_not_touching_spheres() {
+        let domain = Domain::new(DVec3::ZERO, DVec3::splat(10.0), [true; 3], 0);
+        let mut grid = OverlapGrid::new(&domain, 1.0);
+        grid.insert(DVec3::new(0.2, 5.0, 5.0), 0.5);
+        assert!(grid.overlaps(&domain, DVec3::new(9.5, 5.0, 5.0), 0.5));
+        assert!(!grid.overlaps(&domain, DVec3::new(9.2, 5.0, 5.0), 0.5));
+        assert!(!grid.overlaps(&domain, DVec3::new(2.2, 5.0, 5.0), 1.5));
+        assert!(grid.overlaps(&domain, DVec3::new(2.1, 5.0, 5.0), 1.5));
+    }
+}

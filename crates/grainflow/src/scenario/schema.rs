@@ -1,0 +1,231 @@
+//! The scenario file as written: serde types, one per table, unknown keys refused.
+//!
+//! These types only say what a file may contain; ranges and cross-references (material
+//! names, boxes, time steps) are checked when the scenario is built. Every key is
+//! documented in `docs/scenario-format.md`.
+
+use super::diameter::DiameterSpec;
+use super::velocity::VelocitySpec;
+use crate::contact::spec::ContactSpec;
+use crate::hard::config::HardConfig;
+use crate::material::Material;
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// A whole scenario file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioSpec {
+    /// `[run]`: engine, time step, length, seed.
+    pub run: RunSpec,
+    /// `[output]`: what is written and how often.
+    #[serde(default)]
+    pub output: OutputSpec,
+    /// `[domain]`: the box, its boundaries and the body force.
+    pub domain: DomainSpec,
+    /// `[[materials]]`: sphere and wall materials.
+    pub materials: Vec<Material>,
+    /// `[[interactions]]`: contact laws of material pairs.
+    #[serde(default)]
+    pub interactions: Vec<InteractionSpec>,
+    /// `[[particles]]`: the sets of spheres, built in order.
+    pub particles: Vec<ParticleSetSpec>,
+    /// `[hard]`: settings of the event-driven engine.
+    #[serde(default)]
+    pub hard: HardConfig,
+}
+
+/// The engine that advances the scenario.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EngineKind {
+    /// Time-driven soft-sphere DEM.
+    Soft,
+    /// Event-driven hard spheres.
+    Hard,
+}
+
+/// `[run]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSpec {
+    /// Which engine runs the scenario.
+    pub engine: EngineKind,
+    /// Fixed time step (soft engine only).
+    pub timestep: Option<f64>,
+    /// Run length in steps (soft engine only); exclusive with `time`.
+    pub steps: Option<u64>,
+    /// Run length in simulated time; exclusive with `steps`.
+    pub time: Option<f64>,
+    /// Accept a time step above a tenth of the shortest contact time.
+    #[serde(default)]
+    pub force_timestep: bool,
+    /// Verlet skin (absolute length); default a tenth of the largest diameter.
+    pub skin: Option<f64>,
+    /// Seed of every random choice in the build.
+    #[serde(default)]
+    pub seed: u64,
+}
+
+/// `[output]`. Each output has a `…_every` (steps) and a `…_interval` (time) key; give at
+/// most one of the two.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Thermo line every so many steps (0 = off).
+    pub thermo_every: Option<u64>,
+    /// Thermo line every so much time (0 = off).
+    pub thermo_interval: Option<f64>,
+    /// Snapshot every so many steps (0 = off).
+    pub snapshot_every: Option<u64>,
+    /// Snapshot every so much time (0 = off).
+    pub snapshot_interval: Option<f64>,
+    /// Checkpoint every so many steps (0 = only at the end).
+    pub checkpoint_every: Option<u64>,
+    /// Checkpoint every so much time (0 = only at the end).
+    pub checkpoint_interval: Option<f64>,
+    /// Snapshot formats.
+    pub formats: Option<Vec<SnapshotFormat>>,
+}
+
+/// A snapshot file format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SnapshotFormat {
+    /// VTK XML poly data (`.vtp` with a `.pvd` series), for ParaView.
+    Vtk,
+    /// LAMMPS dump text, for OVITO.
+    Dump,
+}
+
+/// `[domain]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DomainSpec {
+    /// Lower corner of the box.
+    pub lo: DVec3,
+    /// Upper corner of the box.
+    pub hi: DVec3,
+    /// Which axes wrap around; the others are closed by plane walls.
+    #[serde(default)]
+    pub periodic: [bool; 3],
+    /// Gravitational acceleration.
+    #[serde(default)]
+    pub gravity: DVec3,
+    /// Material of the walls (required when an axis is closed).
+    pub wall_material: Option<String>,
+    /// `[domain.shear]`: simple shear through Lees–Edwards images.
+    pub shear: Option<ShearSpec>,
+}
+
+/// `[domain.shear]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShearSpec {
+    /// Shear rate γ̇ (flow along x, gradient along y).
+    pub rate: f64,
+}
+
+/// One `[[interactions]]` entry: a contact law for one pair, or the default.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InteractionSpec {
+    /// The pair of material names; absent for the default of every pair not listed.
+    pub materials: Option<[String; 2]>,
+    /// Normal part.
+    pub normal: crate::contact::spec::NormalSpec,
+    /// Tangential part (default: none).
+    #[serde(default)]
+    pub tangential: crate::contact::spec::TangentialSpec,
+}
+
+impl InteractionSpec {
+    /// The contact specification of this entry.
+    pub fn contact(&self) -> ContactSpec {
+        ContactSpec {
+            normal: self.normal.clone(),
+            tangential: self.tangential.clone(),
+        }
+    }
+}
+
+/// An axis-aligned box `lo ≤ x ≤ hi`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Region {
+    /// Lower corner.
+    pub lo: DVec3,
+    /// Upper corner.
+    pub hi: DVec3,
+}
+
+/// A lattice type.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LatticeKind {
+    /// Simple cubic, one sphere per cell.
+    Sc,
+    /// Face-centred cubic, four spheres per cell.
+    Fcc,
+}
+
+/// One `[[particles]]` set.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ParticleSetSpec {
+    /// Spheres of one diameter on a lattice filling a region.
+    Lattice {
+        /// Lattice type.
+        lattice: LatticeKind,
+        /// Region to fill (default: the box).
+        region: Option<Region>,
+        /// Cell edge; exclusive with `solid_fraction`.
+        spacing: Option<f64>,
+        /// Solid fraction that sets the cell edge; exclusive with `spacing`.
+        solid_fraction: Option<f64>,
+        /// Sphere diameter.
+        diameter: f64,
+        /// Material name.
+        material: String,
+        /// Initial velocities (default: at rest).
+        #[serde(default)]
+        velocity: VelocitySpec,
+    },
+    /// Spheres at random, non-overlapping positions in a region.
+    Random {
+        /// Number of spheres.
+        count: u64,
+        /// Region of the centres (default: the box).
+        region: Option<Region>,
+        /// Diameter: a number or a distribution.
+        diameter: DiameterSpec,
+        /// Material name.
+        material: String,
+        /// Initial velocities (default: at rest).
+        #[serde(default)]
+        velocity: VelocitySpec,
+    },
+    /// Spheres given one by one.
+    List {
+        /// Material name.
+        material: String,
+        /// The spheres.
+        spheres: Vec<SphereSpec>,
+    },
+}
+
+/// One sphere of a `kind = "list"` set.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SphereSpec {
+    /// Centre.
+    pub pos: DVec3,
+    /// Velocity (default: zero).
+    #[serde(default)]
+    pub vel: DVec3,
+    /// Angular velocity (default: zero).
+    #[serde(default)]
+    pub omega: DVec3,
+    /// Diameter.
+    pub diameter: f64,
+}

@@ -1,0 +1,217 @@
+//! The `[run]` and `[output]` tables, checked and in the form the engines use.
+
+use super::schema::{EngineKind, OutputSpec, RunSpec, SnapshotFormat};
+use crate::error::{check_range, InvalidParameter, Range};
+
+/// How long a run lasts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RunLength {
+    /// A number of time steps (soft engine).
+    Steps(u64),
+    /// A span of simulated time.
+    Time(f64),
+}
+
+/// `[run]`, checked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSettings {
+    /// Which engine runs the scenario.
+    pub engine: EngineKind,
+    /// Time step of the soft engine (0 for the hard engine, which has none).
+    pub timestep: f64,
+    /// Run length.
+    pub length: RunLength,
+    /// The time step was accepted above a tenth of the shortest contact time.
+    pub force_timestep: bool,
+    /// Verlet skin (absolute length).
+    pub skin: f64,
+    /// Seed of every random choice.
+    pub seed: u64,
+}
+
+impl RunSettings {
+    /// Number of steps of a soft run: `steps`, or `time / timestep` rounded up.
+    pub fn steps(&self) -> u64 {
+        match self.length {
+            RunLength::Steps(n) => n,
+            RunLength::Time(t) => (t / self.timestep - 1e-9).ceil().max(1.0) as u64,
+        }
+    }
+
+    /// Simulated time at the end of the run.
+    pub fn end_time(&self) -> f64 {
+        match self.length {
+            RunLength::Steps(n) => n as f64 * self.timestep,
+            RunLength::Time(t) => t,
+        }
+    }
+}
+
+/// How often an output is written.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Interval {
+    /// Never (for checkpoints: only at the end of the run).
+    Off,
+    /// Every so many steps (soft engine).
+    Steps(u64),
+    /// Every so much simulated time.
+    Time(f64),
+}
+
+/// `[output]`, checked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutputSettings {
+    /// Thermo lines (`thermo.csv`); default every 100 steps (soft) or 1/100 of the run (hard).
+    pub thermo_every: Interval,
+    /// Snapshots; default off.
+    pub snapshot_every: Interval,
+    /// Checkpoints besides the final one; default none.
+    pub checkpoint_every: Interval,
+    /// Snapshot formats; default VTK and dump.
+    pub formats: Vec<SnapshotFormat>,
+}
+
+/// Thermo interval when `[output]` gives none.
+const DEFAULT_THERMO_STEPS: u64 = 100;
+
+impl RunSpec {
+    /// Checks the table (keys relative to `[run]`); `max_diameter` sets the default skin.
+    pub fn settings(&self, max_diameter: f64) -> Result<RunSettings, InvalidParameter> {
+        let timestep = match (self.engine, self.timestep) {
+            (EngineKind::Soft, Some(dt)) => check_range("timestep", dt, Range::Positive)?,
+            (EngineKind::Soft, None) => {
+                return Err(InvalidParameter::new(
+                    "timestep",
+                    "(missing)",
+                    "the soft engine needs a time step > 0",
+                ))
+            }
+            (EngineKind::Hard, Some(dt)) => {
+                return Err(InvalidParameter::new(
+                    "timestep",
+                    dt,
+                    "only for the soft engine; the event-driven engine has no time step",
+                ))
+            }
+            (EngineKind::Hard, None) => 0.0,
+        };
+        let length = match (self.steps, self.time) {
+            (Some(n), None) if self.engine == EngineKind::Hard => {
+                return Err(InvalidParameter::new(
+                    "steps",
+                    n,
+                    "the event-driven engine has no steps: give `time`",
+                ))
+            }
+            (Some(0), None) => return Err(InvalidParameter::new("steps", 0, "must be ≥ 1")),
+            (Some(n), None) => RunLength::Steps(n),
+            (None, Some(t)) => RunLength::Time(check_range("time", t, Range::Positive)?),
+            (Some(n), Some(_)) => {
+                return Err(InvalidParameter::new(
+                    "steps",
+                    n,
+                    "give exactly one of `steps` and `time`, not both",
+                ))
+            }
+            (None, None) => {
+                return Err(InvalidParameter::new(
+                    "steps",
+                    "(missing)",
+                    "give exactly one of `steps` and `time`",
+                ))
+            }
+        };
+        let skin = match self.skin {
+            Some(s) => check_range("skin", s, Range::NonNegative)?,
+            None => 0.1 * max_diameter,
+        };
+        Ok(RunSettings {
+            engine: self.engine,
+            timestep,
+            length,
+            force_timestep: self.force_timestep,
+            skin,
+            seed: self.seed,
+        })
+    }
+}
+
+/// One output's `…_every` / `…_interval` pair.
+fn interval(
+    name: &str,
+    every: Option<u64>,
+    time: Option<f64>,
+    engine: EngineKind,
+    default: Interval,
+) -> Result<Interval, InvalidParameter> {
+    match (every, time) {
+        (Some(n), Some(_)) => Err(InvalidParameter::new(
+            format!("{name}_every"),
+            n,
+            format!("give at most one of `{name}_every` and `{name}_interval`"),
+        )),
+        (Some(0), None) => Ok(Interval::Off),
+        (Some(n), None) if engine == EngineKind::Hard => Err(InvalidParameter::new(
+            format!("{name}_every"),
+            n,
+            format!("the event-driven engine has no steps: give `{name}_interval`"),
+        )),
+        (Some(n), None) => Ok(Interval::Steps(n)),
+        (None, Some(t)) => {
+            let t = check_range(&format!("{name}_interval"), t, Range::NonNegative)?;
+            Ok(if t == 0.0 {
+                Interval::Off
+            } else {
+                Interval::Time(t)
+            })
+        }
+        (None, None) => Ok(default),
+    }
+}
+
+impl OutputSpec {
+    /// Checks the table (keys relative to `[output]`) for a run with settings `run`.
+    pub fn settings(&self, run: &RunSettings) -> Result<OutputSettings, InvalidParameter> {
+        let thermo_default = match run.engine {
+            EngineKind::Soft => Interval::Steps(DEFAULT_THERMO_STEPS),
+            EngineKind::Hard => Interval::Time(run.end_time() / DEFAULT_THERMO_STEPS as f64),
+        };
+        let formats = self
+            .formats
+            .clone()
+            .unwrap_or_else(|| vec![SnapshotFormat::Vtk, SnapshotFormat::Dump]);
+        for (i, f) in formats.iter().enumerate() {
+            if formats[..i].contains(f) {
+                return Err(InvalidParameter::new(
+                    format!("formats[{i}]"),
+                    format!("{f:?}").to_lowercase(),
+                    "is listed twice",
+                ));
+            }
+        }
+        Ok(OutputSettings {
+            thermo_every: interval(
+                "thermo",
+                self.thermo_every,
+                self.thermo_interval,
+                run.engine,
+                thermo_default,
+            )?,
+            snapshot_every: interval(
+                "snapshot",
+                self.snapshot_every,
+                self.snapshot_interval,
+                run.engine,
+                Interval::Off,
+            )?,
+            checkpoint_every: interval(
+                "checkpoint",
+                self.checkpoint_every,
+                self.checkpoint_interval,
+                run.engine,
+                Interval::Off,
+            )?,
+            formats,
+        })
+    }
+}
