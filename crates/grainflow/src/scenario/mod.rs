@@ -115,14 +115,16 @@ impl Scenario {
 
 /// "line L, column C, in `key.path`: message" from a toml error and the path to it.
 fn parse_message(text: &str, e: &serde_path_to_error::Error<toml::de::Error>) -> String {
+    let key = e.path().to_string();
+    let message = e.inner().message().trim_end();
     let mut out = String::new();
     if let Some(span) = e.inner().span() {
-        let before = &text[..span.start.min(text.len())];
+        let start = refine_start(text, span.start.min(text.len()), &key, message);
+        let before = &text[..start];
         let line = before.matches('\n').count() + 1;
         let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
         out.push_str(&format!("line {line}, column {column}"));
     }
-    let key = e.path().to_string();
     if key != "." {
         if !out.is_empty() {
             out.push_str(", ");
@@ -132,6 +134,47 @@ fn parse_message(text: &str, e: &serde_path_to_error::Error<toml::de::Error>) ->
     if !out.is_empty() {
         out.push_str(": ");
     }
-    out.push_str(e.inner().message().trim_end());
+    out.push_str(message);
     out
+}
+
+/// A better place for an error inside an array of tables whose parts serde buffered
+/// (tagged enums such as `[[particles]]`): toml then points at the first `[[name]]` header;
+/// move to the header of element k, and to the unknown key itself when the message names it.
+fn refine_start(text: &str, start: usize, key: &str, message: &str) -> usize {
+    let Some((name, rest)) = key.split_once('[') else {
+        return start;
+    };
+    let Some(k) = rest.split(']').next().and_then(|k| k.parse::<usize>().ok()) else {
+        return start;
+    };
+    if !text[start..].starts_with("[[") {
+        return start;
+    }
+    let header = format!("[[{name}]]");
+    let mut offset = 0;
+    let mut headers = text.split_inclusive('\n').filter_map(|line| {
+        let at = offset;
+        offset += line.len();
+        (line.trim() == header).then_some(at)
+    });
+    let Some(element) = headers.nth(k) else {
+        return start;
+    };
+    let end = text[element + 1..]
+        .find("\n[")
+        .map_or(text.len(), |i| element + 1 + i);
+    let unknown = message
+        .strip_prefix("unknown field `")
+        .and_then(|m| m.split('`').next());
+    unknown
+        .and_then(|field| {
+            text[element..end].match_indices(field).find_map(|(i, _)| {
+                let after = text[element + i + field.len()..end].trim_start();
+                let before = text[..element + i].chars().next_back();
+                let starts_key = !matches!(before, Some(c) if c.is_alphanumeric() || c == '_');
+                (starts_key && after.starts_with('=')).then_some(element + i)
+            })
+        })
+        .unwrap_or(element)
 }
