@@ -48,17 +48,16 @@ fn vector(v: DVec3) -> String {
 
 /// The box, walls, gravity and shear of `[domain]` (keys are full paths).
 pub fn domain(spec: &DomainSpec, materials: &[Material]) -> Result<Domain, InvalidParameter> {
-    for axis in 0..3 {
-        if !(spec.hi[axis] > spec.lo[axis]) || !spec.lo.is_finite() || !spec.hi.is_finite() {
-            return Err(InvalidParameter::new(
-                "domain.hi",
-                vector(spec.hi),
-                format!(
-                    "must be finite and above `domain.lo` = {} on every axis",
-                    vector(spec.lo)
-                ),
-            ));
-        }
+    let finite = spec.lo.is_finite() && spec.hi.is_finite();
+    if !finite || (0..3).any(|a| spec.hi[a] <= spec.lo[a]) {
+        return Err(InvalidParameter::new(
+            "domain.hi",
+            vector(spec.hi),
+            format!(
+                "must be finite and above `domain.lo` = {} on every axis",
+                vector(spec.lo)
+            ),
+        ));
     }
     if !spec.gravity.is_finite() {
         return Err(InvalidParameter::new(
