@@ -215,3 +215,45 @@ impl OutputSpec {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(length: RunLength) -> RunSettings {
+        RunSettings {
+            engine: EngineKind::Soft,
+            timestep: 1e-4,
+            length,
+            force_timestep: false,
+            skin: 0.1,
+            seed: 0,
+        }
+    }
+
+    #[test]
+    fn time_converts_to_whole_steps_rounded_up() {
+        assert_eq!(run(RunLength::Time(0.2)).steps(), 2000);
+        assert_eq!(run(RunLength::Time(0.20001)).steps(), 2001);
+        assert_eq!(run(RunLength::Steps(7)).steps(), 7);
+        assert!((run(RunLength::Steps(2000)).end_time() - 0.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn hard_runs_take_time_intervals_only() {
+        let spec = OutputSpec {
+            snapshot_every: Some(10),
+            ..OutputSpec::default()
+        };
+        let hard = RunSettings {
+            engine: EngineKind::Hard,
+            timestep: 0.0,
+            ..run(RunLength::Time(5.0))
+        };
+        let e = spec.settings(&hard).unwrap_err();
+        assert_eq!(e.key, "snapshot_every");
+        let out = OutputSpec::default().settings(&hard).unwrap();
+        assert_eq!(out.thermo_every, Interval::Time(0.05));
+        assert_eq!(out.checkpoint_every, Interval::Off);
+    }
+}
