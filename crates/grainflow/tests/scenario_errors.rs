@@ -116,6 +116,26 @@ fn unknown_keys_name_the_key_path_and_line() {
         &edit("diameter = 1e-3 }", "diameter = 1e-3, spin = 1 }"),
         &["line 35", "in `particles[1]`", "unknown field `spin`"],
     );
+    assert_parse(
+        &edit(
+            "material = \"glass\"\ndiameter",
+            "velocity = { distribution = \"gaussian\", stdd = 1 }\nmaterial = \"glass\"\ndiameter",
+        ),
+        &["line 29", "in `particles[0]`", "unknown field `stdd`"],
+    );
+    assert_parse(
+        &edit("distribution = \"uniform\"", "distribution = \"flat\""),
+        &["in `particles[0]`", "unknown variant `flat`", "`lognormal`"],
+    );
+    assert_parse(
+        &edit("kind = \"list\"", "kind = \"heap\""),
+        &[
+            "line 33",
+            "in `particles[1]`",
+            "unknown variant `heap`",
+            "`lattice`, `random`, `list`",
+        ],
+    );
 }
 
 #[test]

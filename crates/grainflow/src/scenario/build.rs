@@ -11,6 +11,7 @@ use super::insert::{insert_random, InsertFailure, TRIES_PER_SPHERE};
 use super::lattice::Lattice;
 use super::schema::{EngineKind, ParticleSetSpec, Region, ScenarioSpec, SphereSpec};
 use super::settings::{OutputSettings, RunSettings};
+use super::validate::vector;
 use super::velocity::VelocitySpec;
 use super::{laws, timestep, validate};
 use crate::contact::PairTable;
@@ -157,10 +158,6 @@ fn resolve<'a>(
         placement,
         velocity,
     })
-}
-
-fn vector(v: DVec3) -> String {
-    format!("[{}, {}, {}]", v.x, v.y, v.z)
 }
 
 /// Places set `i` into `particles`.

@@ -87,7 +87,7 @@ impl<'de> Deserialize<'de> for DiameterSpec {
 
 /// A validated diameter distribution, ready to sample.
 #[derive(Clone, Debug)]
-pub enum DiameterSampler {
+pub(crate) enum DiameterSampler {
     /// One value.
     Fixed(f64),
     /// Uniform in [min, max].
@@ -124,7 +124,7 @@ fn ordered(min: f64, max: f64) -> Result<(), InvalidParameter> {
 
 impl DiameterSpec {
     /// Checks the parameters (keys relative to this value) and returns a sampler.
-    pub fn sampler(&self) -> Result<DiameterSampler, InvalidParameter> {
+    pub(crate) fn sampler(&self) -> Result<DiameterSampler, InvalidParameter> {
         use DiameterDistribution as D;
         Ok(match self {
             DiameterSpec::Fixed(d) => DiameterSampler::Fixed(positive("", *d)?),

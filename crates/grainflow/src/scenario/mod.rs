@@ -151,30 +151,40 @@ fn refine_start(text: &str, start: usize, key: &str, message: &str) -> usize {
     if !text[start..].starts_with("[[") {
         return start;
     }
-    let header = format!("[[{name}]]");
     let mut offset = 0;
-    let mut headers = text.split_inclusive('\n').filter_map(|line| {
-        let at = offset;
-        offset += line.len();
-        (line.trim() == header).then_some(at)
-    });
-    let Some(element) = headers.nth(k) else {
+    let lines: Vec<(usize, &str)> = text
+        .split_inclusive('\n')
+        .map(|line| {
+            offset += line.len();
+            (offset - line.len(), line)
+        })
+        .collect();
+    let header = format!("[[{name}]]");
+    let Some(h) = (0..lines.len())
+        .filter(|&i| lines[i].1.trim() == header)
+        .nth(k)
+    else {
         return start;
     };
-    let end = text[element + 1..]
-        .find("\n[")
-        .map_or(text.len(), |i| element + 1 + i);
-    let unknown = message
+    let element = lines[h].0;
+    let Some(field) = message
         .strip_prefix("unknown field `")
-        .and_then(|m| m.split('`').next());
-    unknown
-        .and_then(|field| {
-            text[element..end].match_indices(field).find_map(|(i, _)| {
-                let after = text[element + i + field.len()..end].trim_start();
-                let before = text[..element + i].chars().next_back();
-                let starts_key = !matches!(before, Some(c) if c.is_alphanumeric() || c == '_');
-                (starts_key && after.starts_with('=')).then_some(element + i)
-            })
-        })
+        .and_then(|m| m.split('`').next())
+    else {
+        return element;
+    };
+    lines[h + 1..]
+        .iter()
+        .take_while(|(_, line)| !line.trim_start().starts_with('['))
+        .find_map(|(at, line)| key_column(line, field).map(|c| at + c))
         .unwrap_or(element)
+}
+
+/// Byte offset in `line` of `field` written as a key (`field =`), if it is.
+fn key_column(line: &str, field: &str) -> Option<usize> {
+    line.match_indices(field).map(|(i, _)| i).find(|&i| {
+        let before = line[..i].chars().next_back();
+        let starts_key = !matches!(before, Some(c) if c.is_alphanumeric() || c == '_');
+        starts_key && line[i + field.len()..].trim_start().starts_with('=')
+    })
 }

@@ -42,7 +42,8 @@ pub fn check_materials(materials: &[Material]) -> Result<(), InvalidParameter> {
     Ok(())
 }
 
-fn vector(v: DVec3) -> String {
+/// A vector as a scenario file writes it.
+pub(super) fn vector(v: DVec3) -> String {
     format!("[{}, {}, {}]", v.x, v.y, v.z)
 }
 
