@@ -130,8 +130,8 @@ fn unknown_keys_name_the_key_path_and_line() {
     assert_parse(
         &edit("kind = \"list\"", "kind = \"heap\""),
         &[
-            "line 33",
-            "in `particles[1]`",
+            "line 33, column 8",
+            "in `particles[1].kind`",
             "unknown variant `heap`",
             "`lattice`, `random`, `list`",
         ],
