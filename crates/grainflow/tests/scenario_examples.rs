@@ -105,6 +105,29 @@ fn gas_32k_matches_the_benchmark_definition() {
 }
 
 #[test]
+fn simple_shear_starts_on_the_streaming_profile() {
+    let built = Scenario::load(&examples().join("simple-shear.toml"))
+        .unwrap()
+        .build()
+        .unwrap();
+    let p = &built.particles;
+    assert_eq!(p.len(), 500);
+    assert_eq!(built.domain.shear_rate(), 1.0);
+    assert!((p.solid_volume() / built.domain.volume() - 0.5).abs() < 1e-3);
+    // Peculiar velocities have zero mean; the profile is odd about the centre.
+    let yc = built.domain.centre().y;
+    let slope = p
+        .pos
+        .iter()
+        .zip(&p.vel)
+        .map(|(x, v)| v.x * (x.y - yc))
+        .sum::<f64>()
+        / p.pos.iter().map(|x| (x.y - yc).powi(2)).sum::<f64>();
+    assert!((slope - 1.0).abs() < 0.1, "{slope}");
+    assert!(p.momentum().length() < 1e-9);
+}
+
+#[test]
 fn builds_are_reproducible_and_seeded() {
     let text = std::fs::read_to_string(examples().join("settling-bed.toml")).unwrap();
     let build = |t: &str| {
