@@ -291,6 +291,23 @@ fn lattice_spacing_below_the_diameter_overlaps() {
 }
 
 #[test]
+fn lattice_needs_exactly_one_of_spacing_and_solid_fraction() {
+    let set = "[[particles]]\nkind = \"lattice\"\nlattice = \"sc\"\ndiameter = 1e-3\nmaterial = \"glass\"";
+    assert_invalid(
+        &with_set(set),
+        "particles[0].spacing",
+        "(missing)",
+        "exactly one of",
+    );
+    assert_invalid(
+        &with_set(&format!("{set}\nspacing = 2e-3\nsolid_fraction = 0.3")),
+        "particles[0].spacing",
+        "0.002",
+        "not both",
+    );
+}
+
+#[test]
 fn lattices_and_regions_must_lie_inside_the_box() {
     assert_invalid(
         &with_set(

@@ -97,10 +97,17 @@ fn resolve<'a>(
                         lattice.spacing_for_solid_fraction(d, nu),
                     )
                 }
-                _ => {
+                (Some(a), Some(_)) => {
                     return Err(InvalidParameter::new(
                         sub("spacing"),
-                        format!("{spacing:?}"),
+                        a,
+                        "give exactly one of `spacing` and `solid_fraction`, not both",
+                    ))
+                }
+                (None, None) => {
+                    return Err(InvalidParameter::new(
+                        sub("spacing"),
+                        "(missing)",
                         "give exactly one of `spacing` and `solid_fraction`",
                     ))
                 }
