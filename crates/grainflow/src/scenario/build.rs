@@ -153,6 +153,19 @@ fn resolve<'a>(
                     "must list at least one sphere",
                 ));
             }
+            for (j, s) in spheres.iter().enumerate() {
+                let k = sub(&format!("spheres[{j}]"));
+                check_range(&format!("{k}.diameter"), s.diameter, Range::Positive)?;
+                for (name, v) in [("vel", s.vel), ("omega", s.omega)] {
+                    if !v.is_finite() {
+                        return Err(InvalidParameter::new(
+                            format!("{k}.{name}"),
+                            vector(v),
+                            "must be finite",
+                        ));
+                    }
+                }
+            }
             (material, Placement::List(spheres), None)
         }
     };
@@ -167,113 +180,142 @@ fn resolve<'a>(
     })
 }
 
-/// Places set `i` into `particles`.
-fn place(
-    i: usize,
-    set: &Set,
-    seed: u64,
-    domain: &Domain,
-    grid: &mut OverlapGrid,
-    particles: &mut Particles,
-    density: f64,
-) -> Result<(), InvalidParameter> {
-    let key = &set.key;
-    let start = particles.len();
-    let overlap = |k: &str, x: DVec3| {
-        InvalidParameter::new(
-            k,
-            format!("sphere at {}", vector(x)),
-            "overlaps a sphere placed before it",
-        )
-    };
-    match &set.placement {
-        Placement::Lattice(lattice, d) => {
-            let r = 0.5 * d;
-            for x in lattice.points() {
-                validate::inside_walls(&format!("{key}.region"), domain, x, r)?;
-                if grid.overlaps(domain, x, r) {
-                    return Err(overlap(key, x));
-                }
-                grid.insert(x, r);
-                particles.push(x, DVec3::ZERO, r, density, set.material);
+/// Where the spheres of a set go: the particle state and the overlap grid, over a domain.
+struct Target<'a> {
+    domain: &'a Domain,
+    grid: &'a mut OverlapGrid,
+    particles: &'a mut Particles,
+}
+
+fn overlap(key: &str, x: DVec3) -> InvalidParameter {
+    InvalidParameter::new(
+        key,
+        format!("sphere at {}", vector(x)),
+        "overlaps a sphere placed before it",
+    )
+}
+
+impl Set<'_> {
+    /// Places set `i` (random choices from `seed`) and draws its velocities.
+    fn place(
+        &self,
+        i: usize,
+        seed: u64,
+        density: f64,
+        t: &mut Target,
+    ) -> Result<(), InvalidParameter> {
+        let start = t.particles.len();
+        match &self.placement {
+            Placement::Lattice(lattice, d) => self.place_lattice(lattice, 0.5 * d, density, t)?,
+            Placement::Random(region, count, sampler) => {
+                let mut rng = rng(seed, 2 * i as u64);
+                self.place_random(region, *count, sampler, &mut rng, density, t)?
             }
+            Placement::List(spheres) => self.place_list(spheres, density, t)?,
         }
-        Placement::Random(region, count, sampler) => {
-            let mut rng = rng(seed, 2 * i as u64);
-            let diameters = (0..*count)
-                .map(|_| sampler.sample(&mut rng))
-                .collect::<Option<Vec<f64>>>()
-                .ok_or_else(|| {
-                    InvalidParameter::new(
-                        format!("{key}.diameter"),
-                        "lognormal",
-                        "draws keep falling outside [min, max]: widen the bounds",
-                    )
-                })?;
-            let placed =
-                insert_random(domain, grid, region, diameters, &mut rng).map_err(|f| match f {
-                    InsertFailure::TooLarge { diameter } => InvalidParameter::new(
-                        format!("{key}.diameter"),
-                        diameter,
-                        "a sphere this large does not fit inside the region between the walls",
-                    ),
-                    InsertFailure::Full { placed } => InvalidParameter::new(
-                        format!("{key}.count"),
-                        count,
-                        format!(
+        if let Some(spec) = self.velocity {
+            let mut rng = rng(seed, 2 * i as u64 + 1);
+            let v = spec.sample(&t.particles.mass[start..], &mut rng);
+            t.particles.vel[start..].copy_from_slice(&v);
+        }
+        Ok(())
+    }
+
+    fn place_lattice(
+        &self,
+        lattice: &Lattice,
+        r: f64,
+        density: f64,
+        t: &mut Target,
+    ) -> Result<(), InvalidParameter> {
+        for x in lattice.points() {
+            validate::inside_walls(&format!("{}.region", self.key), t.domain, x, r)?;
+            if t.grid.overlaps(t.domain, x, r) {
+                return Err(overlap(&self.key, x));
+            }
+            t.grid.insert(x, r);
+            t.particles.push(x, DVec3::ZERO, r, density, self.material);
+        }
+        Ok(())
+    }
+
+    fn place_random(
+        &self,
+        region: &Region,
+        count: u64,
+        sampler: &DiameterSampler,
+        rng: &mut ChaCha8Rng,
+        density: f64,
+        t: &mut Target,
+    ) -> Result<(), InvalidParameter> {
+        let key = &self.key;
+        let diameters = (0..count)
+            .map(|_| sampler.sample(rng))
+            .collect::<Option<Vec<f64>>>()
+            .ok_or_else(|| {
+                InvalidParameter::new(
+                    format!("{key}.diameter"),
+                    "lognormal",
+                    "draws keep falling outside [min, max]: widen the bounds",
+                )
+            })?;
+        let placed =
+            insert_random(t.domain, t.grid, region, diameters, rng).map_err(|f| match f {
+                InsertFailure::TooLarge { diameter } => InvalidParameter::new(
+                    format!("{key}.diameter"),
+                    diameter,
+                    "a sphere this large does not fit inside the region between the walls",
+                ),
+                InsertFailure::Full { placed } => InvalidParameter::new(
+                    format!("{key}.count"),
+                    count,
+                    format!(
                         "only {placed} spheres could be placed ({TRIES_PER_SPHERE} random tries \
-                         failed for the next): use a larger region or fewer spheres"
+                     failed for the next): use a larger region or fewer spheres"
                     ),
+                ),
+            })?;
+        for (x, r) in placed {
+            t.particles.push(x, DVec3::ZERO, r, density, self.material);
+        }
+        Ok(())
+    }
+
+    fn place_list(
+        &self,
+        spheres: &[SphereSpec],
+        density: f64,
+        t: &mut Target,
+    ) -> Result<(), InvalidParameter> {
+        let domain = t.domain;
+        for (j, s) in spheres.iter().enumerate() {
+            let k = format!("{}.spheres[{j}]", self.key);
+            let r = 0.5 * s.diameter;
+            let inside = (0..3).all(|a| s.pos[a] >= domain.lo[a] && s.pos[a] <= domain.hi[a]);
+            if !inside || !s.pos.is_finite() {
+                return Err(InvalidParameter::new(
+                    format!("{k}.pos"),
+                    vector(s.pos),
+                    format!(
+                        "must lie inside the box lo = {}, hi = {}",
+                        vector(domain.lo),
+                        vector(domain.hi)
                     ),
-                })?;
-            for (x, r) in placed {
-                particles.push(x, DVec3::ZERO, r, density, set.material);
+                ));
             }
-        }
-        Placement::List(spheres) => {
-            for (j, s) in spheres.iter().enumerate() {
-                let k = format!("{key}.spheres[{j}]");
-                let r = 0.5 * check_range(&format!("{k}.diameter"), s.diameter, Range::Positive)?;
-                let inside = (0..3).all(|a| s.pos[a] >= domain.lo[a] && s.pos[a] <= domain.hi[a]);
-                if !inside || !s.pos.is_finite() {
-                    return Err(InvalidParameter::new(
-                        format!("{k}.pos"),
-                        vector(s.pos),
-                        format!(
-                            "must lie inside the box lo = {}, hi = {}",
-                            vector(domain.lo),
-                            vector(domain.hi)
-                        ),
-                    ));
-                }
-                validate::inside_walls(&format!("{k}.pos"), domain, s.pos, r)?;
-                if grid.overlaps(domain, s.pos, r) {
-                    return Err(overlap(&format!("{k}.pos"), s.pos));
-                }
-                for (name, v) in [("vel", s.vel), ("omega", s.omega)] {
-                    if !v.is_finite() {
-                        return Err(InvalidParameter::new(
-                            format!("{k}.{name}"),
-                            vector(v),
-                            "must be finite",
-                        ));
-                    }
-                }
-                grid.insert(s.pos, r);
-                let mut x = s.pos;
-                let mut v = s.vel;
-                domain.wrap(&mut x, &mut v);
-                particles.push(x, v, r, density, set.material);
-                *particles.omega.last_mut().expect("just pushed") = s.omega;
+            validate::inside_walls(&format!("{k}.pos"), domain, s.pos, r)?;
+            if t.grid.overlaps(domain, s.pos, r) {
+                return Err(overlap(&format!("{k}.pos"), s.pos));
             }
+            t.grid.insert(s.pos, r);
+            let mut x = s.pos;
+            let mut v = s.vel;
+            domain.wrap(&mut x, &mut v);
+            t.particles.push(x, v, r, density, self.material);
+            *t.particles.omega.last_mut().expect("just pushed") = s.omega;
         }
+        Ok(())
     }
-    if let Some(spec) = set.velocity {
-        let mut rng = rng(seed, 2 * i as u64 + 1);
-        let v = spec.sample(&particles.mass[start..], &mut rng);
-        particles.vel[start..].copy_from_slice(&v);
-    }
-    Ok(())
 }
 
 /// Largest diameter a set is expected to hold (sizes the overlap grid only).
@@ -307,17 +349,14 @@ pub fn build(spec: &ScenarioSpec) -> Result<Built, InvalidParameter> {
     let cell = sets.iter().map(nominal_diameter).fold(0.0, f64::max);
     let mut grid = OverlapGrid::new(&domain, cell);
     let mut particles = Particles::default();
+    let mut target = Target {
+        domain: &domain,
+        grid: &mut grid,
+        particles: &mut particles,
+    };
     for (i, set) in sets.iter().enumerate() {
         let density = materials[set.material as usize].density;
-        place(
-            i,
-            set,
-            spec.run.seed,
-            &domain,
-            &mut grid,
-            &mut particles,
-            density,
-        )?;
+        set.place(i, spec.run.seed, density, &mut target)?;
     }
     if domain.lees_edwards.is_some() {
         for (x, v) in particles.pos.iter().zip(particles.vel.iter_mut()) {
