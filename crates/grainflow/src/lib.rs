@@ -15,6 +15,7 @@ pub mod lab;
 pub mod material;
 pub mod measure;
 pub mod particles;
+pub mod run;
 pub mod scenario;
 pub mod soft;
 

@@ -1,4 +1,4 @@
-//! Atomic file replacement: temporary file in the same directory, fsync, rename.
+//! Atomic file replacement: temporary file in the same directory, then rename.
 //!
 //! `rename` within one file system replaces the target in a single step, so a reader (or a
 //! run resumed after a crash) sees either the complete old file or the complete new one.
@@ -6,6 +6,12 @@
 //! a copy, not a replacement. Its name starts with `.` and contains the process id and a
 //! counter, so concurrent writers in one directory never collide and a leftover from a
 //! killed process is recognisable (`.NAME.tmp-PID-N`).
+//!
+//! Rename alone protects against an interrupted or killed process. Surviving a power cut
+//! also needs the data flushed to disk before the rename (fsync), which costs milliseconds
+//! per file: [`write_atomic_durable`] does that and is what checkpoints use; the frequent
+//! outputs (thermo rows, snapshots) use the plain form, which was a third of a small run's
+//! wall time with fsync.
 
 use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Write};
@@ -22,6 +28,21 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     write_atomic_with(path, |w| w.write_all(bytes))
 }
 
+/// Like [`write_atomic`], and the bytes and the directory entry are flushed to disk before
+/// it returns, so the file also survives a power cut.
+pub fn write_atomic_durable(path: &Path, bytes: &[u8]) -> Result<()> {
+    replace(path, Durability::Flushed, |w| w.write_all(bytes))
+}
+
+/// Whether a replacement is flushed to disk.
+#[derive(Clone, Copy, PartialEq)]
+enum Durability {
+    /// Atomic against an interrupted process.
+    Renamed,
+    /// Also against a power cut.
+    Flushed,
+}
+
 /// Replaces the file at `path` by whatever `fill` writes, atomically.
 ///
 /// `fill` writes into a buffered writer on the temporary file, so large outputs (snapshots
@@ -31,8 +52,15 @@ pub fn write_atomic_with<F>(path: &Path, fill: F) -> Result<()>
 where
     F: FnOnce(&mut dyn Write) -> std::io::Result<()>,
 {
+    replace(path, Durability::Renamed, fill)
+}
+
+fn replace<F>(path: &Path, durability: Durability, fill: F) -> Result<()>
+where
+    F: FnOnce(&mut dyn Write) -> std::io::Result<()>,
+{
     let temp = temporary_name(path);
-    let result = write_then_rename(path, &temp, fill);
+    let result = write_then_rename(path, &temp, durability, fill);
     if result.is_err() {
         // Best effort: the temporary may not even have been created.
         let _ = std::fs::remove_file(&temp);
@@ -40,7 +68,12 @@ where
     result.map_err(|source| Error::io(path, source))
 }
 
-fn write_then_rename<F>(path: &Path, temp: &Path, fill: F) -> std::io::Result<()>
+fn write_then_rename<F>(
+    path: &Path,
+    temp: &Path,
+    durability: Durability,
+    fill: F,
+) -> std::io::Result<()>
 where
     F: FnOnce(&mut dyn Write) -> std::io::Result<()>,
 {
@@ -48,10 +81,14 @@ where
     let mut writer = BufWriter::new(file);
     fill(&mut writer)?;
     let file = writer.into_inner().map_err(|e| e.into_error())?;
-    file.sync_all()?;
+    if durability == Durability::Flushed {
+        file.sync_all()?;
+    }
     drop(file);
     std::fs::rename(temp, path)?;
-    sync_directory(path);
+    if durability == Durability::Flushed {
+        sync_directory(path);
+    }
     Ok(())
 }
 

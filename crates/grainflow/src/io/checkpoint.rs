@@ -23,7 +23,7 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::io::atomic::write_atomic;
+use crate::io::atomic::write_atomic_durable;
 
 /// First bytes of every checkpoint.
 pub const MAGIC: &[u8; 14] = b"GRAINFLOW-CKPT";
@@ -62,7 +62,7 @@ pub fn save<T: Serialize + ?Sized>(path: &Path, state: &T, fingerprint: u64) -> 
     bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
     bytes.extend_from_slice(&fnv1a(&payload).to_le_bytes());
     bytes.extend_from_slice(&payload);
-    write_atomic(path, &bytes)
+    write_atomic_durable(path, &bytes)
 }
 
 /// Reads the state saved at `path`, checking that it is a grainflow checkpoint of this

@@ -2,6 +2,7 @@
 
 use super::forces::{self, ContactSlot};
 use super::verlet::VerletList;
+use super::PARTICLES_PER_TASK;
 use crate::contact::{ContactHistory, PairTable};
 use crate::{Domain, Engine, Particles};
 use glam::DVec3;
@@ -179,6 +180,7 @@ impl SoftEngine {
             .par_iter_mut()
             .zip(p.vel.par_iter_mut())
             .zip(self.displacement.par_iter_mut())
+            .with_min_len(PARTICLES_PER_TASK)
             .for_each(|((x, v), disp)| {
                 let dx = *v * dt;
                 *x += dx;

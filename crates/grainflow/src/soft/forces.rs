@@ -11,6 +11,7 @@
 //! v_rel = v_b − v_a − (l_a ω_a + l_b ω_b) × n̂.
 
 use super::verlet::VerletList;
+use super::PARTICLES_PER_TASK;
 use crate::contact::{ContactHistory, ContactKinematics, PairTable};
 use crate::{Domain, Particles};
 use glam::DVec3;
@@ -163,6 +164,7 @@ pub fn wall_forces(
         .par_chunks_mut(nw)
         .zip(history.par_chunks_mut(nw))
         .enumerate()
+        .with_min_len(PARTICLES_PER_TASK)
         .for_each(|(a, (slots, history))| {
             for (w, (slot, hist)) in slots.iter_mut().zip(history.iter_mut()).enumerate() {
                 match wall_kinematics(p, domain, a, w, dt) {

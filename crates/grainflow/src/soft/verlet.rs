@@ -144,19 +144,22 @@ impl VerletList {
             rows.push(head);
             rest = tail;
         }
-        rows.into_par_iter().enumerate().for_each(|(i, row)| {
-            let old_range = old.row_of(i);
-            let old_partners = &old.second[old_range.clone()];
-            let mut o = 0;
-            for (slot, &j) in row.iter_mut().zip(&self.second[self.row_of(i)]) {
-                while o < old_partners.len() && old_partners[o] < j {
-                    o += 1;
+        rows.into_par_iter()
+            .enumerate()
+            .with_min_len(super::PARTICLES_PER_TASK)
+            .for_each(|(i, row)| {
+                let old_range = old.row_of(i);
+                let old_partners = &old.second[old_range.clone()];
+                let mut o = 0;
+                for (slot, &j) in row.iter_mut().zip(&self.second[self.row_of(i)]) {
+                    while o < old_partners.len() && old_partners[o] < j {
+                        o += 1;
+                    }
+                    if o < old_partners.len() && old_partners[o] == j {
+                        *slot = old_history[old_range.start + o];
+                    }
                 }
-                if o < old_partners.len() && old_partners[o] == j {
-                    *slot = old_history[old_range.start + o];
-                }
-            }
-        });
+            });
         history
     }
 }

@@ -1,0 +1,334 @@
+//! The run driver: from a built scenario to a directory of outputs a person can open.
+//!
+//! It owns the output schedule (thermo rows, snapshots, checkpoints), the wall clock and
+//! the interrupt flag; the engine only advances. Everything the driver needs to continue
+//! — the engine state, the thermo table, the snapshot list — is one [`RunState`] value,
+//! saved as the checkpoint, so `grainflow run SCENARIO --resume OUT` picks up exactly where
+//! the last checkpoint left off and reaches the same state, bit for bit, as a straight run.
+//!
+//! Files in OUT/ (all written atomically): `summary.json`, `thermo.csv`, `checkpoint.bin`,
+//! `snapshots.pvd` + `snapshot.*.vtu` + `box.vtu` (ParaView), `dump.*.lammpstrj` (OVITO).
+
+use crate::error::{Error, Result};
+use crate::io::vtk::PvdCollection;
+use crate::io::{checkpoint, dump, numbered_file_name, summary, thermo::ThermoTable, vtk};
+use crate::scenario::{Built, EngineKind, Interval, SnapshotFormat};
+use crate::soft::{SoftEngine, SoftSettings};
+use crate::{Engine, Particles};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// The engine of a run, whichever kind the scenario chose.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub enum AnyEngine {
+    /// Time-driven soft spheres.
+    Soft(Box<SoftEngine>),
+}
+
+impl AnyEngine {
+    /// Builds the engine the scenario asks for.
+    pub fn from_built(built: &Built) -> Self {
+        match built.run.engine {
+            EngineKind::Soft | EngineKind::Hard => AnyEngine::Soft(Box::new(SoftEngine::new(
+                built.particles.clone(),
+                built.domain.clone(),
+                built.laws.clone(),
+                SoftSettings {
+                    dt: built.run.timestep,
+                    skin: built.run.skin,
+                },
+            ))),
+        }
+    }
+
+    /// The engine behind the common interface.
+    pub fn engine(&self) -> &dyn Engine {
+        match self {
+            AnyEngine::Soft(e) => e.as_ref(),
+        }
+    }
+
+    fn engine_mut(&mut self) -> &mut dyn Engine {
+        match self {
+            AnyEngine::Soft(e) => e.as_mut(),
+        }
+    }
+
+    /// Simulated time between progress reports: about [`CHUNK_WORK`] particle-steps.
+    fn chunk_time(&self, _end: f64) -> f64 {
+        match self {
+            AnyEngine::Soft(e) => {
+                (CHUNK_WORK / e.particles().len().max(1) as f64).ceil() * e.settings().dt
+            }
+        }
+    }
+
+    /// Work done so far in the engine's own unit (particle-steps for the soft engine).
+    fn work(&self) -> f64 {
+        match self {
+            AnyEngine::Soft(e) => e.step_count() as f64 * e.particles().len() as f64,
+        }
+    }
+}
+
+/// Everything a run needs to continue after an interruption.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct RunState {
+    /// The engine, with its complete state.
+    pub engine: AnyEngine,
+    /// Thermo rows so far.
+    pub thermo: ThermoTable,
+    /// Snapshots written so far.
+    pub snapshots: PvdCollection,
+    /// Wall-clock seconds spent in earlier parts of the run.
+    pub wall_seconds: f64,
+    /// Engine work done before this part of the run started (for its throughput).
+    work_before: f64,
+}
+
+/// Where the run is, for a progress display.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    /// Simulated time now.
+    pub time: f64,
+    /// Simulated time at the end.
+    pub end_time: f64,
+    /// Steps taken (soft engine; 0 otherwise).
+    pub step: u64,
+    /// Particle-steps per wall second in this part of the run.
+    pub throughput: f64,
+}
+
+/// How a run is carried out.
+pub struct RunOptions<'a> {
+    /// Output directory (created if missing).
+    pub out_dir: PathBuf,
+    /// Continue from `out_dir/checkpoint.bin` instead of starting afresh.
+    pub resume: bool,
+    /// Set from outside (Ctrl-C) to stop after the current chunk, writing a checkpoint.
+    pub interrupt: Option<&'a AtomicBool>,
+    /// Called after every chunk of work.
+    pub on_progress: Option<&'a mut dyn FnMut(&Progress)>,
+}
+
+/// What a finished (or interrupted) run reports.
+#[derive(Clone, Debug)]
+pub struct RunReport {
+    /// The contents of `summary.json`.
+    pub summary: serde_json::Value,
+    /// True when the run stopped on the interrupt flag before its end.
+    pub interrupted: bool,
+}
+
+/// Name of the checkpoint file in the output directory.
+pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
+
+/// Target wall time between progress reports, in particle-steps.
+const CHUNK_WORK: f64 = 2.0e5;
+
+fn interval_time(interval: Interval, dt: f64) -> Option<f64> {
+    match interval {
+        Interval::Off => None,
+        Interval::Steps(n) => Some(n as f64 * dt),
+        Interval::Time(t) => Some(t),
+    }
+}
+
+/// Runs the scenario `built` (whose file text hashes to `fingerprint`) into `options.out_dir`.
+pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<RunReport> {
+    let out = options.out_dir.as_path();
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let checkpoint_path = out.join(CHECKPOINT_FILE);
+    let mut state = if options.resume {
+        let mut s: RunState = checkpoint::load(&checkpoint_path, fingerprint)?;
+        s.work_before = s.engine.work();
+        s
+    } else {
+        let engine = AnyEngine::from_built(built);
+        RunState {
+            engine,
+            thermo: ThermoTable::new(),
+            snapshots: PvdCollection::new(),
+            wall_seconds: 0.0,
+            work_before: 0.0,
+        }
+    };
+    let dt = built.run.timestep;
+    let end = built.run.end_time();
+    let thermo_dt = interval_time(built.output.thermo_every, dt);
+    let snapshot_dt = interval_time(built.output.snapshot_every, dt);
+    let checkpoint_dt = interval_time(built.output.checkpoint_every, dt);
+    let chunk = state.engine.chunk_time(end);
+    let wall_before = state.wall_seconds;
+    if state.thermo.rows.is_empty() {
+        record(
+            &mut state,
+            out,
+            built,
+            thermo_dt.is_some(),
+            snapshot_dt.is_some(),
+        )?;
+    }
+    let started = Instant::now();
+    let mut on_progress = options.on_progress;
+    let mut interrupted = false;
+    let next = |t: f64, every: Option<f64>| {
+        every.map_or(f64::INFINITY, |e| ((t / e + 1e-9).floor() + 1.0) * e)
+    };
+    loop {
+        let t = state.engine.engine().time();
+        if t >= end * (1.0 - 1e-12) {
+            break;
+        }
+        let target = [
+            next(t, thermo_dt),
+            next(t, snapshot_dt),
+            next(t, checkpoint_dt),
+            t + chunk,
+            end,
+        ]
+        .into_iter()
+        .fold(f64::INFINITY, f64::min);
+        state.engine.engine_mut().advance_to(target);
+        let now = state.engine.engine().time();
+        let hit =
+            |every: Option<f64>| every.is_some_and(|e| next(t, Some(e)) <= now * (1.0 + 1e-12));
+        let (thermo, snapshot) = (hit(thermo_dt), hit(snapshot_dt));
+        if thermo || snapshot {
+            record(&mut state, out, built, thermo, snapshot)?;
+        }
+        if hit(checkpoint_dt) {
+            save(
+                &mut state,
+                out,
+                wall_before + started.elapsed().as_secs_f64(),
+                fingerprint,
+            )?;
+        }
+        if let Some(report) = on_progress.as_deref_mut() {
+            report(&progress(&state, end, started));
+        }
+        if options
+            .interrupt
+            .is_some_and(|flag| flag.load(Ordering::Relaxed))
+        {
+            interrupted = now < end * (1.0 - 1e-12);
+            break;
+        }
+    }
+    save(
+        &mut state,
+        out,
+        wall_before + started.elapsed().as_secs_f64(),
+        fingerprint,
+    )?;
+    let summary = summarise(&state, built, started.elapsed().as_secs_f64(), interrupted);
+    summary::write_json(&out.join("summary.json"), &summary)?;
+    Ok(RunReport {
+        summary,
+        interrupted,
+    })
+}
+
+fn progress(state: &RunState, end_time: f64, started: Instant) -> Progress {
+    let e = state.engine.engine();
+    let step = match &state.engine {
+        AnyEngine::Soft(s) => s.step_count(),
+    };
+    let elapsed = started.elapsed().as_secs_f64().max(1e-9);
+    Progress {
+        time: e.time(),
+        end_time,
+        step,
+        throughput: (state.engine.work() - state.work_before) / elapsed,
+    }
+}
+
+/// Appends a thermo row and/or writes a snapshot of the current state.
+fn record(
+    state: &mut RunState,
+    out: &Path,
+    built: &Built,
+    thermo: bool,
+    snapshot: bool,
+) -> Result<()> {
+    let e = state.engine.engine();
+    if thermo {
+        state.thermo.push(&e.thermo());
+        state.thermo.write(&out.join("thermo.csv"))?;
+    }
+    if snapshot {
+        let index = state.snapshots.entries().len() as u64;
+        for format in &built.output.formats {
+            match format {
+                SnapshotFormat::Vtk => {
+                    if index == 0 {
+                        vtk::write_box_vtu(&out.join("box.vtu"), e.domain())?;
+                    }
+                    let name = numbered_file_name("snapshot", index, "vtu");
+                    vtk::write_vtu(&out.join(&name), e.particles(), e.domain(), e.time())?;
+                    state
+                        .snapshots
+                        .add(&out.join("snapshots.pvd"), e.time(), &name)?;
+                }
+                SnapshotFormat::Dump => {
+                    let step = match &state.engine {
+                        AnyEngine::Soft(s) => s.step_count(),
+                    };
+                    let name = numbered_file_name("dump", step, "lammpstrj");
+                    dump::write_lammps_dump(&out.join(name), e.particles(), e.domain(), step)?;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn save(state: &mut RunState, out: &Path, wall_seconds: f64, fingerprint: u64) -> Result<()> {
+    state.wall_seconds = wall_seconds;
+    checkpoint::save(&out.join(CHECKPOINT_FILE), state, fingerprint)
+}
+
+fn solid_fraction(p: &Particles, volume: f64) -> f64 {
+    p.solid_volume() / volume
+}
+
+fn summarise(state: &RunState, built: &Built, wall: f64, interrupted: bool) -> serde_json::Value {
+    let e = state.engine.engine();
+    let p = e.particles();
+    let mut summary = serde_json::json!({
+        "engine": e.name(),
+        "particles": p.len(),
+        "simulated_time": e.time(),
+        "wall_seconds": state.wall_seconds,
+        "interrupted": interrupted,
+        "threads": rayon::current_num_threads(),
+        "solid_fraction": solid_fraction(p, e.domain().volume()),
+        "shear_rate": e.domain().shear_rate(),
+        "kinetic_energy": p.kinetic_energy(),
+        "rotational_energy": p.rotational_energy(),
+        "seed": built.run.seed,
+    });
+    let map = summary.as_object_mut().expect("summary is an object");
+    match &state.engine {
+        AnyEngine::Soft(s) => {
+            map.insert("steps".into(), s.step_count().into());
+            map.insert("timestep".into(), s.settings().dt.into());
+            map.insert("neighbour_rebuilds".into(), s.rebuild_count().into());
+            let work = state.engine.work() - state.work_before;
+            map.insert(
+                "particle_steps_per_second".into(),
+                (work / wall.max(1e-9)).into(),
+            );
+        }
+    }
+    let last: serde_json::Map<String, serde_json::Value> = e
+        .thermo()
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v.into()))
+        .collect();
+    map.insert("final".into(), last.into());
+    summary
+}
