@@ -1,0 +1,168 @@
+//! The `grainflow` command as a user meets it: runs that write their outputs, and bad
+//! input that gets one clear message and exit status 2, never a panic.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn grainflow(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_grainflow"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("the binary runs")
+}
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn default_run_writes_outputs_a_person_can_open() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = grainflow(&["run", "--quiet"], dir.path());
+    assert!(out.status.success(), "{}", stderr(&out));
+    let out_dir = dir.path().join("grainflow-out");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["engine"], "soft");
+    assert_eq!(summary["particles"], 1500);
+    for key in [
+        "steps",
+        "simulated_time",
+        "wall_seconds",
+        "particle_steps_per_second",
+        "solid_fraction",
+        "kinetic_energy",
+        "rotational_energy",
+    ] {
+        assert!(summary[key].is_number(), "summary.json lacks {key}");
+    }
+    let thermo = std::fs::read_to_string(out_dir.join("thermo.csv")).unwrap();
+    assert!(thermo.starts_with(
+        "step,time,kinetic_energy,rotational_energy,elastic_energy,contacts,max_overlap_ratio"
+    ));
+    assert!(thermo.lines().count() > 50);
+    let pvd = std::fs::read_to_string(out_dir.join("snapshots.pvd")).unwrap();
+    assert_eq!(
+        pvd.matches("<DataSet").count(),
+        21,
+        "initial state plus 20 frames"
+    );
+    assert!(out_dir.join("checkpoint.bin").exists());
+    let dumps = std::fs::read_dir(&out_dir)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .ends_with(".lammpstrj")
+        })
+        .count();
+    assert_eq!(dumps, 21);
+}
+
+#[test]
+fn resume_of_a_finished_run_changes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = example("head-on.toml");
+    let scenario = scenario.to_str().unwrap();
+    assert!(
+        grainflow(&["run", scenario, "--out", "a", "-q"], dir.path())
+            .status
+            .success()
+    );
+    let before = std::fs::read(dir.path().join("a/thermo.csv")).unwrap();
+    let again = grainflow(
+        &["run", scenario, "--out", "a", "--resume", "-q"],
+        dir.path(),
+    );
+    assert!(again.status.success(), "{}", stderr(&again));
+    assert_eq!(
+        before,
+        std::fs::read(dir.path().join("a/thermo.csv")).unwrap()
+    );
+}
+
+fn assert_user_error(out: &Output, needles: &[&str]) {
+    let err = stderr(out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
+        "{err}"
+    );
+    for n in needles {
+        assert!(err.contains(n), "message lacks `{n}`: {err}");
+    }
+}
+
+#[test]
+fn out_of_range_value_names_file_key_value_and_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example("head-on.toml"))
+        .unwrap()
+        .replace("restitution = 0.8", "restitution = 1.2");
+    std::fs::write(dir.path().join("bad.toml"), text).unwrap();
+    let out = grainflow(&["run", "bad.toml"], dir.path());
+    assert_user_error(
+        &out,
+        &[
+            "bad.toml",
+            "interactions[0].normal.restitution",
+            "1.2",
+            "≤ 1",
+        ],
+    );
+}
+
+#[test]
+fn unknown_key_is_refused_with_its_place() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example("head-on.toml"))
+        .unwrap()
+        .replace("seed = 1", "seed = 1\nsteps_per_second = 3");
+    std::fs::write(dir.path().join("typo.toml"), text).unwrap();
+    let out = grainflow(&["run", "typo.toml"], dir.path());
+    assert_user_error(&out, &["typo.toml", "steps_per_second"]);
+}
+
+#[test]
+fn missing_scenario_file_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = grainflow(&["run", "nowhere.toml"], dir.path());
+    assert_user_error(&out, &["nowhere.toml"]);
+}
+
+#[test]
+fn too_large_a_time_step_is_refused_unless_forced() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example("head-on.toml"))
+        .unwrap()
+        .replace("timestep = 2e-7", "timestep = 2e-6");
+    std::fs::write(dir.path().join("dt.toml"), &text).unwrap();
+    assert_user_error(
+        &grainflow(&["run", "dt.toml"], dir.path()),
+        &["dt.toml", "run.timestep", "0.000002", "force_timestep"],
+    );
+    std::fs::write(
+        dir.path().join("forced.toml"),
+        text.replace("seed = 1", "seed = 1\nforce_timestep = true"),
+    )
+    .unwrap();
+    assert!(grainflow(&["run", "forced.toml", "-q"], dir.path())
+        .status
+        .success());
+}
+
+#[test]
+fn unknown_benchmark_lists_the_known_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    assert_user_error(&grainflow(&["bench", "gas-1"], dir.path()), &["gas-32k"]);
+}

@@ -1,0 +1,160 @@
+//! The run driver: an interrupted run leaves complete outputs and a checkpoint from which
+//! it continues to exactly the state of an uninterrupted run, contact history included.
+
+use grainflow::io::checkpoint::fingerprint;
+use grainflow::run::{execute, RunOptions, RunState, CHECKPOINT_FILE};
+use grainflow::scenario::Scenario;
+use grainflow::Engine;
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+const SCENARIO: &str = r#"
+[run]
+engine = "soft"
+timestep = 1e-4
+steps = 3000
+skin = 0.2
+seed = 5
+[output]
+thermo_every = 100
+snapshot_every = 1000
+formats = ["vtk", "dump"]
+[domain]
+lo = [0.0, 0.0, 0.0]
+hi = [7.7, 7.7, 7.7]
+periodic = [true, true, true]
+[[materials]]
+name = "m"
+density = 1.909859317102744
+[[interactions]]
+normal = { model = "linear", stiffness = 2e5, restitution = 0.7 }
+tangential = { model = "coulomb", stiffness = 57142.857, damping = 0.0, friction = 0.5 }
+[[particles]]
+kind = "lattice"
+lattice = "sc"
+spacing = 1.1
+diameter = 1.0
+material = "m"
+velocity = { distribution = "gaussian", std = 2.0 }
+"#;
+
+fn load_state(dir: &Path) -> RunState {
+    grainflow::io::checkpoint::load(&dir.join(CHECKPOINT_FILE), fingerprint(SCENARIO)).unwrap()
+}
+
+#[test]
+fn interrupted_and_resumed_run_matches_a_straight_run_bit_for_bit() {
+    let scenario = Scenario::parse(SCENARIO, Path::new("resume.toml")).unwrap();
+    let built = scenario.build().unwrap();
+    let fp = fingerprint(SCENARIO);
+    let straight = tempfile::tempdir().unwrap();
+    let report = execute(
+        &built,
+        fp,
+        RunOptions {
+            out_dir: straight.path().into(),
+            resume: false,
+            interrupt: None,
+            on_progress: None,
+        },
+    )
+    .unwrap();
+    assert!(!report.interrupted);
+
+    let split = tempfile::tempdir().unwrap();
+    let flag = AtomicBool::new(false);
+    let mut stop_early = |p: &grainflow::run::Progress| {
+        if p.step >= 500 {
+            flag.store(true, Ordering::Relaxed);
+        }
+    };
+    let first = execute(
+        &built,
+        fp,
+        RunOptions {
+            out_dir: split.path().into(),
+            resume: false,
+            interrupt: Some(&flag),
+            on_progress: Some(&mut stop_early),
+        },
+    )
+    .unwrap();
+    assert!(first.interrupted, "the run must stop early");
+    let stopped_at = first.summary["steps"].as_u64().unwrap();
+    assert!(
+        stopped_at > 0 && stopped_at < 3000,
+        "stopped at {stopped_at}"
+    );
+    // The interrupted run left complete, readable outputs.
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(split.path().join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["interrupted"], true);
+    assert!(
+        std::fs::read_to_string(split.path().join("thermo.csv"))
+            .unwrap()
+            .lines()
+            .count()
+            > 1
+    );
+
+    let resumed = execute(
+        &built,
+        fp,
+        RunOptions {
+            out_dir: split.path().into(),
+            resume: true,
+            interrupt: None,
+            on_progress: None,
+        },
+    )
+    .unwrap();
+    assert!(!resumed.interrupted);
+    let (a, b) = (load_state(straight.path()), load_state(split.path()));
+    assert_eq!(a.engine.engine().time(), 3000.0 * 1e-4);
+    assert_eq!(a.engine.engine().particles(), b.engine.engine().particles());
+    let contacts = |s: &RunState| match &s.engine {
+        grainflow::run::AnyEngine::Soft(e) => e.pair_contacts(),
+    };
+    assert!(contacts(&a)
+        .iter()
+        .any(|c| c.history.tangential.spring != glam::DVec3::ZERO));
+    assert_eq!(contacts(&a), contacts(&b));
+    let csv = |d: &Path| std::fs::read_to_string(d.join("thermo.csv")).unwrap();
+    assert_eq!(csv(straight.path()), csv(split.path()));
+    assert_eq!(
+        std::fs::read_to_string(straight.path().join("snapshots.pvd")).unwrap(),
+        std::fs::read_to_string(split.path().join("snapshots.pvd")).unwrap()
+    );
+}
+
+#[test]
+fn a_checkpoint_of_another_scenario_is_refused() {
+    let scenario = Scenario::parse(SCENARIO, Path::new("resume.toml")).unwrap();
+    let built = scenario.build().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    execute(
+        &built,
+        fingerprint(SCENARIO),
+        RunOptions {
+            out_dir: dir.path().into(),
+            resume: false,
+            interrupt: None,
+            on_progress: None,
+        },
+    )
+    .unwrap();
+    let other = format!("{SCENARIO}\n# edited\n");
+    let err = execute(
+        &built,
+        fingerprint(&other),
+        RunOptions {
+            out_dir: dir.path().into(),
+            resume: true,
+            interrupt: None,
+            on_progress: None,
+        },
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("different scenario"), "{err}");
+}
