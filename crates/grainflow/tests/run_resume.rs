@@ -4,7 +4,6 @@
 use grainflow::io::checkpoint::fingerprint;
 use grainflow::run::{execute, RunOptions, RunState, CHECKPOINT_FILE};
 use grainflow::scenario::Scenario;
-use grainflow::Engine;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
