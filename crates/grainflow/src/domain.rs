@@ -73,6 +73,41 @@ pub struct Separation {
     pub image_velocity: DVec3,
 }
 
+/// The nearest-image rule of a [`Domain`] in the form a force loop wants: periods
+/// precomputed, infinite along closed axes (so no axis needs a branch on `periodic`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Images {
+    period: DVec3,
+    half: DVec3,
+    offset: f64,
+    jump: f64,
+    sheared: bool,
+}
+
+impl Images {
+    /// Nearest-image separation x_b − x_a and the velocity of the image used (see
+    /// [`Domain::separation`]). Comparisons rather than `round`, which is a library call
+    /// on baseline x86-64 and was a sixth of the force loop's time.
+    #[inline(always)]
+    pub fn separation(&self, xa: DVec3, xb: DVec3) -> Separation {
+        let mut d = xb - xa;
+        let mut image_velocity = DVec3::ZERO;
+        let k = nearest_image(&mut d.y, self.period.y, self.half.y);
+        if k != 0.0 && self.sheared {
+            // The shift can take d.x up to two lengths out: bring it back once here.
+            d.x -= k * self.offset;
+            nearest_image(&mut d.x, self.period.x, self.half.x);
+            image_velocity.x = -k * self.jump;
+        }
+        nearest_image(&mut d.x, self.period.x, self.half.x);
+        nearest_image(&mut d.z, self.period.z, self.half.z);
+        Separation {
+            delta: d,
+            image_velocity,
+        }
+    }
+}
+
 /// The box, its boundaries and the body force.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Domain {
@@ -145,37 +180,39 @@ impl Domain {
 
     /// Nearest-image separation x_b − x_a. Valid for positions inside the box (as the
     /// engines keep them) when every periodic length exceeds twice the largest interaction
-    /// range, which the scenario builder checks. Uses comparisons rather than `round`, which
-    /// is a library call on baseline x86-64 and was a sixth of the force loop's time.
-    #[inline(always)]
+    /// range, which the scenario builder checks. Hot loops take [`Domain::images`] once
+    /// and call [`Images::separation`] instead.
+    #[inline]
     pub fn separation(&self, xa: DVec3, xb: DVec3) -> Separation {
+        self.images().separation(xa, xb)
+    }
+
+    /// The periodic images with the box lengths precomputed, for a hot loop.
+    #[inline]
+    pub fn images(&self) -> Images {
         let l = self.lengths();
-        let mut d = xb - xa;
-        let mut image_velocity = DVec3::ZERO;
-        if self.periodic[1] {
-            let k = nearest_image(&mut d.y, l.y);
-            if k != 0.0 {
-                if let Some(le) = self.lees_edwards {
-                    d.x -= k * le.offset;
-                    image_velocity.x = -k * le.shear_rate * l.y;
-                }
+        let mut period = DVec3::INFINITY;
+        for axis in 0..3 {
+            if self.periodic[axis] {
+                period[axis] = l[axis];
             }
         }
-        if self.periodic[0] {
-            nearest_image(&mut d.x, l.x);
-        }
-        if self.periodic[2] {
-            nearest_image(&mut d.z, l.z);
-        }
-        Separation {
-            delta: d,
-            image_velocity,
+        let (offset, jump) = self
+            .lees_edwards
+            .map_or((0.0, 0.0), |le| (le.offset, le.shear_rate * l.y));
+        Images {
+            period,
+            half: 0.5 * period,
+            offset,
+            jump,
+            sheared: self.lees_edwards.is_some(),
         }
     }
 
     /// Brings a position back into the box along periodic axes, applying the Lees–Edwards
-    /// shift and velocity jump when it crosses a sheared face. A sphere may be at most a few box lengths out (it moves far less than one in a step).
-    #[inline]
+    /// shift and velocity jump when it crosses a sheared face. The sphere must have moved
+    /// less than a box length since it was last inside (far more than a step allows).
+    #[inline(always)]
     pub fn wrap(&self, x: &mut DVec3, v: &mut DVec3) {
         let l = self.lengths();
         if self.periodic[1] {
@@ -184,6 +221,7 @@ impl Domain {
                 if let Some(le) = self.lees_edwards {
                     x.x -= k * le.offset;
                     v.x -= k * le.shear_rate * l.y;
+                    into_interval(&mut x.x, self.lo.x, self.hi.x, l.x);
                 }
             }
         }
@@ -205,38 +243,35 @@ impl Domain {
     }
 }
 
-/// Replaces `d` by its nearest periodic image for a period `l` (|d| < 2.5 l) and returns
-/// how many periods were removed (+1 when `d` was above +l/2).
-#[inline]
-fn nearest_image(d: &mut f64, l: f64) -> f64 {
-    let half = 0.5 * l;
-    let mut k = 0.0;
-    // Bounded, so a non-finite coordinate of a blown-up run cannot hang the loop.
-    for _ in 0..3 {
-        if *d > half {
-            *d -= l;
-            k += 1.0;
-        } else if *d < -half {
-            *d += l;
-            k -= 1.0;
-        }
+/// Replaces `d` by its nearest periodic image for a period `l`, given |d| < 1.5 l (true
+/// for two positions inside the box), and returns how many periods were removed (+1 when
+/// `d` was above +l/2). One compare-and-branch per side keeps the force loop cheap.
+#[inline(always)]
+fn nearest_image(d: &mut f64, l: f64, half: f64) -> f64 {
+    if *d > half {
+        *d -= l;
+        1.0
+    } else if *d < -half {
+        *d += l;
+        -1.0
+    } else {
+        0.0
     }
-    k
 }
 
-/// Moves `x` into [lo, hi) by whole periods `l`, returning how many were removed.
-#[inline]
+/// Moves `x` into [lo, hi) by one period `l` if it is out (it moved less than a box length
+/// since it was last inside), returning how many periods were removed.
+#[inline(always)]
 fn into_interval(x: &mut f64, lo: f64, hi: f64, l: f64) -> f64 {
-    let mut k = 0.0;
-    for _ in 0..3 {
-        if *x >= hi {
-            *x -= l;
-            k += 1.0;
-        } else if *x < lo {
-            *x += l;
-            k -= 1.0;
-        }
-    }
+    let k = if *x >= hi {
+        *x -= l;
+        1.0
+    } else if *x < lo {
+        *x += l;
+        -1.0
+    } else {
+        0.0
+    };
     // Round-off can leave lo − tiny + l == hi; keep the half-open interval.
     if *x >= hi {
         *x = lo;

@@ -62,6 +62,10 @@ pub struct SoftEngine {
     pair_slots: Vec<ContactSlot>,
     #[serde(skip)]
     wall_slots: Vec<ContactSlot>,
+    /// Pairs whose slot or history may be non-zero (see [`forces::pair_forces`]); all set
+    /// after a rebuild or a checkpoint load, when the slots are not yet trustworthy.
+    #[serde(skip)]
+    pair_active: Vec<bool>,
     /// Set when the spheres were edited from outside; forces are re-derived before stepping.
     #[serde(skip)]
     forces_stale: bool,
@@ -92,6 +96,7 @@ impl SoftEngine {
             rebuild_requested: false,
             pair_slots: Vec::new(),
             wall_slots: Vec::new(),
+            pair_active: Vec::new(),
             forces_stale: false,
         };
         engine.compute_forces(0.0);
@@ -151,6 +156,9 @@ impl SoftEngine {
     }
 
     fn resize_slots(&mut self) {
+        if self.pair_active.len() != self.list.len() {
+            self.pair_active = vec![true; self.list.len()];
+        }
         self.pair_slots
             .resize(self.list.len(), ContactSlot::default());
         self.wall_slots.resize(
@@ -204,6 +212,7 @@ impl SoftEngine {
         let list = VerletList::build(&self.particles, &self.domain, self.settings.skin);
         self.history = list.carry_history(&self.list, &self.history);
         self.list = list;
+        self.pair_active = vec![true; self.list.len()];
         self.displacement.iter_mut().for_each(|d| *d = DVec3::ZERO);
         self.time_since_build = 0.0;
         self.rebuilds += 1;
@@ -222,6 +231,7 @@ impl SoftEngine {
             dt,
             &mut self.history,
             &mut self.pair_slots,
+            &mut self.pair_active,
         );
         forces::wall_forces(
             p,
@@ -242,11 +252,11 @@ impl SoftEngine {
 
     /// Sphere–sphere contacts now touching, in canonical order.
     pub fn pair_contacts(&self) -> Vec<PairContact> {
+        let images = self.domain.images();
         (0..self.list.len())
             .filter_map(|k| {
                 let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
-                let (kin, _, _) =
-                    forces::pair_kinematics(&self.particles, &self.domain, a, b, 0.0)?;
+                let (kin, _, _) = forces::pair_kinematics(&self.particles, &images, a, b, 0.0)?;
                 Some(PairContact {
                     a,
                     b,
@@ -285,11 +295,12 @@ impl SoftEngine {
     /// smaller diameter of its pair.
     fn contact_energy_and_overlap(&self) -> (f64, f64) {
         let p = &self.particles;
+        let images = self.domain.images();
         let per_pair: Vec<(f64, f64)> = (0..self.list.len())
             .into_par_iter()
             .map(|k| {
                 let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
-                match forces::pair_kinematics(p, &self.domain, a, b, 0.0) {
+                match forces::pair_kinematics(p, &images, a, b, 0.0) {
                     None => (0.0, 0.0),
                     Some((kin, _, _)) => {
                         let law = self.laws.get(p.material[a], p.material[b]);

@@ -13,6 +13,7 @@
 use super::verlet::VerletList;
 use super::PARTICLES_PER_TASK;
 use crate::contact::{ContactHistory, ContactKinematics, PairTable};
+use crate::domain::Images;
 use crate::{Domain, Particles};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -35,12 +36,12 @@ pub struct ContactSlot {
 #[inline(always)]
 pub fn pair_kinematics(
     p: &Particles,
-    domain: &Domain,
+    images: &Images,
     a: usize,
     b: usize,
     dt: f64,
 ) -> Option<(ContactKinematics, f64, f64)> {
-    let sep = domain.separation(p.pos[a], p.pos[b]);
+    let sep = images.separation(p.pos[a], p.pos[b]);
     let (ra, rb) = (p.radius[a], p.radius[b]);
     let d2 = sep.delta.length_squared();
     let sum = ra + rb;
@@ -70,7 +71,11 @@ pub fn pair_kinematics(
 }
 
 /// Pass 1 over pairs: fills `slots` (one per pair) and updates the pairs' histories.
-/// Pairs not in contact get an empty history and a zero slot.
+/// Pairs not in contact get an empty history and a zero slot. `active[k]` says whether
+/// pair k may hold a non-zero slot or history from an earlier pass (set it for every pair
+/// after the list is rebuilt); most listed pairs are apart and stay so, and for them the
+/// pass then writes nothing.
+#[allow(clippy::too_many_arguments)]
 pub fn pair_forces(
     p: &Particles,
     domain: &Domain,
@@ -79,24 +84,29 @@ pub fn pair_forces(
     dt: f64,
     history: &mut [ContactHistory],
     slots: &mut [ContactSlot],
+    active: &mut [bool],
 ) {
+    let images = domain.images();
     slots
         .par_chunks_mut(CHUNK)
         .zip(history.par_chunks_mut(CHUNK))
+        .zip(active.par_chunks_mut(CHUNK))
         .enumerate()
-        .for_each(|(chunk, (slots, history))| {
+        .for_each(|(chunk, ((slots, history), active))| {
             let base = chunk * CHUNK;
-            for (off, (slot, hist)) in slots.iter_mut().zip(history.iter_mut()).enumerate() {
-                let k = base + off;
-                let (a, b) = (list.first[k] as usize, list.second[k] as usize);
-                match pair_kinematics(p, domain, a, b, dt) {
+            let pairs = list.first[base..].iter().zip(&list.second[base..]);
+            for ((slot, hist), (act, (&a, &b))) in slots
+                .iter_mut()
+                .zip(history.iter_mut())
+                .zip(active.iter_mut().zip(pairs))
+            {
+                let (a, b) = (a as usize, b as usize);
+                match pair_kinematics(p, &images, a, b, dt) {
                     None => {
-                        // Most listed pairs are apart and stay so: write only what changes.
-                        if *hist != ContactHistory::default() {
+                        if *act {
                             *hist = ContactHistory::default();
-                        }
-                        if *slot != ContactSlot::default() {
                             *slot = ContactSlot::default();
+                            *act = false;
                         }
                     }
                     Some((kin, la, lb)) => {
@@ -108,6 +118,7 @@ pub fn pair_forces(
                             torque_a: -la * c,
                             torque_b: -lb * c,
                         };
+                        *act = true;
                     }
                 }
             }
