@@ -63,8 +63,13 @@ pub struct TangentialHistory {
     /// Stored tangential spring displacement (Coulomb spring), or stored tangential force
     /// (force-incremental models).
     pub spring: DVec3,
-    /// Turning-point force T* of the last load reversal (Walton's incremental slip).
+    /// Turning-point force T* of the last load reversal (Walton's incremental slip), signed
+    /// along the current direction of the stored force.
     pub turning_force: f64,
+    /// Normal force at the last update (Walton's T* scales with N; Mindlin's energy).
+    pub normal_force: f64,
+    /// Whether the last increment unloaded the stored force (Walton's incremental slip).
+    pub unloading: bool,
 }
 
 /// Everything a contact remembers between steps.

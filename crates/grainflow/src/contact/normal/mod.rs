@@ -4,12 +4,18 @@
 //! |---|---|---|
 //! | [`LinearSpringDashpot`] | K α + D α̇ | 25.12 |
 //! | [`Hertz`] | (4/3) E* √R* α^{3/2} (+ optional damping) | 25.9 |
+//! | [`PowerLaw`] | K αⁿ + D α^m α̇, never attractive | 25.13 |
+//! | [`WaltonBraun`] | K1 α^p loading, K2 (α − α0)^p unloading/reloading | 25.11, Fig. 25-6 |
 
 pub mod hertz;
 pub mod linear;
+pub mod power_law;
+pub mod walton_braun;
 
 pub use hertz::Hertz;
 pub use linear::LinearSpringDashpot;
+pub use power_law::PowerLaw;
+pub use walton_braun::{Unloading, WaltonBraun};
 
 use super::{ContactKinematics, NormalHistory};
 use serde::{Deserialize, Serialize};
@@ -44,6 +50,10 @@ pub enum NormalModel {
     Linear(LinearSpringDashpot),
     /// Hertz (25.9).
     Hertz(Hertz),
+    /// Power-law viscoelastic (25.13).
+    PowerLaw(PowerLaw),
+    /// Walton–Braun hysteretic (25.11).
+    WaltonBraun(WaltonBraun),
 }
 
 impl NormalLaw for NormalModel {
@@ -52,6 +62,8 @@ impl NormalLaw for NormalModel {
         match self {
             NormalModel::Linear(m) => m.force(k, history),
             NormalModel::Hertz(m) => m.force(k, history),
+            NormalModel::PowerLaw(m) => m.force(k, history),
+            NormalModel::WaltonBraun(m) => m.force(k, history),
         }
     }
 
@@ -59,6 +71,8 @@ impl NormalLaw for NormalModel {
         match self {
             NormalModel::Linear(m) => m.elastic_energy(k, history),
             NormalModel::Hertz(m) => m.elastic_energy(k, history),
+            NormalModel::PowerLaw(m) => m.elastic_energy(k, history),
+            NormalModel::WaltonBraun(m) => m.elastic_energy(k, history),
         }
     }
 
@@ -66,6 +80,41 @@ impl NormalLaw for NormalModel {
         match self {
             NormalModel::Linear(m) => m.contact_time(mass, radius, speed),
             NormalModel::Hertz(m) => m.contact_time(mass, radius, speed),
+            NormalModel::PowerLaw(m) => m.contact_time(mass, radius, speed),
+            NormalModel::WaltonBraun(m) => m.contact_time(mass, radius, speed),
         }
+    }
+}
+
+/// Time from first contact to the peak overlap of an elastic impact on N = K α^p, in units
+/// of α_max / v: I(p) = ∫₀¹ dx / √(1 − x^{p+1}) = B(1/(p+1), 1/2) / (p+1).
+///
+/// I(1) = π/2 (harmonic), I(3/2) = 1.4716 (half of Hertz's 2.943 in eq. 25.10).
+/// Evaluated with x = 1 − u², which removes the end-point singularity, and Simpson's rule.
+pub fn power_law_half_time(p: f64) -> f64 {
+    let q = p + 1.0;
+    let f = |u: f64| {
+        if u == 0.0 {
+            2.0 / q.sqrt()
+        } else {
+            2.0 * u / (1.0 - (1.0 - u * u).powf(q)).sqrt()
+        }
+    };
+    let n = 256;
+    let h = 1.0 / n as f64;
+    let inner: f64 = (1..n)
+        .map(|i| f(i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 })
+        .sum();
+    (f(0.0) + inner + f(1.0)) * h / 3.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::power_law_half_time;
+
+    #[test]
+    fn half_time_matches_harmonic_and_hertz_values() {
+        assert!((power_law_half_time(1.0) - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
+        assert!((power_law_half_time(1.5) - 2.943 / 2.0).abs() < 1e-3);
     }
 }

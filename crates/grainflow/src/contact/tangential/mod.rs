@@ -4,10 +4,16 @@
 //! |---|---|---|
 //! | [`TangentialModel::None`] | smooth spheres, T = 0 | — |
 //! | [`CoulombSpring`] | T = −k_t s − D_t v_s, \|T\| ≤ μ N (Cundall–Strack) | spring displacement s |
+//! | [`Mindlin`] | T = μN [1 − (1 − δ/δ_f)^{3/2}], δ_f = 3μN/(16 G* a) (25.14) | displacement s, N |
+//! | [`WaltonFriction`] | dT = k_t0 (1 − (T − T*)/(μN − T*))^γ dδ, incremental slip | force T, T*, N, direction |
 
 pub mod coulomb;
+pub mod mindlin;
+pub mod walton;
 
 pub use coulomb::CoulombSpring;
+pub use mindlin::Mindlin;
+pub use walton::WaltonFriction;
 
 use super::{ContactKinematics, NormalForce, TangentialHistory};
 use glam::DVec3;
@@ -34,6 +40,10 @@ pub enum TangentialModel {
     None,
     /// Coulomb-capped linear spring with history.
     CoulombSpring(CoulombSpring),
+    /// Mindlin's loading curve (25.14).
+    Mindlin(Mindlin),
+    /// Walton's incrementally-slipping friction.
+    Walton(WaltonFriction),
 }
 
 impl TangentialLaw for TangentialModel {
@@ -47,6 +57,8 @@ impl TangentialLaw for TangentialModel {
         match self {
             TangentialModel::None => DVec3::ZERO,
             TangentialModel::CoulombSpring(m) => m.force(k, n, history),
+            TangentialModel::Mindlin(m) => m.force(k, n, history),
+            TangentialModel::Walton(m) => m.force(k, n, history),
         }
     }
 
@@ -54,6 +66,8 @@ impl TangentialLaw for TangentialModel {
         match self {
             TangentialModel::None => 0.0,
             TangentialModel::CoulombSpring(m) => m.elastic_energy(k, history),
+            TangentialModel::Mindlin(m) => m.elastic_energy(k, history),
+            TangentialModel::Walton(m) => m.elastic_energy(k, history),
         }
     }
 }

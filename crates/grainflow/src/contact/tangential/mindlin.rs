@@ -1,0 +1,94 @@
+//! Mindlin's tangential loading curve, eq. 25.14, on a Hertzian contact.
+//!
+//! For spheres pressed together by N with contact radius a, a tangential surface
+//! displacement δ growing from zero is resisted by (Mindlin 1949; Johnson 1985, eq. 7.42)
+//!
+//! T = μN [1 − (1 − δ/δ_f)^{3/2}],   δ_f = 3 μ N / (16 G* a),
+//!
+//! up to full sliding at δ = δ_f, where T = μN. The initial stiffness is dT/dδ = 8 G* a.
+//! G* is the effective shear modulus 1/G* = (2 − ν_a)/G_a + (2 − ν_b)/G_b
+//! ([`crate::material::effective_shear_modulus`]); the chapter's form with
+//! 16 G a / (3 (2 − ν)) is the sphere-on-rigid-flat case G* = G/(2 − ν). The contact radius
+//! is Johnson's a = √(R* α) from the normal part ([`crate::contact::NormalForce`]), not the
+//! chapter's misprinted (E* N R)^{1/3} (DESIGN.md §3).
+//!
+//! The stored tangential displacement s is rotated into the current tangent plane and
+//! incremented by v_s Δt each step, as for the Coulomb spring; |s| is capped at δ_f
+//! (sliding). The curve is used as a nonlinear-elastic spring: on a load reversal it
+//! retraces the loading curve, without Mindlin–Deresiewicz hysteresis — for that use
+//! [`super::WaltonFriction`] with γ = 1/3, which follows this same curve on first loading.
+
+use super::{rotate_into_tangent_plane, TangentialLaw};
+use crate::contact::{ContactKinematics, NormalForce, TangentialHistory};
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+/// Parameters of the Mindlin model.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Mindlin {
+    /// Effective shear modulus G* of the material pair.
+    pub shear_modulus: f64,
+    /// Friction coefficient μ.
+    pub friction: f64,
+}
+
+impl Mindlin {
+    /// Full-slip displacement δ_f = 3 μ N / (16 G* a).
+    #[inline]
+    pub fn full_slip_displacement(&self, normal_force: f64, contact_radius: f64) -> f64 {
+        if contact_radius > 0.0 {
+            3.0 * self.friction * normal_force / (16.0 * self.shear_modulus * contact_radius)
+        } else {
+            0.0
+        }
+    }
+
+    /// Magnitude of the tangential force at displacement `delta` (eq. 25.14).
+    #[inline]
+    pub fn force_magnitude(&self, delta: f64, normal_force: f64, contact_radius: f64) -> f64 {
+        let df = self.full_slip_displacement(normal_force, contact_radius);
+        if df <= 0.0 {
+            return 0.0;
+        }
+        let x = (delta / df).min(1.0);
+        self.friction * normal_force * (1.0 - (1.0 - x).powf(1.5))
+    }
+}
+
+impl TangentialLaw for Mindlin {
+    #[inline]
+    fn force(
+        &self,
+        k: &ContactKinematics,
+        n: &NormalForce,
+        history: &mut TangentialHistory,
+    ) -> DVec3 {
+        let normal_force = n.force.max(0.0);
+        let mut s = rotate_into_tangent_plane(history.spring, k.normal) + k.slip_velocity * k.dt;
+        let df = self.full_slip_displacement(normal_force, n.contact_radius);
+        let delta = s.length();
+        if delta > df {
+            s *= if delta > 0.0 { df / delta } else { 0.0 };
+        }
+        history.spring = s;
+        history.normal_force = normal_force;
+        let delta = s.length();
+        if delta == 0.0 {
+            return DVec3::ZERO;
+        }
+        -s * (self.force_magnitude(delta, normal_force, n.contact_radius) / delta)
+    }
+
+    fn elastic_energy(&self, k: &ContactKinematics, history: &TangentialHistory) -> f64 {
+        // ∫₀^δ T dδ' = μN [δ − (2/5) δ_f (1 − (1 − δ/δ_f)^{5/2})].
+        let a = (k.radius * k.overlap.max(0.0)).sqrt();
+        let df = self.full_slip_displacement(history.normal_force, a);
+        if df <= 0.0 {
+            return 0.0;
+        }
+        let delta = history.spring.length().min(df);
+        self.friction
+            * history.normal_force
+            * (delta - 0.4 * df * (1.0 - (1.0 - delta / df).powf(2.5)))
+    }
+}
