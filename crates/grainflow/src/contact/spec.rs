@@ -94,10 +94,11 @@ fn one_third() -> f64 {
 }
 
 /// A tangential model and its parameters, as written in a scenario.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
 pub enum TangentialSpec {
     /// Smooth spheres.
+    #[default]
     None,
     /// Coulomb-capped spring with history.
     Coulomb {
@@ -127,12 +128,6 @@ pub enum TangentialSpec {
         #[serde(default = "one_third")]
         exponent: f64,
     },
-}
-
-impl Default for TangentialSpec {
-    fn default() -> Self {
-        TangentialSpec::None
-    }
 }
 
 /// A complete contact-law specification for one pair of materials.
