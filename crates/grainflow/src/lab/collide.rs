@@ -16,7 +16,7 @@
 
 use crate::contact::{ContactLaw, NormalLaw, PairTable};
 use crate::soft::{SoftEngine, SoftSettings};
-use crate::{Domain, Particles};
+use crate::{Domain, Engine, Particles};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -142,7 +142,8 @@ impl Collider {
         let domain = Domain::new(DVec3::ZERO, 2.0 * centre, [false; 3], 0);
         let dt = self.time_step(normal_speed);
         let settings = SoftSettings { dt, skin: 0.2 * r };
-        let mut engine = SoftEngine::new(particles, domain, PairTable::uniform(1, self.law), settings);
+        let mut engine =
+            SoftEngine::new(particles, domain, PairTable::uniform(1, self.law), settings);
 
         let max_steps = (50.0 * self.steps_per_contact) as usize;
         let mut trace = Vec::new();
