@@ -40,10 +40,19 @@ pub struct WaltonFriction {
 }
 
 impl WaltonFriction {
-    /// k_t0 (1 − x)^γ for the fraction x of the way to the limit (x = 1 when no room is left).
+    /// k_t0 (1 − x)^γ for the fraction x = num/den of the way from T* to the limit.
+    ///
+    /// x = 0 while the force has not moved past T* (num ≤ 0; after T* grew with N), and
+    /// x = 1 when there is no room left (den ≤ 0).
     #[inline]
     fn stiffness_at(&self, num: f64, den: f64) -> f64 {
-        let x = if den > 0.0 { num / den } else { 1.0 };
+        let x = if num <= 0.0 {
+            0.0
+        } else if den <= 0.0 {
+            1.0
+        } else {
+            num / den
+        };
         self.stiffness * (1.0 - x).clamp(0.0, 1.0).powf(self.exponent)
     }
 }
