@@ -5,12 +5,15 @@
 //! [`SoftEngine`] — the same neighbour list, force passes and velocity-Verlet integrator as
 //! any scenario — until the contact has ended.
 //!
-//! Frame: n̂ = x̂ points from partner a (sphere 0, or the wall at x = 0) to sphere b; the
-//! incident slip is along ŷ. With v_c = v_b − v_a − (R_a ω_a + R_b ω_b) × n̂ the velocity
-//! of b's surface relative to a's at the contact point:
+//! Frame: n̂ = x̂ points from partner a (sphere 0, or the wall at x = 0) to sphere b at
+//! first contact; the incident slip is along ŷ. With v_c = v_b − v_a − (R_a ω_a + R_b ω_b) × n̂
+//! the velocity of b's surface relative to a's at the contact point:
 //!
 //! * v_n = −v_c·n̂ before impact (approach speed, > 0), v_s = v_c·ŷ before (≥ 0);
-//! * after separation e = v_c'·n̂ / v_n and β = −v_c'·ŷ / v_s (chapter 25.16–25.17);
+//! * after separation, in the frame of the contact at its end (two spheres roll round each
+//!   other during an oblique contact, so n̂' = (x_b − x_a)/|x_b − x_a| turns away from x̂
+//!   by about v_s t_c / 2R, and t̂' = ẑ × n̂'): e = v_c'·n̂' / v_n and β = −v_c'·t̂' / v_s
+//!   (chapter 25.16–25.17);
 //! * tan ψ₁ = v_s/v_n (incidence) and tan ψ₂ = v_c'·ŷ / v_c'·n̂ = −β tan ψ₁ / e (recoil), the
 //!   chapter's "−v_s'/v_n'" of Fig. 25-8 with which eqs. 25.28–25.29 hold as printed.
 
@@ -65,9 +68,9 @@ pub struct Outcome {
     pub normal_speed: f64,
     /// Incident slip speed v_s along ŷ.
     pub slip_speed: f64,
-    /// Rebound normal velocity v_c'·n̂ (separating, > 0).
+    /// Rebound normal velocity v_c'·n̂' (separating, > 0).
     pub rebound_normal: f64,
-    /// Rebound slip velocity v_c'·ŷ (negative: the surface velocity reversed).
+    /// Rebound slip velocity v_c'·t̂' (negative: the surface velocity reversed).
     pub rebound_slip: f64,
     /// Duration of the force-carrying contact.
     pub contact_time: f64,
@@ -162,12 +165,12 @@ impl Collider {
                 tangential_force: force.y,
             });
         }
-        let v_after = contact_velocity(engine.particles(), self.partner);
+        let (rebound_normal, rebound_slip) = contact_velocity(engine.particles(), self.partner);
         Outcome {
             normal_speed,
             slip_speed,
-            rebound_normal: v_after.x,
-            rebound_slip: v_after.y,
+            rebound_normal,
+            rebound_slip,
             // Contact began at t = 0 and ended between the last traced step and the next.
             contact_time: (trace.len() as f64 + 0.5) * dt,
             max_overlap: trace.iter().map(|p| p.overlap).fold(0.0, f64::max),
@@ -194,11 +197,16 @@ impl Collider {
     }
 }
 
-/// v_c = v_b − v_a − (R_a ω_a + R_b ω_b) × n̂ with n̂ = x̂ (see the module docs).
-fn contact_velocity(p: &Particles, partner: Partner) -> DVec3 {
+/// Normal and tangential parts of v_c = v_b − v_a − (R_a ω_a + R_b ω_b) × n̂ in the frame
+/// (n̂, ẑ × n̂) of the contact now (see the module docs).
+fn contact_velocity(p: &Particles, partner: Partner) -> (f64, f64) {
     let arm = |i: usize| p.radius[i] * p.omega[i];
-    match partner {
-        Partner::Sphere => p.vel[1] - p.vel[0] - (arm(0) + arm(1)).cross(DVec3::X),
-        Partner::Wall => p.vel[0] - arm(0).cross(DVec3::X),
-    }
+    let (n, v) = match partner {
+        Partner::Sphere => {
+            let n = (p.pos[1] - p.pos[0]).normalize();
+            (n, p.vel[1] - p.vel[0] - (arm(0) + arm(1)).cross(n))
+        }
+        Partner::Wall => (DVec3::X, p.vel[0] - arm(0).cross(DVec3::X)),
+    };
+    (v.dot(n), v.dot(DVec3::Z.cross(n)))
 }

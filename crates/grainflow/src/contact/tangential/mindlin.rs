@@ -12,10 +12,17 @@
 //! is Johnson's a = √(R* α) from the normal part ([`crate::contact::NormalForce`]), not the
 //! chapter's misprinted (E* N R)^{1/3} (DESIGN.md §3).
 //!
-//! The stored tangential displacement s is rotated into the current tangent plane and
-//! incremented by v_s Δt each step, as for the Coulomb spring; |s| is capped at δ_f
-//! (sliding). The curve is used as a nonlinear-elastic spring: on a load reversal it
-//! retraces the loading curve, without Mindlin–Deresiewicz hysteresis — for that use
+//! History: the contact stores the tangential force T (rotated into the current tangent
+//! plane each step, keeping |T|). A step first finds where T lies on the curve of the
+//! *current* N and a, δ = δ_f [1 − (1 − |T|/μN)^{2/3}] along −T̂, adds the displacement of the
+//! step v_s Δt, and evaluates 25.14 there (|s| capped at δ_f: sliding). Holding T rather
+//! than δ while N and a change is what keeps the model from creating energy: a stored δ
+//! would make T, and the stored energy, grow by themselves as the contact loads (the spring
+//! stiffens under a fixed δ), which in an oblique impact feeds the rebound spin. At fixed N
+//! the model is exactly 25.14.
+//!
+//! The curve is used as a nonlinear-elastic spring: on a load reversal it retraces the
+//! loading curve, without Mindlin–Deresiewicz hysteresis — for that use
 //! [`super::WaltonFriction`] with γ = 1/3, which follows this same curve on first loading.
 
 use super::{rotate_into_tangent_plane, TangentialLaw};
@@ -43,6 +50,13 @@ impl Mindlin {
         }
     }
 
+    /// The displacement δ ≤ δ_f at which 25.14 gives the force `force` (its inverse).
+    #[inline]
+    fn displacement_of(&self, force: f64, normal_force: f64, df: f64) -> f64 {
+        let x = (force / (self.friction * normal_force)).min(1.0);
+        df * (1.0 - (1.0 - x).powf(2.0 / 3.0))
+    }
+
     /// Magnitude of the tangential force at displacement `delta` (eq. 25.14).
     #[inline]
     pub fn force_magnitude(&self, delta: f64, normal_force: f64, contact_radius: f64) -> f64 {
@@ -64,31 +78,34 @@ impl TangentialLaw for Mindlin {
         history: &mut TangentialHistory,
     ) -> DVec3 {
         let normal_force = n.force.max(0.0);
-        let mut s = rotate_into_tangent_plane(history.spring, k.normal) + k.slip_velocity * k.dt;
-        let df = self.full_slip_displacement(normal_force, n.contact_radius);
-        let delta = s.length();
-        if delta > df {
-            s *= if delta > 0.0 { df / delta } else { 0.0 };
-        }
-        history.spring = s;
         history.normal_force = normal_force;
-        let delta = s.length();
-        if delta == 0.0 {
+        let df = self.full_slip_displacement(normal_force, n.contact_radius);
+        if df <= 0.0 {
+            history.spring = DVec3::ZERO;
             return DVec3::ZERO;
         }
-        -s * (self.force_magnitude(delta, normal_force, n.contact_radius) / delta)
+        let t = rotate_into_tangent_plane(history.spring, k.normal);
+        let s = -t.normalize_or_zero() * self.displacement_of(t.length(), normal_force, df)
+            + k.slip_velocity * k.dt;
+        let delta = s.length();
+        let t_new = if delta > 0.0 {
+            -s * (self.force_magnitude(delta, normal_force, n.contact_radius) / delta)
+        } else {
+            DVec3::ZERO
+        };
+        history.spring = t_new;
+        t_new
     }
 
     fn elastic_energy(&self, k: &ContactKinematics, history: &TangentialHistory) -> f64 {
         // ∫₀^δ T dδ' = μN [δ − (2/5) δ_f (1 − (1 − δ/δ_f)^{5/2})].
         let a = (k.radius * k.overlap.max(0.0)).sqrt();
-        let df = self.full_slip_displacement(history.normal_force, a);
+        let n = history.normal_force;
+        let df = self.full_slip_displacement(n, a);
         if df <= 0.0 {
             return 0.0;
         }
-        let delta = history.spring.length().min(df);
-        self.friction
-            * history.normal_force
-            * (delta - 0.4 * df * (1.0 - (1.0 - delta / df).powf(2.5)))
+        let delta = self.displacement_of(history.spring.length(), n, df);
+        self.friction * n * (delta - 0.4 * df * (1.0 - (1.0 - delta / df).powf(2.5)))
     }
 }
