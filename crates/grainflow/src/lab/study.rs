@@ -40,7 +40,7 @@ use crate::material::Material;
 use crate::particles::SPHERE_INERTIA_FACTOR;
 use serde::Deserialize;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Which figure a study reproduces.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
@@ -404,8 +404,9 @@ impl Prepared {
             .collect()
     }
 
-    /// Runs the study and writes its CSV table and PNG figure into `out`.
-    pub fn run(&self, out: &Path) -> Result<()> {
+    /// Runs the study and writes its CSV table and PNG figure into `out`; returns the
+    /// paths written.
+    pub fn run(&self, out: &Path) -> Result<Vec<PathBuf>> {
         std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
         let s = &self.study;
         let name = match s.experiment {
@@ -414,25 +415,26 @@ impl Prepared {
             Experiment::Recoil => "recoil",
             Experiment::Loop => "loop",
         };
-        let figure = if s.experiment == Experiment::Loop {
+        let (table, figure) = if s.experiment == Experiment::Loop {
             let loops = self.loops();
-            write_atomic(&out.join("loop.csv"), loop_csv(&loops).as_bytes())?;
+            let table = out.join("loop.csv");
+            write_atomic(&table, loop_csv(&loops).as_bytes())?;
             let mut f = Figure::new("", "overlap α", "normal force N");
             for (label, points) in loops {
                 f.series.push(Series::new(label, points, SeriesStyle::Line));
             }
-            f
+            (table, f)
         } else {
             let rows = self.collisions();
-            write_atomic(
-                &out.join("collisions.csv"),
-                collisions_csv(&rows).as_bytes(),
-            )?;
-            figure_of(s.experiment, &rows)
+            let table = out.join("collisions.csv");
+            write_atomic(&table, collisions_csv(&rows).as_bytes())?;
+            (table, figure_of(s.experiment, &rows))
         };
         let mut figure = figure;
         figure.title = s.title.clone().unwrap_or_else(|| name.replace('_', " "));
-        figure.save_png(&out.join(format!("{name}.png")), 900, 650)
+        let png = out.join(format!("{name}.png"));
+        figure.save_png(&png, 900, 650)?;
+        Ok(vec![table, png])
     }
 }
 
@@ -502,8 +504,8 @@ fn figure_of(experiment: Experiment, rows: &[Row]) -> Figure {
         _ => ("tan incidence v_s/v_n", "tan recoil −v_s'/v_n'"),
     };
     let mut f = Figure::new("", x_label, y_label);
+    // Contact times span less than a decade, where a log axis would carry no labels.
     f.x_log = experiment != Experiment::Recoil;
-    f.y_log = experiment == Experiment::ContactTime;
     for (label, g) in &groups {
         let xy = |x: fn(&Row) -> f64, y: fn(&Row) -> f64| {
             g.iter().map(|r| (x(r), y(r))).collect::<Vec<_>>()
