@@ -1,0 +1,147 @@
+//! Laboratory study files: the examples parse and validate, a study writes its CSV and PNG,
+//! and bad input names the key, the value and the allowed range.
+
+use grainflow::lab::Study;
+use std::path::{Path, PathBuf};
+
+fn examples() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/collide");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn every_example_parses_and_validates() {
+    let files = examples();
+    assert!(files.len() >= 4, "{files:?}");
+    for f in files {
+        let study = Study::read(&f).unwrap_or_else(|e| panic!("{e}"));
+        let n = study.series.len();
+        let prepared = study
+            .prepare()
+            .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        assert_eq!(prepared.colliders.len(), n);
+    }
+}
+
+const SMALL: &str = r#"
+experiment = "restitution"
+radius = 0.005
+steps_per_contact = 200
+speeds = { from = 0.1, to = 1.0, count = 3 }
+[material]
+name = "steel"
+density = 7800
+[[series]]
+label = "constant K2"
+normal = { model = "walton_braun", loading = 1e7, restitution = 0.9 }
+[[series]]
+label = "K0 + S Fmax"
+normal = { model = "walton_braun", loading = 1e7, unloading_base = 1.3e7, unloading_slope = 3e5 }
+"#;
+
+#[test]
+fn a_study_writes_its_table_and_figure() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = Study::parse(SMALL, Path::new("small.toml")).unwrap();
+    let written = study.prepare().unwrap().run(dir.path()).unwrap();
+    assert_eq!(
+        written,
+        vec![
+            dir.path().join("collisions.csv"),
+            dir.path().join("restitution.png")
+        ]
+    );
+    let csv = std::fs::read_to_string(&written[0]).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    assert_eq!(rows.len(), 6);
+    for r in &rows {
+        let e: f64 = r[col("restitution")].parse().unwrap();
+        let theory: f64 = r[col("restitution_theory")].parse().unwrap();
+        assert!((e - theory).abs() < 0.01 * theory, "{r:?}");
+        assert_eq!(r[col("separated")], "true");
+    }
+    let png = std::fs::read(&written[1]).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+}
+
+#[test]
+fn a_loop_study_writes_the_prescribed_cycle() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = r#"
+experiment = "loop"
+radius = 0.005
+overlaps = [0.0, 1e-5, 0.5e-5, 2e-5, 0.0]
+loop_steps = 10
+[material]
+name = "steel"
+density = 7800
+[[series]]
+label = "K2 = 2 K1"
+normal = { model = "walton_braun", loading = 1e7, unloading = 2e7 }
+"#;
+    let written = Study::parse(text, Path::new("loop.toml"))
+        .unwrap()
+        .prepare()
+        .unwrap()
+        .run(dir.path())
+        .unwrap();
+    let csv = std::fs::read_to_string(&written[0]).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 4 * 10 + 1);
+    // The peak: K1 × 2e-5 = 200 N.
+    let peak = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').next().unwrap().parse::<f64>().unwrap())
+        .fold(0.0, f64::max);
+    assert!((peak - 200.0).abs() < 1e-9);
+}
+
+#[test]
+fn bad_studies_name_key_value_and_range() {
+    let bad = [
+        (
+            SMALL.replace("restitution = 0.9", "restitution = 1.5"),
+            "series[0].normal.restitution",
+            "1.5",
+        ),
+        (
+            SMALL.replace("unloading_base = 1.3e7", "unloading_base = 0.5e7"),
+            "series[1].normal.unloading_base",
+            "5000000",
+        ),
+        (
+            SMALL.replace("radius = 0.005", "radius = -1"),
+            "radius",
+            "-1",
+        ),
+        (SMALL.replace("from = 0.1", "from = 0"), "speeds.from", "0"),
+        (
+            SMALL.replace("speeds = { from = 0.1, to = 1.0, count = 3 }", ""),
+            "speeds",
+            "missing",
+        ),
+    ];
+    for (text, key, value) in bad {
+        let err = Study::parse(&text, Path::new("bad.toml"))
+            .unwrap()
+            .prepare()
+            .unwrap_err();
+        println!("{err}");
+        assert_eq!((err.key.as_str(), err.value.as_str()), (key, value));
+        assert!(!err.allowed.is_empty());
+    }
+    // Unknown keys are a parse error naming the file.
+    let err = Study::parse(&SMALL.replace("radius", "radios"), Path::new("bad.toml")).unwrap_err();
+    assert!(err.to_string().contains("bad.toml"), "{err}");
+}
