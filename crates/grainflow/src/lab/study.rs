@@ -535,7 +535,17 @@ fn figure_of(experiment: Experiment, rows: &[Row]) -> Figure {
         };
         f.series
             .push(Series::new(*label, sim, SeriesStyle::Markers));
-        if !th.is_empty() {
+        // Series sharing a closed form (the sliding line of friction models with the same μ
+        // and e) draw it once.
+        let drawn = f.series.iter().any(|s| {
+            s.style == SeriesStyle::Line
+                && s.points.len() == th.len()
+                && s.points
+                    .iter()
+                    .zip(&th)
+                    .all(|(a, b)| (a.1 - b.1).abs() <= 1e-2 * (1.0 + b.1.abs()))
+        });
+        if !th.is_empty() && !drawn {
             f.series.push(Series::new(
                 format!("{label}: {th_label}"),
                 th,
