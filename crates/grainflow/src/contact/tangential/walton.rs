@@ -21,7 +21,10 @@
 //! With γ = 1/3 first loading follows Mindlin's curve (25.14) exactly:
 //! dT/dδ = k_t0 (1 − T/μN)^{1/3} integrates to T = μN [1 − (1 − 2k_t0 δ/(3μN))^{3/2}], i.e.
 //! [`super::Mindlin`] with k_t0 = 8 G* a. With γ = 0 the stiffness is always k_t0 and the model
-//! is the Coulomb spring ([`super::CoulombSpring`] without dashpot).
+//! is the Coulomb spring ([`super::CoulombSpring`] without dashpot), step for step. (As γ → 0
+//! the two agree below the cap and for slip along a fixed line; at the cap a slip that turns
+//! in the tangent plane turns T a little faster here, because no force is added along T
+//! there, while the Coulomb spring adds k_t Δs and rescales.)
 
 use super::{rotate_into_tangent_plane, TangentialLaw};
 use crate::contact::{ContactKinematics, NormalForce, TangentialHistory};
