@@ -26,8 +26,10 @@ impl Reporter {
         } else if std::io::stderr().is_terminal() {
             let bar = ProgressBar::new(1000);
             bar.set_style(
-                ProgressStyle::with_template("{bar:40.cyan/blue} {percent:>3}% {msg} [{elapsed_precise} < {eta_precise}]")
-                    .expect("static template"),
+                ProgressStyle::with_template(
+                    "{bar:40.cyan/blue} {percent:>3}% {msg} [{elapsed_precise} < {eta_precise}]",
+                )
+                .expect("static template"),
             );
             Reporter::Bar(bar)
         } else {
@@ -37,7 +39,10 @@ impl Reporter {
 
     /// Shows one progress report.
     pub fn report(&mut self, p: &Progress) {
-        let message = format!("step {} · t = {:.4e} / {:.4e} · {:.3e} particle-steps/s", p.step, p.time, p.end_time, p.throughput);
+        let message = format!(
+            "step {} · t = {:.4e} / {:.4e} · {:.3e} particle-steps/s",
+            p.step, p.time, p.end_time, p.throughput
+        );
         match self {
             Reporter::Bar(bar) => {
                 bar.set_position((1000.0 * p.time / p.end_time).round() as u64);

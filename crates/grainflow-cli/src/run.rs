@@ -33,7 +33,10 @@ pub fn load(path: Option<&PathBuf>) -> grainflow::Result<(Scenario, u64)> {
             let text = std::fs::read_to_string(path).map_err(|e| grainflow::Error::io(path, e))?;
             Ok((Scenario::parse(&text, path)?, fingerprint(&text)))
         }
-        None => Ok((Scenario::parse(DEFAULT_SCENARIO, DEFAULT_SCENARIO_NAME.as_ref())?, fingerprint(DEFAULT_SCENARIO))),
+        None => Ok((
+            Scenario::parse(DEFAULT_SCENARIO, DEFAULT_SCENARIO_NAME.as_ref())?,
+            fingerprint(DEFAULT_SCENARIO),
+        )),
     }
 }
 
@@ -52,14 +55,23 @@ pub fn run(args: &RunArgs) -> grainflow::Result<ExitCode> {
     let outcome = execute(
         &built,
         fingerprint,
-        RunOptions { out_dir: args.out.clone(), resume: args.resume, interrupt: Some(&interrupt), on_progress: Some(&mut report) },
+        RunOptions {
+            out_dir: args.out.clone(),
+            resume: args.resume,
+            interrupt: Some(&interrupt),
+            on_progress: Some(&mut report),
+        },
     )?;
     reporter.finish();
     if !args.quiet {
         let s = &outcome.summary;
         eprintln!(
             "{} {} spheres, t = {:.4e}, {:.1} s wall, {:.3e} particle-steps/s → {}",
-            if outcome.interrupted { "interrupted:" } else { "done:" },
+            if outcome.interrupted {
+                "interrupted:"
+            } else {
+                "done:"
+            },
             s["particles"],
             s["simulated_time"].as_f64().unwrap_or(0.0),
             s["wall_seconds"].as_f64().unwrap_or(0.0),
@@ -67,8 +79,18 @@ pub fn run(args: &RunArgs) -> grainflow::Result<ExitCode> {
             args.out.display()
         );
         if outcome.interrupted {
-            eprintln!("continue with: grainflow run {} --resume --out {}", args.scenario.as_ref().map_or(String::new(), |p| p.display().to_string()), args.out.display());
+            eprintln!(
+                "continue with: grainflow run {} --resume --out {}",
+                args.scenario
+                    .as_ref()
+                    .map_or(String::new(), |p| p.display().to_string()),
+                args.out.display()
+            );
         }
     }
-    Ok(if outcome.interrupted { ExitCode::from(130) } else { ExitCode::SUCCESS })
+    Ok(if outcome.interrupted {
+        ExitCode::from(130)
+    } else {
+        ExitCode::SUCCESS
+    })
 }

@@ -23,16 +23,35 @@ fn gas(n: usize) -> SoftEngine {
         for j in 0..n {
             for i in 0..n {
                 let x = (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * a;
-                let v = DVec3::new(normal.sample(&mut rng), normal.sample(&mut rng), normal.sample(&mut rng));
+                let v = DVec3::new(
+                    normal.sample(&mut rng),
+                    normal.sample(&mut rng),
+                    normal.sample(&mut rng),
+                );
                 p.push(x, v, 0.5, 6.0 / std::f64::consts::PI, 0);
             }
         }
     }
     let law = ContactLaw {
-        normal: NormalModel::Linear(LinearSpringDashpot { stiffness: 2e5, damping: Damping::Coefficient(44.81) }),
-        tangential: TangentialModel::CoulombSpring(CoulombSpring { stiffness: 2e5 * 2.0 / 7.0, damping: 22.405, friction: 0.5 }),
+        normal: NormalModel::Linear(LinearSpringDashpot {
+            stiffness: 2e5,
+            damping: Damping::Coefficient(44.81),
+        }),
+        tangential: TangentialModel::CoulombSpring(CoulombSpring {
+            stiffness: 2e5 * 2.0 / 7.0,
+            damping: 22.405,
+            friction: 0.5,
+        }),
     };
-    SoftEngine::new(p, domain, PairTable::uniform(1, law), SoftSettings { dt: 1e-4, skin: 0.2 })
+    SoftEngine::new(
+        p,
+        domain,
+        PairTable::uniform(1, law),
+        SoftSettings {
+            dt: 1e-4,
+            skin: 0.2,
+        },
+    )
 }
 
 fn step(c: &mut Criterion) {

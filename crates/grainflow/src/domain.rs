@@ -167,7 +167,10 @@ impl Domain {
         if self.periodic[2] {
             nearest_image(&mut d.z, l.z);
         }
-        Separation { delta: d, image_velocity }
+        Separation {
+            delta: d,
+            image_velocity,
+        }
     }
 
     /// Brings a position back into the box along periodic axes, applying the Lees–Edwards

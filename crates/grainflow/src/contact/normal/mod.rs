@@ -86,6 +86,17 @@ impl NormalLaw for NormalModel {
     }
 }
 
+/// Slope d(c x^p)/dx = p c x^{p−1} of a power-law branch, 0 at x ≤ 0 (no contact; this also
+/// keeps p < 1 finite).
+#[inline]
+pub fn power_slope(coefficient: f64, p: f64, x: f64) -> f64 {
+    if x > 0.0 {
+        p * coefficient * x.powf(p - 1.0)
+    } else {
+        0.0
+    }
+}
+
 /// Time from first contact to the peak overlap of an elastic impact on N = K α^p, in units
 /// of α_max / v: I(p) = ∫₀¹ dx / √(1 − x^{p+1}) = B(1/(p+1), 1/2) / (p+1).
 ///

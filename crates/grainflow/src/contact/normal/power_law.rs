@@ -14,7 +14,7 @@
 //! discontinuity that the chapter criticises in the m = 0 form. The loading stiffness
 //! passed to the tangential part is the elastic one, n K α^{n−1}.
 
-use super::{power_law_half_time, NormalForce, NormalLaw};
+use super::{power_law_half_time, power_slope, NormalForce, NormalLaw};
 use crate::contact::{ContactKinematics, NormalHistory};
 use serde::{Deserialize, Serialize};
 
@@ -51,7 +51,7 @@ impl NormalLaw for PowerLaw {
         let viscous = self.damping * alpha.powf(self.damping_exponent) * k.overlap_rate;
         NormalForce {
             force: (elastic + viscous).max(0.0),
-            stiffness: self.exponent * self.stiffness * alpha.powf(self.exponent - 1.0),
+            stiffness: power_slope(self.stiffness, self.exponent, alpha),
             contact_radius: (k.radius * alpha).sqrt(),
         }
     }

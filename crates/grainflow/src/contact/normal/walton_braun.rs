@@ -32,7 +32,7 @@
 //!
 //! [`WaltonBraun::restitution`] gives this closed form for a head-on impact.
 
-use super::{power_law_half_time, NormalForce, NormalLaw};
+use super::{power_law_half_time, power_slope, NormalForce, NormalLaw};
 use crate::contact::{ContactKinematics, NormalHistory};
 use serde::{Deserialize, Serialize};
 
@@ -101,7 +101,7 @@ impl NormalLaw for WaltonBraun {
             h.residual_overlap = alpha - (force / k2).powf(1.0 / p);
             NormalForce {
                 force,
-                stiffness: p * self.loading * alpha.powf(p - 1.0),
+                stiffness: power_slope(self.loading, p, alpha),
                 contact_radius,
             }
         } else {
@@ -109,11 +109,7 @@ impl NormalLaw for WaltonBraun {
             let d = (alpha - h.residual_overlap).max(0.0);
             NormalForce {
                 force: k2 * d.powf(p),
-                stiffness: if d > 0.0 {
-                    p * k2 * d.powf(p - 1.0)
-                } else {
-                    0.0
-                },
+                stiffness: power_slope(k2, p, d),
                 contact_radius,
             }
         }
