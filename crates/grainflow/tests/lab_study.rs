@@ -48,15 +48,11 @@ normal = { model = "walton_braun", loading = 1e7, unloading_base = 1.3e7, unload
 #[test]
 fn a_study_writes_its_table_and_figure() {
     let dir = tempfile::tempdir().unwrap();
-    let study = Study::parse(SMALL, Path::new("small.toml")).unwrap();
+    let text = format!("traces = true\n{SMALL}");
+    let study = Study::parse(&text, Path::new("small.toml")).unwrap();
     let written = study.prepare().unwrap().run(dir.path()).unwrap();
-    assert_eq!(
-        written,
-        vec![
-            dir.path().join("collisions.csv"),
-            dir.path().join("restitution.png")
-        ]
-    );
+    let names = ["collisions.csv", "restitution.png", "traces.csv"];
+    assert_eq!(written, names.map(|n| dir.path().join(n)).to_vec());
     let csv = std::fs::read_to_string(&written[0]).unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -73,6 +69,24 @@ fn a_study_writes_its_table_and_figure() {
     }
     let png = std::fs::read(&written[1]).unwrap();
     assert_eq!(&png[1..4], b"PNG");
+    // The traces: every impact, from first contact; the force never pulls and peaks at
+    // K1 α_max on the loading line.
+    let traces = std::fs::read_to_string(&written[2]).unwrap();
+    let points: Vec<(f64, f64)> = traces
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (f[4].parse().unwrap(), f[5].parse().unwrap())
+        })
+        .collect();
+    assert!(points.len() > 6 * 150, "{}", points.len());
+    assert!(points.iter().all(|&(_, n)| n >= 0.0));
+    let (a, n) = points
+        .iter()
+        .copied()
+        .fold((0.0, 0.0), |m, p| if p.1 > m.1 { p } else { m });
+    assert!((n - 1e7 * a).abs() < 1e-9 * n, "peak {n} at {a}");
 }
 
 #[test]

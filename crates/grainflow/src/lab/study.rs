@@ -10,6 +10,7 @@
 //! speeds = { from = 0.01, to = 10.0, count = 25 }   # impact speeds, log-spaced
 //! # recoil: speed = 1.0 and tan_incidence = { from = 0, to = 6, count = 25 } (linear)
 //! # loop:   overlaps = [0, 2e-5, 1e-5, 3e-5, 0] (turning points) and loop_steps = 200
+//! traces = false               # also write traces.csv: every step of every impact
 //!
 //! [material]                   # as in a scenario; moduli for Hertz and Mindlin
 //! name = "steel"
@@ -139,6 +140,9 @@ pub struct Study {
     /// Steps per leg of the loop.
     #[serde(default = "default_loop_steps")]
     pub loop_steps: usize,
+    /// Write `traces.csv`, the force–displacement history of every impact.
+    #[serde(default)]
+    pub traces: bool,
     /// The contact laws, one curve each.
     pub series: Vec<SeriesSpec>,
 }
@@ -370,7 +374,9 @@ impl Prepared {
             let (m, r) = c.effective();
             for &(vn, vs) in &impacts {
                 let mut outcome = c.collide(vn, vs);
-                outcome.trace.clear();
+                if !s.traces {
+                    outcome.trace.clear();
+                }
                 let e = outcome.restitution();
                 rows.push(Row {
                     label: spec.label.clone(),
@@ -415,6 +421,7 @@ impl Prepared {
             Experiment::Recoil => "recoil",
             Experiment::Loop => "loop",
         };
+        let mut written = Vec::new();
         let (table, figure) = if s.experiment == Experiment::Loop {
             let loops = self.loops();
             let table = out.join("loop.csv");
@@ -428,13 +435,19 @@ impl Prepared {
             let rows = self.collisions();
             let table = out.join("collisions.csv");
             write_atomic(&table, collisions_csv(&rows).as_bytes())?;
+            if s.traces {
+                let path = out.join("traces.csv");
+                write_atomic(&path, traces_csv(&rows).as_bytes())?;
+                written.push(path);
+            }
             (table, figure_of(s.experiment, &rows))
         };
         let mut figure = figure;
         figure.title = s.title.clone().unwrap_or_else(|| name.replace('_', " "));
         let png = out.join(format!("{name}.png"));
         figure.save_png(&png, 900, 650)?;
-        Ok(vec![table, png])
+        written.splice(0..0, [table, png]);
+        Ok(written)
     }
 }
 
@@ -470,6 +483,28 @@ fn collisions_csv(rows: &[Row]) -> String {
             opt(r.contact_time_theory),
             opt(r.sliding_theory),
         );
+    }
+    s
+}
+
+fn traces_csv(rows: &[Row]) -> String {
+    let mut s =
+        String::from("label,normal_speed,slip_speed,time,overlap,normal_force,tangential_force\n");
+    for r in rows {
+        let o = &r.outcome;
+        for p in &o.trace {
+            let _ = writeln!(
+                s,
+                "\"{}\",{:.8e},{:.8e},{:.8e},{:.8e},{:.8e},{:.8e}",
+                r.label,
+                o.normal_speed,
+                o.slip_speed,
+                p.time,
+                p.overlap,
+                p.normal_force,
+                p.tangential_force
+            );
+        }
     }
     s
 }
