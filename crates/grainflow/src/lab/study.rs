@@ -31,6 +31,7 @@
 
 use super::collide::{Collider, Outcome, Partner};
 use super::drive::{drive_normal, piecewise_linear};
+use crate::contact::normal::power_law::clamped_linear_restitution;
 use crate::contact::normal::NormalModel;
 use crate::contact::spec::{NormalSpec, TangentialSpec};
 use crate::contact::{ContactLaw, NormalLaw};
@@ -303,6 +304,14 @@ fn restitution_theory(model: &NormalModel, mass: f64, speed: f64) -> Option<f64>
     match model {
         NormalModel::WaltonBraun(m) => Some(m.restitution(mass, speed)),
         NormalModel::Hertz(h) if h.damping_factor == 0.0 => Some(1.0),
+        NormalModel::Linear(l) => {
+            let zeta = l.dashpot(mass) / (2.0 * (l.stiffness * mass).sqrt());
+            (zeta < 1.0).then(|| (-zeta * std::f64::consts::PI / (1.0 - zeta * zeta).sqrt()).exp())
+        }
+        NormalModel::PowerLaw(p) if p.exponent == 1.0 && p.damping_exponent == 0.0 => {
+            let zeta = p.damping / (2.0 * (p.stiffness * mass).sqrt());
+            (zeta < std::f64::consts::FRAC_1_SQRT_2).then(|| clamped_linear_restitution(zeta))
+        }
         _ => None,
     }
 }
