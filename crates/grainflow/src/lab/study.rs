@@ -11,6 +11,7 @@
 //! # recoil: speed = 1.0 and tan_incidence = { from = 0, to = 6, count = 25 } (linear)
 //! # loop:   overlaps = [0, 2e-5, 1e-5, 3e-5, 0] (turning points) and loop_steps = 200
 //! traces = false               # also write traces.csv: every step of every impact
+//! reference_power = -0.25      # optional reference line ∝ v^power (Fig. 25-3)
 //!
 //! [material]                   # as in a scenario; moduli for Hertz and Mindlin
 //! name = "steel"
@@ -50,7 +51,8 @@ use std::path::{Path, PathBuf};
 pub enum Experiment {
     /// Fig. 25-2: contact time vs impact speed, with the Hertz v^{−1/5} line.
     ContactTime,
-    /// Fig. 25-3: restitution vs impact speed, with a v^{−1/4} reference line.
+    /// Fig. 25-3: restitution vs impact speed (with `reference_power = -0.25`, the v^{−1/4}
+    /// reference line).
     Restitution,
     /// Fig. 25-8: tangent of recoil vs tangent of incidence, with the sliding line 25.29.
     Recoil,
@@ -144,6 +146,10 @@ pub struct Study {
     /// Write `traces.csv`, the force–displacement history of every impact.
     #[serde(default)]
     pub traces: bool,
+    /// Draw a reference line ∝ v^power through the fastest impact of the first series
+    /// (contact_time, restitution), e.g. −0.25 for Fig. 25-3.
+    #[serde(default)]
+    pub reference_power: Option<f64>,
     /// The contact laws, one curve each.
     pub series: Vec<SeriesSpec>,
 }
@@ -449,7 +455,7 @@ impl Prepared {
                 write_atomic(&path, traces_csv(&rows).as_bytes())?;
                 written.push(path);
             }
-            (table, figure_of(s.experiment, &rows))
+            (table, figure_of(s.experiment, &rows, s.reference_power))
         };
         let mut figure = figure;
         figure.title = s.title.clone().unwrap_or_else(|| name.replace('_', " "));
@@ -540,7 +546,7 @@ fn by_label(rows: &[Row]) -> Vec<(&str, Vec<&Row>)> {
     groups
 }
 
-fn figure_of(experiment: Experiment, rows: &[Row]) -> Figure {
+fn figure_of(experiment: Experiment, rows: &[Row], reference_power: Option<f64>) -> Figure {
     let groups = by_label(rows);
     let (x_label, y_label) = match experiment {
         Experiment::ContactTime => ("impact speed v", "contact time τ"),
@@ -597,20 +603,24 @@ fn figure_of(experiment: Experiment, rows: &[Row]) -> Figure {
             ));
         }
     }
-    if experiment == Experiment::Restitution {
-        // v^{−1/4} reference (fully plastic theory, Johnson) through the fastest impact of the
-        // first series.
-        if let Some((_, g)) = groups.first() {
-            if let Some(last) = g.last() {
-                let (v1, e1) = (last.outcome.normal_speed, last.outcome.restitution());
-                let v0 = g[0].outcome.normal_speed.max(v1 * 1e-2);
-                let line = [v0, v1]
-                    .iter()
-                    .map(|&v| (v, e1 * (v / v1).powf(-0.25)))
-                    .collect();
-                f.series
-                    .push(Series::new("v^−1/4 reference", line, SeriesStyle::Line));
-            }
+    if let Some(power) = reference_power {
+        // A v^power reference (−1/4: fully plastic theory, Johnson 1985) through the fastest
+        // impact of the first series, over two decades of speed.
+        if let Some(last) = groups.first().and_then(|(_, g)| g.last()) {
+            let (v1, y1) = match experiment {
+                Experiment::ContactTime => (last.outcome.normal_speed, last.outcome.contact_time),
+                _ => (last.outcome.normal_speed, last.outcome.restitution()),
+            };
+            let v0 = groups[0].1[0].outcome.normal_speed.max(v1 * 1e-2);
+            let line = [v0, v1]
+                .iter()
+                .map(|&v| (v, y1 * (v / v1).powf(power)))
+                .collect();
+            f.series.push(Series::new(
+                format!("v^{power} reference"),
+                line,
+                SeriesStyle::Line,
+            ));
         }
     }
     f
