@@ -5,6 +5,7 @@
 //! with status 130 after writing its checkpoint.
 
 mod bench;
+mod collide;
 mod progress;
 mod run;
 
@@ -28,6 +29,8 @@ enum Command {
     Run(run::RunArgs),
     /// Run a standard benchmark case and print its throughput.
     Bench(bench::BenchArgs),
+    /// Binary-collision laboratory: sweep impact speed and angle, write CSV and PNG plots.
+    Collide(collide::CollideArgs),
 }
 
 fn main() -> ExitCode {
@@ -44,6 +47,7 @@ fn main() -> ExitCode {
     let outcome = match &cli.command {
         Command::Run(args) => run::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Collide(args) => collide::run(args).map(|()| ExitCode::SUCCESS),
     };
     match outcome {
         Ok(code) => code,
