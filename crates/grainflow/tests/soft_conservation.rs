@@ -37,6 +37,7 @@ fn linear_momentum_is_conserved_in_a_periodic_gas() {
     );
     let drift = (eng.particles().momentum() - p0).length() / scale;
     assert!(drift < 1e-12, "relative momentum drift {drift}");
+    println!("momentum drift {drift:.3e} with up to {collided} contacts");
 }
 
 #[test]
@@ -75,6 +76,7 @@ fn angular_momentum_of_an_isolated_frictional_cluster_is_conserved() {
     );
     let rel = (l1 - l0).length() / l0.length();
     assert!(rel < 1e-12, "relative angular momentum drift {rel}");
+    println!("angular momentum drift {rel:.3e}");
 }
 
 fn run_in_pool(threads: usize, steps: u64) -> Particles {

@@ -64,6 +64,11 @@ fn linear_dashpot_restitution_and_contact_time() {
             (tc / theory - 1.0).abs() < 0.005,
             "e = {e}: t_c {tc} vs {theory}"
         );
+        println!(
+            "linear e = {e}: e/target − 1 = {:+.2e}, t_c/theory − 1 = {:+.2e}",
+            e_measured / e - 1.0,
+            tc / theory - 1.0
+        );
     }
 }
 
@@ -109,6 +114,11 @@ fn hertz_contact_time_and_energy_over_four_decades_of_speed() {
                 "d = {d}, v = {v}: energy ratio {}",
                 ke1 / ke0
             );
+            println!(
+                "hertz d = {d}, v = {v}: t_c/theory − 1 = {:+.2e}, KE ratio − 1 = {:+.2e}",
+                tc / theory - 1.0,
+                ke1 / ke0 - 1.0
+            );
         }
     }
 }
@@ -146,4 +156,5 @@ fn sphere_wall_impact_sees_the_wall_as_infinite_mass_and_radius() {
     assert!((tc / theory - 1.0).abs() < 0.01, "{tc} vs {theory}");
     let vz = eng.particles().vel[0].z;
     assert!((vz / v - 1.0).abs() < 1e-4, "rebound speed {vz}");
+    println!("wall: t_c/theory − 1 = {:+.3e}, rebound/impact − 1 = {:+.3e}", tc / theory - 1.0, vz / v - 1.0);
 }
