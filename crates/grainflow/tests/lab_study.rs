@@ -159,3 +159,21 @@ fn bad_studies_name_key_value_and_range() {
     let err = Study::parse(&SMALL.replace("radius", "radios"), Path::new("bad.toml")).unwrap_err();
     assert!(err.to_string().contains("bad.toml"), "{err}");
 }
+
+#[test]
+fn operator_recoil_is_the_chapter_two_lines() {
+    use grainflow::lab::study::operator_recoil;
+    let (e, mu, b0) = (0.8, 0.3, 0.35);
+    // 25.28 at small incidence, 25.29 at large, meeting where β* = β0.
+    let cross = mu * (1.0 + e) * 3.5 / (1.0 + b0);
+    for psi in [0.1, 0.5, 0.9 * cross] {
+        assert!((operator_recoil(psi, e, mu, Some(b0)) + b0 / e * psi).abs() < 1e-12);
+    }
+    for psi in [1.1 * cross, 3.0, 6.0] {
+        let sliding = psi / e - mu * (1.0 + 1.0 / e) * 3.5;
+        assert!((operator_recoil(psi, e, mu, Some(b0)) - sliding).abs() < 1e-12);
+        assert_eq!(operator_recoil(psi, e, mu, None), sliding);
+    }
+    let gap = operator_recoil(cross, e, mu, Some(b0)) + b0 / e * cross;
+    assert!(gap.abs() < 1e-12, "continuous at the crossover");
+}

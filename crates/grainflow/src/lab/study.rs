@@ -12,6 +12,7 @@
 //! # loop:   overlaps = [0, 2e-5, 1e-5, 3e-5, 0] (turning points) and loop_steps = 200
 //! traces = false               # also write traces.csv: every step of every impact
 //! reference_power = -0.25      # optional reference line ∝ v^power (Fig. 25-3)
+//! operator_beta0 = 0.35        # recoil: draw the hard-sphere operator with this β0
 //!
 //! [material]                   # as in a scenario; moduli for Hertz and Mindlin
 //! name = "steel"
@@ -150,6 +151,10 @@ pub struct Study {
     /// (contact_time, restitution), e.g. −0.25 for Fig. 25-3.
     #[serde(default)]
     pub reference_power: Option<f64>,
+    /// β0 of the hard-sphere operator drawn next to a recoil study (25.28/25.29); without
+    /// it, only the sliding line.
+    #[serde(default)]
+    pub operator_beta0: Option<f64>,
     /// The contact laws, one curve each.
     pub series: Vec<SeriesSpec>,
 }
@@ -243,6 +248,9 @@ impl Study {
                 check_sweep("speeds", self.speeds, self.experiment, true)?;
             }
             Experiment::Recoil => {
+                if let Some(b0) = self.operator_beta0 {
+                    check_range("operator_beta0", b0, Range::Closed(0.0, 1.0))?;
+                }
                 check_range(
                     "speed",
                     self.speed
@@ -333,10 +341,17 @@ fn contact_time_theory(model: &NormalModel, mass: f64, radius: f64, speed: f64) 
     }
 }
 
-/// The sliding branch (25.23 / 25.29): tan ψ₂ = tan ψ₁ / e − μ (1 + 1/e)(1 + 1/K).
-pub fn sliding_recoil(tan_incidence: f64, restitution: f64, friction: f64) -> f64 {
-    tan_incidence / restitution
-        - friction * (1.0 + 1.0 / restitution) * (1.0 + 1.0 / SPHERE_INERTIA_FACTOR)
+/// Recoil tangent of the chapter's hard-sphere operator (§25.5.1), tan ψ₂ = −β tan ψ₁ / e,
+/// with β = min(β0, β*) and the sliding value β* = −1 + μ (1 + e)(1 + 1/K) / tan ψ₁ (25.23):
+/// the rolling line tan ψ₂ = −(β0/e) tan ψ₁ (25.28) and the sliding line
+/// tan ψ₂ = tan ψ₁/e − μ (1 + 1/e)(1 + 1/K) (25.29). Without β0, the sliding line alone.
+pub fn operator_recoil(tan_incidence: f64, e: f64, friction: f64, beta0: Option<f64>) -> f64 {
+    let k = SPHERE_INERTIA_FACTOR;
+    let sliding = tan_incidence / e - friction * (1.0 + 1.0 / e) * (1.0 + 1.0 / k);
+    match beta0 {
+        Some(b0) => sliding.max(-b0 * tan_incidence / e),
+        None => sliding,
+    }
 }
 
 /// One row of `collisions.csv`.
@@ -350,8 +365,9 @@ pub struct Row {
     pub restitution_theory: Option<f64>,
     /// Closed-form contact time, if any.
     pub contact_time_theory: Option<f64>,
-    /// Sliding-branch recoil tangent (25.29) with the measured e, if the model has friction.
-    pub sliding_theory: Option<f64>,
+    /// The hard-sphere operator's recoil tangent with the measured e, if the model has
+    /// friction ([`operator_recoil`]).
+    pub operator_theory: Option<f64>,
 }
 
 fn friction_of(c: &Collider) -> Option<f64> {
@@ -397,8 +413,9 @@ impl Prepared {
                     label: spec.label.clone(),
                     restitution_theory: restitution_theory(&c.law.normal, m, vn),
                     contact_time_theory: contact_time_theory(&c.law.normal, m, r, vn),
-                    sliding_theory: friction_of(c)
-                        .map(|mu| sliding_recoil(outcome.tan_incidence(), e, mu)),
+                    operator_theory: friction_of(c).map(|mu| {
+                        operator_recoil(outcome.tan_incidence(), e, mu, s.operator_beta0)
+                    }),
                     outcome,
                 });
             }
@@ -455,7 +472,10 @@ impl Prepared {
                 write_atomic(&path, traces_csv(&rows).as_bytes())?;
                 written.push(path);
             }
-            (table, figure_of(s.experiment, &rows, s.reference_power))
+            (
+                table,
+                figure_of(s.experiment, &rows, s.reference_power, s.operator_beta0),
+            )
         };
         let mut figure = figure;
         figure.title = s.title.clone().unwrap_or_else(|| name.replace('_', " "));
@@ -474,7 +494,7 @@ fn collisions_csv(rows: &[Row]) -> String {
     let mut s = String::from(
         "label,normal_speed,slip_speed,rebound_normal,rebound_slip,restitution,beta,tan_incidence,\
          tan_recoil,contact_time,max_overlap,dt,separated,restitution_theory,contact_time_theory,\
-         sliding_recoil_theory\n",
+         operator_recoil_theory\n",
     );
     for r in rows {
         let o = &r.outcome;
@@ -496,7 +516,7 @@ fn collisions_csv(rows: &[Row]) -> String {
             o.separated,
             opt(r.restitution_theory),
             opt(r.contact_time_theory),
-            opt(r.sliding_theory),
+            opt(r.operator_theory),
         );
     }
     s
@@ -546,7 +566,12 @@ fn by_label(rows: &[Row]) -> Vec<(&str, Vec<&Row>)> {
     groups
 }
 
-fn figure_of(experiment: Experiment, rows: &[Row], reference_power: Option<f64>) -> Figure {
+fn figure_of(
+    experiment: Experiment,
+    rows: &[Row],
+    reference_power: Option<f64>,
+    operator_beta0: Option<f64>,
+) -> Figure {
     let groups = by_label(rows);
     let (x_label, y_label) = match experiment {
         Experiment::ContactTime => ("impact speed v", "contact time τ"),
@@ -579,8 +604,12 @@ fn figure_of(experiment: Experiment, rows: &[Row], reference_power: Option<f64>)
             ),
             _ => (
                 xy(|r| r.outcome.tan_incidence(), |r| r.outcome.tan_recoil()),
-                theory(|r| r.outcome.tan_incidence(), |r| r.sliding_theory),
-                "sliding 25.29",
+                theory(|r| r.outcome.tan_incidence(), |r| r.operator_theory),
+                if operator_beta0.is_some() {
+                    "hard-sphere operator (25.28, 25.29)"
+                } else {
+                    "sliding 25.29"
+                },
             ),
         };
         f.series
