@@ -55,9 +55,9 @@ pub struct TracePoint {
     pub time: f64,
     /// Overlap α.
     pub overlap: f64,
-    /// Normal force N on b.
+    /// Normal force N on b, along the current contact normal n̂.
     pub normal_force: f64,
-    /// Tangential force on b along ŷ.
+    /// Tangential force on b along ẑ × n̂ (ŷ at first contact).
     pub tangential_force: f64,
 }
 
@@ -158,11 +158,12 @@ impl Collider {
                 separated = true;
                 break;
             }
+            let n = contact_normal(engine.particles(), self.partner);
             trace.push(TracePoint {
                 time: step as f64 * dt,
                 overlap,
-                normal_force: force.x,
-                tangential_force: force.y,
+                normal_force: force.dot(n),
+                tangential_force: force.dot(DVec3::Z.cross(n)),
             });
         }
         let (rebound_normal, rebound_slip) = contact_velocity(engine.particles(), self.partner);
@@ -180,7 +181,7 @@ impl Collider {
         }
     }
 
-    /// Overlap and force on sphere b (in the lab frame, n̂ = x̂) after the last step.
+    /// Overlap and force on sphere b after the last step.
     fn contact_state(&self, engine: &SoftEngine, b: usize) -> (f64, DVec3) {
         let p = engine.particles();
         match self.partner {
@@ -197,16 +198,22 @@ impl Collider {
     }
 }
 
+/// The contact normal n̂ from a to b now (x̂ for the wall).
+fn contact_normal(p: &Particles, partner: Partner) -> DVec3 {
+    match partner {
+        Partner::Sphere => (p.pos[1] - p.pos[0]).normalize(),
+        Partner::Wall => DVec3::X,
+    }
+}
+
 /// Normal and tangential parts of v_c = v_b − v_a − (R_a ω_a + R_b ω_b) × n̂ in the frame
 /// (n̂, ẑ × n̂) of the contact now (see the module docs).
 fn contact_velocity(p: &Particles, partner: Partner) -> (f64, f64) {
     let arm = |i: usize| p.radius[i] * p.omega[i];
-    let (n, v) = match partner {
-        Partner::Sphere => {
-            let n = (p.pos[1] - p.pos[0]).normalize();
-            (n, p.vel[1] - p.vel[0] - (arm(0) + arm(1)).cross(n))
-        }
-        Partner::Wall => (DVec3::X, p.vel[0] - arm(0).cross(DVec3::X)),
+    let n = contact_normal(p, partner);
+    let v = match partner {
+        Partner::Sphere => p.vel[1] - p.vel[0] - (arm(0) + arm(1)).cross(n),
+        Partner::Wall => p.vel[0] - arm(0).cross(n),
     };
     (v.dot(n), v.dot(DVec3::Z.cross(n)))
 }
