@@ -143,15 +143,13 @@ impl SoftEngine {
             self.compute_forces(0.0);
             self.forces_stale = false;
         }
-        self.half_kick();
-        self.drift(dt);
+        let max_displacement2 = self.kick_and_drift(dt);
         self.domain.advance(dt);
         self.time_since_build += dt;
-        if self.rebuild_requested || self.needs_rebuild() {
+        if self.rebuild_requested || self.needs_rebuild(max_displacement2) {
             self.rebuild();
         }
         self.compute_forces(dt);
-        self.half_kick();
         self.step += 1;
     }
 
@@ -167,45 +165,36 @@ impl SoftEngine {
         );
     }
 
-    fn half_kick(&mut self) {
-        let h = 0.5 * self.settings.dt;
-        let p = &mut self.particles;
-        let (force, torque, mass, inertia) = (&p.force, &p.torque, &p.mass, &p.inertia);
-        p.vel
-            .par_iter_mut()
-            .zip(p.omega.par_iter_mut())
-            .enumerate()
-            .for_each(|(i, (v, w))| {
-                *v += force[i] * (h / mass[i]);
-                *w += torque[i] * (h / inertia[i]);
-            });
-    }
-
-    fn drift(&mut self, dt: f64) {
+    /// First half kick and drift, fused into one pass over the spheres; returns the
+    /// largest squared displacement since the list was built.
+    fn kick_and_drift(&mut self, dt: f64) -> f64 {
+        let h = 0.5 * dt;
         let domain = &self.domain;
         let p = &mut self.particles;
+        let (force, torque, mass, inertia) = (&p.force, &p.torque, &p.mass, &p.inertia);
         p.pos
             .par_iter_mut()
             .zip(p.vel.par_iter_mut())
+            .zip(p.omega.par_iter_mut())
             .zip(self.displacement.par_iter_mut())
+            .enumerate()
             .with_min_len(PARTICLES_PER_TASK)
-            .for_each(|((x, v), disp)| {
+            .map(|(i, (((x, v), w), disp))| {
+                *v += force[i] * (h / mass[i]);
+                *w += torque[i] * (h / inertia[i]);
                 let dx = *v * dt;
                 *x += dx;
                 *disp += dx;
                 domain.wrap(x, v);
-            });
+                disp.length_squared()
+            })
+            .reduce(|| 0.0, f64::max)
     }
 
-    fn needs_rebuild(&self) -> bool {
-        let max2 = self
-            .displacement
-            .par_iter()
-            .map(|d| d.length_squared())
-            .reduce(|| 0.0, f64::max);
+    fn needs_rebuild(&self, max_displacement2: f64) -> bool {
         let l_y = self.domain.lengths().y;
         let image_drift = self.domain.shear_rate().abs() * l_y * self.time_since_build;
-        2.0 * max2.sqrt() + image_drift > self.settings.skin
+        2.0 * max_displacement2.sqrt() + image_drift > self.settings.skin
     }
 
     fn rebuild(&mut self) {
@@ -219,7 +208,8 @@ impl SoftEngine {
         self.rebuild_requested = false;
     }
 
-    /// Evaluates all contact forces; `dt` is the step over which histories advance.
+    /// Evaluates all contact forces; `dt` is the step over which histories advance, and
+    /// the second half kick (by dt/2) is applied as the forces are gathered.
     fn compute_forces(&mut self, dt: f64) {
         self.resize_slots();
         let p = &self.particles;
@@ -241,12 +231,13 @@ impl SoftEngine {
             &mut self.wall_history,
             &mut self.wall_slots,
         );
-        forces::gather(
+        forces::gather_and_kick(
             &mut self.particles,
             &self.domain,
             &self.list,
             &self.pair_slots,
             &self.wall_slots,
+            0.5 * dt,
         );
     }
 

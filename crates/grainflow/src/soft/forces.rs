@@ -198,22 +198,26 @@ pub fn wall_forces(
 }
 
 /// Pass 2: total force (contacts plus gravity) and torque on every sphere, gathered from
-/// the slots in a fixed order.
-pub fn gather(
+/// the slots in a fixed order, followed by the half kick v += F h/m, ω += τ h/I (h = Δt/2,
+/// 0 when the forces are only being evaluated) in the same pass.
+pub fn gather_and_kick(
     p: &mut Particles,
     domain: &Domain,
     list: &VerletList,
     pair_slots: &[ContactSlot],
     wall_slots: &[ContactSlot],
+    h: f64,
 ) {
     let nw = domain.walls.len();
     let g = domain.gravity;
-    let (mass, force, torque) = (&p.mass, &mut p.force, &mut p.torque);
-    force
+    let (mass, inertia) = (&p.mass, &p.inertia);
+    p.force
         .par_iter_mut()
-        .zip(torque.par_iter_mut())
+        .zip(p.torque.par_iter_mut())
+        .zip(p.vel.par_iter_mut().zip(p.omega.par_iter_mut()))
         .enumerate()
-        .for_each(|(i, (f, t))| {
+        .with_min_len(PARTICLES_PER_TASK)
+        .for_each(|(i, ((f, t), (v, w)))| {
             let mut fi = mass[i] * g;
             let mut ti = DVec3::ZERO;
             for k in list.row_of(i) {
@@ -230,5 +234,9 @@ pub fn gather(
             }
             *f = fi;
             *t = ti;
+            if h != 0.0 {
+                *v += fi * (h / mass[i]);
+                *w += ti * (h / inertia[i]);
+            }
         });
 }
