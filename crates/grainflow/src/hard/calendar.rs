@@ -1,0 +1,154 @@
+//! The event calendar: one pending event per sphere in an indexed binary heap.
+//!
+//! Every sphere keeps only its earliest predicted event (after Paul 2007 and Smallenburg
+//! 2022): a pair collision, a wall collision, a cell crossing or a re-prediction horizon.
+//! A pair event stores the partner's collision counter at prediction time; when the event
+//! comes up and the partner has collided since, the event is stale and the sphere is simply
+//! predicted again. Re-predicting a sphere replaces its entry in place (sift up or down),
+//! so the heap always holds exactly N entries and memory stays O(N). Ties in time are
+//! broken by sphere index, which keeps runs deterministic. Keys compare with
+//! `f64::total_cmp`; "never" is `f64::INFINITY`.
+
+use serde::{Deserialize, Serialize};
+
+/// What a pending event is.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum EventKind {
+    /// Collision with sphere `partner`, valid while its counter still equals `count`.
+    Pair {
+        /// The other sphere.
+        partner: u32,
+        /// The partner's collision counter when this was predicted.
+        count: u32,
+    },
+    /// Collision with wall number `wall` of the domain.
+    Wall {
+        /// Index into `Domain::walls`.
+        wall: u32,
+    },
+    /// Crossing of a cell face along `axis`, upwards when `up`.
+    Cell {
+        /// 0, 1 or 2.
+        axis: u8,
+        /// Direction of the crossing.
+        up: bool,
+    },
+    /// No event before this time; predict again (Lees–Edwards horizon).
+    Horizon,
+}
+
+/// A sphere's pending event.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Event {
+    /// Absolute simulated time.
+    pub time: f64,
+    /// What happens.
+    pub kind: EventKind,
+}
+
+impl Event {
+    /// An event that never happens.
+    pub const NEVER: Event = Event {
+        time: f64::INFINITY,
+        kind: EventKind::Horizon,
+    };
+}
+
+/// Indexed min-heap of the spheres' pending events.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Calendar {
+    events: Vec<Event>,
+    heap: Vec<u32>,
+    slot: Vec<u32>,
+}
+
+impl Calendar {
+    /// A calendar for `n` spheres, every one with no event.
+    pub fn new(n: usize) -> Self {
+        Calendar {
+            events: vec![Event::NEVER; n],
+            heap: (0..n as u32).collect(),
+            slot: (0..n as u32).collect(),
+        }
+    }
+
+    /// The sphere with the earliest event and that event.
+    #[inline]
+    pub fn first(&self) -> Option<(usize, Event)> {
+        self.heap
+            .first()
+            .map(|&i| (i as usize, self.events[i as usize]))
+    }
+
+    /// The pending event of sphere `i`.
+    #[inline]
+    pub fn event(&self, i: usize) -> Event {
+        self.events[i]
+    }
+
+    /// Replaces the pending event of sphere `i`.
+    #[inline]
+    pub fn set(&mut self, i: usize, ev: Event) {
+        let old = self.events[i].time;
+        self.events[i] = ev;
+        let k = self.slot[i] as usize;
+        if ev.time.total_cmp(&old).is_lt() {
+            self.sift_up(k);
+        } else {
+            self.sift_down(k);
+        }
+    }
+
+    #[inline]
+    fn less(&self, a: u32, b: u32) -> bool {
+        let (ta, tb) = (self.events[a as usize].time, self.events[b as usize].time);
+        match ta.total_cmp(&tb) {
+            std::cmp::Ordering::Less => true,
+            std::cmp::Ordering::Greater => false,
+            std::cmp::Ordering::Equal => a < b,
+        }
+    }
+
+    #[inline]
+    fn place(&mut self, k: usize, i: u32) {
+        self.heap[k] = i;
+        self.slot[i as usize] = k as u32;
+    }
+
+    fn sift_up(&mut self, mut k: usize) {
+        let i = self.heap[k];
+        while k > 0 {
+            let p = (k - 1) / 2;
+            let parent = self.heap[p];
+            if !self.less(i, parent) {
+                break;
+            }
+            self.place(k, parent);
+            k = p;
+        }
+        self.place(k, i);
+    }
+
+    fn sift_down(&mut self, mut k: usize) {
+        let n = self.heap.len();
+        let i = self.heap[k];
+        loop {
+            let l = 2 * k + 1;
+            if l >= n {
+                break;
+            }
+            let r = l + 1;
+            let c = if r < n && self.less(self.heap[r], self.heap[l]) {
+                r
+            } else {
+                l
+            };
+            if !self.less(self.heap[c], i) {
+                break;
+            }
+            self.place(k, self.heap[c]);
+            k = c;
+        }
+        self.place(k, i);
+    }
+}

@@ -1,0 +1,590 @@
+//! The event-driven engine: spheres jump from event to event.
+//!
+//! State: every sphere's position and velocity are stored at its own last event time
+//! (`local_time`), so an event touches only the spheres it involves; [`HardEngine::advance_to`]
+//! brings all of them to the requested time before returning, so [`Engine::particles`] is
+//! always current. Each sphere has one pending event in the [`Calendar`]; processing it:
+//!
+//! | event | action |
+//! |---|---|
+//! | pair (i, j) | stale if j's collision counter changed since prediction → predict i again; else apply the operator, bump both counters, predict both |
+//! | wall | apply the operator with the wall as infinite mass, predict i |
+//! | cell crossing | move i to the neighbour cell (wrapping through periodic and Lees–Edwards faces), predict i |
+//! | horizon | predict i (spheres next to a sheared face, see below) |
+//!
+//! Predicting a sphere scans the 27 neighbour cells ([`Cells`]) once, so the work per
+//! event is O(1) and per unit time O(N log N) (heap updates).
+//!
+//! **Lees–Edwards.** Across the sheared y faces the neighbour's image is shifted in x by the
+//! moving offset and moves with ±γ̇ L_y relative to the sphere. The prediction for such a
+//! pair uses the image shifted by the current offset and the nearest two x repeats beside
+//! it, and the sphere gets a horizon event a quarter of the image-sweep period
+//! L_x/(γ̇ L_y) ahead: before it, no other repeat can come into contact, so no collision is
+//! missed however long a sphere stays in its cell.
+//!
+//! **Inelastic collapse** (§25.2, DESIGN.md §4). With `collapse = "tc"` (default, Luding &
+//! McNamara's TC model) a collision in which either partner collided less than
+//! `collapse_time` before is elastic and smooth; with `"low_speed"` a collision with normal
+//! impact speed below `collapse_speed` is elastic. Either bounds the collision rate, so the
+//! engine never stalls; `"none"` is accepted only for e = 1. The fraction of guarded
+//! collisions is reported, and a sample interval whose collision rate per sphere exceeds
+//! `alarm_ratio` × the mean rate so far counts as a collapse alarm (the diagnostic).
+
+use glam::{DMat3, DVec3};
+use serde::{Deserialize, Serialize};
+
+use super::calendar::{Calendar, Event, EventKind};
+use super::cells::{Cells, Image};
+use super::config::{CollapseKind, HardConfig};
+use super::measure::{averages, outer, Averages, Sample};
+use super::operator::{apply, Body, Contact, Operator};
+use super::predict::{fly, gap_closing_time, pair_time};
+use crate::error::InvalidParameter;
+use crate::{Domain, Engine, Particles};
+
+/// Running totals of what the engine did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Counters {
+    /// Pair collisions.
+    pub collisions: u64,
+    /// Sphere–wall collisions.
+    pub wall_collisions: u64,
+    /// Cell crossings.
+    pub cell_crossings: u64,
+    /// Stale pair events (partner changed course since the prediction).
+    pub stale: u64,
+    /// Horizon (re-prediction) events.
+    pub horizons: u64,
+    /// Collisions made elastic by the collapse guard.
+    pub guarded: u64,
+    /// Sample intervals whose collision rate rose above `alarm_ratio` × the mean so far.
+    pub collapse_alarms: u64,
+}
+
+impl Counters {
+    /// All events processed: collisions, wall collisions, crossings, stale and horizon events.
+    pub fn events(&self) -> u64 {
+        self.collisions + self.wall_collisions + self.cell_crossings + self.stale + self.horizons
+    }
+}
+
+/// What accumulates between two samples.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+struct Interval {
+    start: f64,
+    virial: DMat3,
+    collisions: u64,
+}
+
+/// The event-driven hard-sphere engine. Serialises completely (calendar included), so a
+/// checkpoint resumes bit for bit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HardEngine {
+    particles: Particles,
+    domain: Domain,
+    config: HardConfig,
+    operator: Operator,
+    time: f64,
+    start_time: f64,
+    offset0: f64,
+    horizon: f64,
+    local_time: Vec<f64>,
+    count: Vec<u32>,
+    last_collision: Vec<f64>,
+    cells: Cells,
+    calendar: Calendar,
+    counters: Counters,
+    interval: Interval,
+    next_sample: f64,
+    samples: Vec<Sample>,
+}
+
+impl HardEngine {
+    /// An engine at time 0 for `particles` (positions inside the box, no overlaps) in
+    /// `domain` with the `[hard]` settings `config`.
+    pub fn new(
+        particles: Particles,
+        domain: Domain,
+        config: HardConfig,
+    ) -> Result<Self, InvalidParameter> {
+        config.validate()?;
+        if domain.lees_edwards.is_some() && !(domain.periodic[0] && domain.periodic[1]) {
+            return Err(InvalidParameter::new(
+                "domain.periodic",
+                format!("{:?}", domain.periodic),
+                "Lees–Edwards shear needs periodic x and y",
+            ));
+        }
+        let n = particles.len();
+        let diameter = 2.0 * particles.max_radius();
+        // A hair wider than a diameter, so round-off at a face never hides a contact.
+        let cells = Cells::new(&domain, diameter * (1.0 + 1e-9), &particles.pos)
+            .map_err(|m| InvalidParameter::new("domain.lengths", domain.lengths(), m))?;
+        let l = domain.lengths();
+        let gamma = domain.shear_rate();
+        let horizon = if gamma != 0.0 {
+            0.25 * l.x / (gamma.abs() * l.y)
+        } else {
+            f64::INFINITY
+        };
+        let mut engine = HardEngine {
+            operator: config.operator(),
+            time: 0.0,
+            start_time: 0.0,
+            offset0: domain.lees_edwards.map_or(0.0, |le| le.offset),
+            horizon,
+            local_time: vec![0.0; n],
+            count: vec![0; n],
+            last_collision: vec![f64::NEG_INFINITY; n],
+            cells,
+            calendar: Calendar::new(n),
+            counters: Counters::default(),
+            interval: Interval::default(),
+            next_sample: config.sample_interval,
+            samples: Vec::new(),
+            particles,
+            domain,
+            config,
+        };
+        let overlap = engine.max_overlap();
+        if overlap > 1e-9 {
+            return Err(InvalidParameter::new(
+                "particles",
+                format!("overlap {overlap:.3e} of a contact distance"),
+                "spheres must not overlap at the start",
+            ));
+        }
+        for i in 0..n {
+            engine.predict(i);
+        }
+        Ok(engine)
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &HardConfig {
+        &self.config
+    }
+
+    /// Event and collision totals.
+    pub fn counters(&self) -> &Counters {
+        &self.counters
+    }
+
+    /// Samples taken so far, one every `sample_interval`.
+    pub fn samples(&self) -> &[Sample] {
+        &self.samples
+    }
+
+    /// Block averages (with `blocks` blocks) of the samples after time `from`.
+    pub fn averages_since(&self, from: f64) -> Averages {
+        let k = self.samples.partition_point(|s| s.time - s.interval < from);
+        averages(&self.samples[k..], self.config.blocks)
+    }
+
+    /// Block averages of all samples.
+    pub fn averages(&self) -> Averages {
+        averages(&self.samples, self.config.blocks)
+    }
+
+    /// Drops the samples taken so far (after equilibration) and starts a fresh interval.
+    pub fn reset_measurements(&mut self) {
+        self.samples.clear();
+        self.interval = Interval {
+            start: self.time,
+            ..Default::default()
+        };
+        self.start_time = self.time;
+        self.counters = Counters::default();
+        self.next_sample = self.time + self.config.sample_interval;
+    }
+
+    /// Translational and rotational granular temperature of the current state.
+    pub fn temperatures(&self) -> (f64, f64) {
+        let p = &self.particles;
+        let n = p.len().max(1) as f64;
+        let t: f64 = (0..p.len())
+            .map(|i| p.mass[i] * self.peculiar(i).length_squared())
+            .sum();
+        (t / (3.0 * n), 2.0 * p.rotational_energy() / (3.0 * n))
+    }
+
+    /// Largest overlap of any pair, as a fraction of its contact distance (0 when none).
+    /// Found by brute nearest-image distances between neighbour cells.
+    pub fn max_overlap(&self) -> f64 {
+        let p = &self.particles;
+        let mut worst: f64 = 0.0;
+        for i in 0..p.len() {
+            let xi = self.position_now(i).0;
+            self.cells.for_each_neighbour(self.cells.of[i], |j, _| {
+                if j > i {
+                    let d = self.domain.separation(xi, self.position_now(j).0).delta;
+                    let sigma = p.radius[i] + p.radius[j];
+                    worst = worst.max((sigma - d.length()) / sigma);
+                }
+            });
+        }
+        worst
+    }
+
+    #[inline]
+    fn peculiar(&self, i: usize) -> DVec3 {
+        let p = &self.particles;
+        p.vel[i] - self.domain.streaming_velocity(p.pos[i])
+    }
+
+    /// Position and velocity of sphere `i` at the engine's current time.
+    #[inline]
+    fn position_now(&self, i: usize) -> (DVec3, DVec3) {
+        let p = &self.particles;
+        fly(
+            p.pos[i],
+            p.vel[i],
+            self.domain.gravity,
+            self.time - self.local_time[i],
+        )
+    }
+
+    #[inline]
+    fn sync(&mut self, i: usize) {
+        if self.local_time[i] != self.time {
+            let (x, v) = self.position_now(i);
+            self.particles.pos[i] = x;
+            self.particles.vel[i] = v;
+            self.local_time[i] = self.time;
+        }
+    }
+
+    fn set_time(&mut self, t: f64) {
+        self.time = t;
+        let l = self.domain.lengths();
+        let t0 = self.offset0;
+        if let Some(le) = self.domain.lees_edwards.as_mut() {
+            le.offset = (t0 + le.shear_rate * l.y * t).rem_euclid(l.x);
+        }
+    }
+
+    /// Predicts the next event of sphere `i` (brought to the current time) and files it.
+    fn predict(&mut self, i: usize) {
+        self.sync(i);
+        let p = &self.particles;
+        let (x, v, r) = (p.pos[i], p.vel[i], p.radius[i]);
+        let g = self.domain.gravity;
+        let c = self.cells.of[i];
+        let mut best = (f64::INFINITY, EventKind::Horizon);
+        let mut offer = |t: Option<f64>, kind: EventKind| {
+            if let Some(t) = t {
+                if t < best.0 {
+                    best = (t, kind);
+                }
+            }
+        };
+        for axis in 0..3 {
+            let (lo, hi) = self.cells.faces(c[axis], axis);
+            let a = axis as u8;
+            if self.cells.can_cross(c[axis], axis, true) {
+                offer(
+                    gap_closing_time(hi - x[axis], v[axis], g[axis]),
+                    EventKind::Cell { axis: a, up: true },
+                );
+            }
+            if self.cells.can_cross(c[axis], axis, false) {
+                offer(
+                    gap_closing_time(x[axis] - lo, -v[axis], -g[axis]),
+                    EventKind::Cell { axis: a, up: false },
+                );
+            }
+        }
+        for (w, wall) in self.domain.walls.iter().enumerate() {
+            let n = wall.outward_normal();
+            offer(
+                gap_closing_time(wall.gap(x) - r, v.dot(n), g.dot(n)),
+                EventKind::Wall { wall: w as u32 },
+            );
+        }
+        let l = self.domain.lengths();
+        let (offset, jump) = self
+            .domain
+            .lees_edwards
+            .map_or((0.0, 0.0), |le| (le.offset, le.shear_rate * l.y));
+        self.cells.for_each_neighbour(c, |j, image: Image| {
+            if j == i {
+                return;
+            }
+            let (xj, vj) = fly(p.pos[j], p.vel[j], g, self.time - self.local_time[j]);
+            let mut d = xj - x;
+            let mut dv = vj - v;
+            d.y += f64::from(image.shift[1]) * l.y;
+            d.z += f64::from(image.shift[2]) * l.z;
+            let sigma = r + p.radius[j];
+            let kind = EventKind::Pair {
+                partner: j as u32,
+                count: self.count[j],
+            };
+            if image.sheared {
+                let wy = f64::from(image.shift[1]);
+                d.x += wy * offset;
+                d.x -= (d.x / l.x).round() * l.x;
+                dv.x += wy * jump;
+                for k in [-1.0, 0.0, 1.0] {
+                    offer(
+                        pair_time(d + DVec3::new(k * l.x, 0.0, 0.0), dv, sigma),
+                        kind,
+                    );
+                }
+            } else {
+                d.x += f64::from(image.shift[0]) * l.x;
+                offer(pair_time(d, dv, sigma), kind);
+            }
+        });
+        if self.cells.on_sheared_face(c[1]) && self.horizon < best.0 {
+            best = (self.horizon, EventKind::Horizon);
+        }
+        let ev = Event {
+            time: self.time + best.0,
+            kind: best.1,
+        };
+        self.calendar.set(i, ev);
+    }
+
+    /// (e, β) for a collision of sphere `i` (and sphere `j`, if any) after the guard.
+    fn coefficients(&mut self, c: &Contact, i: usize, j: Option<usize>) -> (f64, f64) {
+        let guarded = match self.config.collapse {
+            CollapseKind::Tc => {
+                let recent =
+                    |k: usize| self.time - self.last_collision[k] < self.config.collapse_time;
+                recent(i) || j.is_some_and(recent)
+            }
+            CollapseKind::LowSpeed => c.v_n.abs() < self.config.collapse_speed,
+            CollapseKind::None => false,
+        };
+        let (e, beta) = self.operator.coefficients(c);
+        if guarded {
+            self.counters.guarded += 1;
+            match self.config.collapse {
+                CollapseKind::Tc => (1.0, -1.0),
+                _ => (1.0, beta),
+            }
+        } else {
+            (e, beta)
+        }
+    }
+
+    fn body(&self, i: usize, image_velocity: DVec3) -> Body {
+        let p = &self.particles;
+        Body::with_inertia(
+            p.vel[i] + image_velocity,
+            p.omega[i],
+            p.mass[i],
+            p.inertia[i],
+            p.radius[i],
+        )
+    }
+
+    fn store(&mut self, i: usize, b: &Body, image_velocity: DVec3) {
+        self.particles.vel[i] = b.vel - image_velocity;
+        self.particles.omega[i] = b.omega;
+        self.count[i] = self.count[i].wrapping_add(1);
+        self.last_collision[i] = self.time;
+    }
+
+    fn pair_collision(&mut self, i: usize, j: usize) {
+        self.sync(i);
+        self.sync(j);
+        let s = self
+            .domain
+            .separation(self.particles.pos[i], self.particles.pos[j]);
+        let n = s.delta.normalize();
+        let mut a = self.body(i, DVec3::ZERO);
+        let mut b = self.body(j, s.image_velocity);
+        let c = Contact::new(&a, &b, n);
+        if c.v_n < 0.0 {
+            let (e, beta) = self.coefficients(&c, i, Some(j));
+            let jb = c.impulse(e, beta);
+            apply(&mut a, &mut b, n, jb);
+            self.store(i, &a, DVec3::ZERO);
+            self.store(j, &b, s.image_velocity);
+            self.interval.virial += outer(s.delta, jb);
+            self.interval.collisions += 1;
+            self.counters.collisions += 1;
+        } else {
+            // Grazing pair that round-off turned away: nothing happens.
+            self.counters.stale += 1;
+        }
+        self.predict(i);
+        self.predict(j);
+    }
+
+    fn wall_collision(&mut self, i: usize, w: usize) {
+        self.sync(i);
+        let n = self.domain.walls[w].outward_normal();
+        let mut a = self.body(i, DVec3::ZERO);
+        let mut wall = Body::wall();
+        let c = Contact::new(&a, &wall, n);
+        if c.v_n < 0.0 {
+            let (e, beta) = self.coefficients(&c, i, None);
+            apply(&mut a, &mut wall, n, c.impulse(e, beta));
+            self.store(i, &a, DVec3::ZERO);
+            self.counters.wall_collisions += 1;
+        } else {
+            self.counters.stale += 1;
+        }
+        self.predict(i);
+    }
+
+    fn cross(&mut self, i: usize, axis: usize, up: bool) {
+        self.sync(i);
+        self.cells.remove(i);
+        let mut c = self.cells.of[i];
+        let n = self.cells.n[axis] as u32;
+        let l = self.domain.lengths();
+        let p = &mut self.particles;
+        let wrapped = if up { c[axis] + 1 == n } else { c[axis] == 0 };
+        c[axis] = if up {
+            (c[axis] + 1) % n
+        } else {
+            (c[axis] + n - 1) % n
+        };
+        if wrapped {
+            let sign = if up { -1.0 } else { 1.0 };
+            p.pos[i][axis] += sign * l[axis];
+            if let (1, Some(le)) = (axis, self.domain.lees_edwards) {
+                // Leaving through the top re-enters at the bottom shifted back by the offset,
+                // with v_x reduced by γ̇ L_y (DESIGN.md §2); the reverse through the bottom.
+                let x = &mut p.pos[i].x;
+                *x += sign * le.offset;
+                *x -= ((*x - self.domain.lo.x) / l.x).floor() * l.x;
+                p.vel[i].x += sign * le.shear_rate * l.y;
+                c[0] = self.cells.coordinate(*x, 0);
+            }
+        }
+        self.cells.insert(i, c);
+        self.counters.cell_crossings += 1;
+        self.predict(i);
+    }
+
+    fn take_sample(&mut self) {
+        for i in 0..self.particles.len() {
+            self.sync(i);
+        }
+        let v = self.domain.volume();
+        let p = &self.particles;
+        let n = p.len().max(1) as f64;
+        let dt = self.time - self.interval.start;
+        let kinetic: DMat3 = (0..p.len())
+            .map(|i| p.mass[i] * outer(self.peculiar(i), self.peculiar(i)))
+            .fold(DMat3::ZERO, |a, b| a + b)
+            * (1.0 / v);
+        let (temperature, rotational_temperature) = self.temperatures();
+        let frequency = 2.0 * self.interval.collisions as f64 / (n * dt);
+        let before = self.counters.collisions - self.interval.collisions;
+        let elapsed = self.interval.start - self.start_time;
+        if before > 0 && frequency > self.config.alarm_ratio * 2.0 * before as f64 / (n * elapsed) {
+            self.counters.collapse_alarms += 1;
+        }
+        self.samples.push(Sample {
+            time: self.time,
+            interval: dt,
+            kinetic,
+            collisional: self.interval.virial * (1.0 / (v * dt)),
+            temperature,
+            rotational_temperature,
+            collision_frequency: frequency,
+        });
+        self.interval = Interval {
+            start: self.time,
+            ..Default::default()
+        };
+        self.next_sample = self.time + self.config.sample_interval;
+    }
+
+    /// Runs until `collisions` more pair collisions have happened (to the event that makes
+    /// the count), or simulated time `t_max`, whichever comes first; returns the time.
+    pub fn run_collisions(&mut self, collisions: u64, t_max: f64) -> f64 {
+        let target = self.counters.collisions + collisions;
+        self.run(t_max, |e| e.counters.collisions >= target);
+        self.time
+    }
+
+    fn run(&mut self, t_end: f64, stop: impl Fn(&Self) -> bool) {
+        while !stop(self) {
+            let (i, ev) = self.calendar.first().unwrap_or((0, Event::NEVER));
+            if self.next_sample <= t_end && self.next_sample < ev.time {
+                self.set_time(self.next_sample);
+                self.take_sample();
+                continue;
+            }
+            if ev.time > t_end {
+                self.set_time(t_end);
+                break;
+            }
+            self.set_time(ev.time);
+            match ev.kind {
+                EventKind::Pair { partner, count } => {
+                    let j = partner as usize;
+                    if self.count[j] == count {
+                        self.pair_collision(i, j);
+                    } else {
+                        self.counters.stale += 1;
+                        self.predict(i);
+                    }
+                }
+                EventKind::Wall { wall } => self.wall_collision(i, wall as usize),
+                EventKind::Cell { axis, up } => self.cross(i, axis as usize, up),
+                EventKind::Horizon => {
+                    self.counters.horizons += 1;
+                    self.predict(i);
+                }
+            }
+        }
+        for i in 0..self.particles.len() {
+            self.sync(i);
+        }
+    }
+}
+
+impl Engine for HardEngine {
+    fn name(&self) -> &'static str {
+        "hard"
+    }
+
+    fn time(&self) -> f64 {
+        self.time
+    }
+
+    fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    fn domain(&self) -> &Domain {
+        &self.domain
+    }
+
+    fn advance_to(&mut self, t: f64) {
+        if t > self.time {
+            self.run(t, |_| false);
+        }
+    }
+
+    fn thermo(&self) -> Vec<(&'static str, f64)> {
+        let (t, t_rot) = self.temperatures();
+        let last = self.samples.last();
+        let c = &self.counters;
+        vec![
+            ("time", self.time),
+            ("collisions", c.collisions as f64),
+            ("events", c.events() as f64),
+            ("temperature", t),
+            ("rotational_temperature", t_rot),
+            ("pressure", last.map_or(f64::NAN, |s| s.mean_pressure())),
+            (
+                "collision_frequency",
+                last.map_or(f64::NAN, |s| s.collision_frequency),
+            ),
+            (
+                "guarded_fraction",
+                c.guarded as f64 / (c.collisions + c.wall_collisions).max(1) as f64,
+            ),
+            ("collapse_alarms", c.collapse_alarms as f64),
+        ]
+    }
+}
