@@ -74,6 +74,7 @@ struct Interval {
     start: f64,
     virial: DMat3,
     collisions: u64,
+    wall_collisions: u64,
 }
 
 /// The event-driven hard-sphere engine. Serialises completely (calendar included), so a
@@ -425,6 +426,7 @@ impl HardEngine {
             apply(&mut a, &mut wall, n, c.impulse(e, beta));
             self.store(i, &a, DVec3::ZERO);
             self.counters.wall_collisions += 1;
+            self.interval.wall_collisions += 1;
         } else {
             self.counters.stale += 1;
         }
@@ -476,9 +478,11 @@ impl HardEngine {
             * (1.0 / v);
         let (temperature, rotational_temperature) = self.temperatures();
         let frequency = 2.0 * self.interval.collisions as f64 / (n * dt);
-        let before = self.counters.collisions - self.interval.collisions;
+        // The alarm compares all collisions (walls included) per unit time with the mean so far.
+        let now = self.interval.collisions + self.interval.wall_collisions;
+        let before = self.counters.collisions + self.counters.wall_collisions - now;
         let elapsed = self.interval.start - self.start_time;
-        if before > 0 && frequency > self.config.alarm_ratio * 2.0 * before as f64 / (n * elapsed) {
+        if before > 0 && now as f64 / dt > self.config.alarm_ratio * before as f64 / elapsed {
             self.counters.collapse_alarms += 1;
         }
         self.samples.push(Sample {

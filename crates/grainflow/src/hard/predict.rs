@@ -42,18 +42,22 @@ pub fn gap_closing_time(s0: f64, u: f64, a: f64) -> Option<f64> {
     if a == 0.0 {
         return (u > 0.0).then(|| s0 / u);
     }
-    // Roots of ½ a τ² + u τ − s0 = 0; the closing one has a τ + u = +√disc.
+    // Roots of ½ a τ² + u τ − s0 = 0; the closing one is τ = (−u + √disc)/a, written as
+    // 2 s0/(u + √disc) when u > 0 to avoid cancellation.
     let disc = u * u + 2.0 * a * s0;
     if disc < 0.0 {
-        return None;
+        // Only possible with the gap already (slightly) closed and the sphere drifting
+        // away: it turns round at τ = −u/a while still touching if pulled back (a > 0).
+        return (a > 0.0).then(|| (-u / a).max(0.0));
     }
-    let q = u + disc.sqrt();
-    if q <= 0.0 {
-        // a < 0 with u ≤ 0: the only root (if any) is the one where the gap opens.
+    let t = if u > 0.0 {
+        2.0 * s0 / (u + disc.sqrt())
+    } else if a > 0.0 {
+        (-u + disc.sqrt()) / a
+    } else {
         return None;
-    }
-    let t = 2.0 * s0 / q;
-    (t >= 0.0).then_some(t)
+    };
+    Some(t.max(0.0))
 }
 
 /// Position and velocity after a flight of duration `dt` under acceleration `g`.
