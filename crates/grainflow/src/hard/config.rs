@@ -139,7 +139,7 @@ impl HardConfig {
         check_range("beta", self.beta, Range::Closed(-1.0, 1.0))?;
         check_range("collapse_time", self.collapse_time, Range::NonNegative)?;
         check_range("collapse_speed", self.collapse_speed, Range::NonNegative)?;
-        if !(self.alarm_ratio > 1.0) {
+        if self.alarm_ratio.is_nan() || self.alarm_ratio <= 1.0 {
             return Err(InvalidParameter::new(
                 "alarm_ratio",
                 self.alarm_ratio,

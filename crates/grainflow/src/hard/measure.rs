@@ -12,6 +12,8 @@
 use glam::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 
+use crate::{Domain, Particles};
+
 /// One measurement over the interval that ends at `time`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Sample {
@@ -135,6 +137,57 @@ pub fn outer(a: DVec3, b: DVec3) -> DMat3 {
     DMat3::from_cols(a * b.x, a * b.y, a * b.z)
 }
 
+/// Clustering measure (Fig. 25-10): the variance over a coarse `grid`³ of cells of the
+/// local solid fraction, each sphere's volume counted in the cell of its centre. A uniform
+/// (Poisson) arrangement gives about ν v_s / V_cell with v_s one sphere's volume; clusters
+/// raise it.
+pub fn solid_fraction_variance(p: &Particles, domain: &Domain, grid: usize) -> f64 {
+    let l = domain.lengths();
+    let cell_volume = domain.volume() / (grid * grid * grid) as f64;
+    let mut nu = vec![0.0; grid * grid * grid];
+    for (x, r) in p.pos.iter().zip(&p.radius) {
+        let c = ((*x - domain.lo) / l * grid as f64)
+            .floor()
+            .clamp(DVec3::ZERO, DVec3::splat((grid - 1) as f64));
+        let k = (c.z as usize * grid + c.y as usize) * grid + c.x as usize;
+        nu[k] += 4.0 / 3.0 * std::f64::consts::PI * r.powi(3) / cell_volume;
+    }
+    let mean = nu.iter().sum::<f64>() / nu.len() as f64;
+    nu.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / nu.len() as f64
+}
+
+/// Radial distribution function g(r) at `bins` bin centres up to `r_max` (below half the
+/// shortest periodic length), from all nearest-image pair distances (O(N²); for analysis).
+pub fn radial_distribution(
+    p: &Particles,
+    domain: &Domain,
+    r_max: f64,
+    bins: usize,
+) -> Vec<(f64, f64)> {
+    let n = p.len();
+    let dr = r_max / bins as f64;
+    let mut h = vec![0u64; bins];
+    for i in 0..n {
+        for j in i + 1..n {
+            let r = domain.separation(p.pos[i], p.pos[j]).delta.length();
+            if r < r_max {
+                h[(r / dr) as usize] += 1;
+            }
+        }
+    }
+    let density = n as f64 / domain.volume();
+    (0..bins)
+        .map(|k| {
+            let (r0, r1) = (k as f64 * dr, (k + 1) as f64 * dr);
+            let shell = 4.0 / 3.0 * std::f64::consts::PI * (r1.powi(3) - r0.powi(3));
+            (
+                0.5 * (r0 + r1),
+                2.0 * h[k] as f64 / (n as f64 * density * shell),
+            )
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -149,6 +202,28 @@ mod tests {
         // Two blocks 0,0,0 and 1,1,1: block means 0 and 1, s.e. = sqrt(0.5/2) = 0.5.
         let e = block_average(&[0.0, 0.0, 0.0, 1.0, 1.0, 1.0], 2);
         assert!((e.stderr - 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn uniform_lattice_has_no_solid_fraction_variance_and_a_first_shell() {
+        let (p, d) = crate::hard::bench::simple_cubic(8, 0.3, 0.0, 0.0, 1);
+        // 8 lattice sites per axis, 4 coarse cells per axis: 8 spheres in every cell.
+        assert!(solid_fraction_variance(&p, &d, 4) < 1e-24);
+        let a = (std::f64::consts::PI / 1.8).cbrt();
+        let g = radial_distribution(&p, &d, 1.525 * a, 30);
+        // Six neighbours at distance a: the bin holding a carries all of them.
+        let k = 19; // a / dr = 19.67
+        let dr = 1.525 * a / 30.0;
+        let shell = 4.0 / 3.0
+            * std::f64::consts::PI
+            * (((k + 1) as f64 * dr).powi(3) - (k as f64 * dr).powi(3));
+        let expect = 6.0 / (512.0 / d.volume() * shell);
+        assert!(
+            (g[k].1 - expect).abs() < 1e-9 * expect,
+            "{} vs {expect}",
+            g[k].1
+        );
+        assert_eq!(g[k - 1].1, 0.0);
     }
 
     #[test]
