@@ -1,9 +1,10 @@
 //! The event-driven engine: spheres jump from event to event.
 //!
 //! State: every sphere's position and velocity are stored at its own last event time
-//! (`local_time`), so an event touches only the spheres it involves; [`HardEngine::advance_to`]
-//! brings all of them to the requested time before returning, so [`Engine::particles`] is
-//! always current. Each sphere has one pending event in the [`Calendar`]; processing it:
+//! (a `Flight`, one cache line per sphere for the prediction loop), so an event touches
+//! only the spheres it involves; [`HardEngine::advance_to`] brings all of them to the
+//! requested time and copies them into the [`Particles`] before returning, so
+//! [`Engine::particles`] is always current. Each sphere has one pending event in the [`Calendar`]; processing it:
 //!
 //! | event | action |
 //! |---|---|
@@ -68,6 +69,20 @@ impl Counters {
     }
 }
 
+/// A sphere's free flight since its last event: what the prediction loop reads.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[repr(C, align(64))]
+struct Flight {
+    /// Position at time `t`.
+    x: DVec3,
+    /// Velocity at time `t`.
+    v: DVec3,
+    /// Time of the sphere's last event.
+    t: f64,
+    /// Radius.
+    r: f64,
+}
+
 /// What accumulates between two samples.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 struct Interval {
@@ -89,7 +104,7 @@ pub struct HardEngine {
     start_time: f64,
     offset0: f64,
     horizon: f64,
-    local_time: Vec<f64>,
+    flight: Vec<Flight>,
     count: Vec<u32>,
     last_collision: Vec<f64>,
     cells: Cells,
@@ -134,7 +149,14 @@ impl HardEngine {
             start_time: 0.0,
             offset0: domain.lees_edwards.map_or(0.0, |le| le.offset),
             horizon,
-            local_time: vec![0.0; n],
+            flight: (0..n)
+                .map(|i| Flight {
+                    x: particles.pos[i],
+                    v: particles.vel[i],
+                    t: 0.0,
+                    r: particles.radius[i],
+                })
+                .collect(),
             count: vec![0; n],
             last_collision: vec![f64::NEG_INFINITY; n],
             cells,
@@ -236,22 +258,25 @@ impl HardEngine {
     /// Position and velocity of sphere `i` at the engine's current time.
     #[inline]
     fn position_now(&self, i: usize) -> (DVec3, DVec3) {
-        let p = &self.particles;
-        fly(
-            p.pos[i],
-            p.vel[i],
-            self.domain.gravity,
-            self.time - self.local_time[i],
-        )
+        let f = &self.flight[i];
+        fly(f.x, f.v, self.domain.gravity, self.time - f.t)
     }
 
     #[inline]
     fn sync(&mut self, i: usize) {
-        if self.local_time[i] != self.time {
+        if self.flight[i].t != self.time {
             let (x, v) = self.position_now(i);
-            self.particles.pos[i] = x;
-            self.particles.vel[i] = v;
-            self.local_time[i] = self.time;
+            let f = &mut self.flight[i];
+            (f.x, f.v, f.t) = (x, v, self.time);
+        }
+    }
+
+    /// Brings every sphere to the current time and copies the state into the particles.
+    fn sync_all(&mut self) {
+        for i in 0..self.flight.len() {
+            self.sync(i);
+            self.particles.pos[i] = self.flight[i].x;
+            self.particles.vel[i] = self.flight[i].v;
         }
     }
 
@@ -267,8 +292,7 @@ impl HardEngine {
     /// Predicts the next event of sphere `i` (brought to the current time) and files it.
     fn predict(&mut self, i: usize) {
         self.sync(i);
-        let p = &self.particles;
-        let (x, v, r) = (p.pos[i], p.vel[i], p.radius[i]);
+        let Flight { x, v, r, .. } = self.flight[i];
         let g = self.domain.gravity;
         let c = self.cells.of[i];
         let mut best = (f64::INFINITY, EventKind::Horizon);
@@ -311,30 +335,32 @@ impl HardEngine {
             if j == i {
                 return;
             }
-            let (xj, vj) = fly(p.pos[j], p.vel[j], g, self.time - self.local_time[j]);
+            let fj = &self.flight[j];
+            let (xj, vj) = fly(fj.x, fj.v, g, self.time - fj.t);
             let mut d = xj - x;
             let mut dv = vj - v;
             d.y += f64::from(image.shift[1]) * l.y;
             d.z += f64::from(image.shift[2]) * l.z;
-            let sigma = r + p.radius[j];
-            let kind = EventKind::Pair {
-                partner: j as u32,
-                count: self.count[j],
-            };
-            if image.sheared {
+            let sigma = r + fj.r;
+            let t = if image.sheared {
                 let wy = f64::from(image.shift[1]);
                 d.x += wy * offset;
                 d.x -= (d.x / l.x).round() * l.x;
                 dv.x += wy * jump;
-                for k in [-1.0, 0.0, 1.0] {
-                    offer(
-                        pair_time(d + DVec3::new(k * l.x, 0.0, 0.0), dv, sigma),
-                        kind,
-                    );
-                }
+                [-1.0, 0.0, 1.0]
+                    .into_iter()
+                    .filter_map(|k| pair_time(d + DVec3::new(k * l.x, 0.0, 0.0), dv, sigma))
+                    .reduce(f64::min)
             } else {
                 d.x += f64::from(image.shift[0]) * l.x;
-                offer(pair_time(d, dv, sigma), kind);
+                pair_time(d, dv, sigma)
+            };
+            if let Some(t) = t.filter(|&t| t < best.0) {
+                let kind = EventKind::Pair {
+                    partner: j as u32,
+                    count: self.count[j],
+                };
+                best = (t, kind);
             }
         });
         if self.cells.on_sheared_face(c[1]) && self.horizon < best.0 {
@@ -373,7 +399,7 @@ impl HardEngine {
     fn body(&self, i: usize, image_velocity: DVec3) -> Body {
         let p = &self.particles;
         Body::with_inertia(
-            p.vel[i] + image_velocity,
+            self.flight[i].v + image_velocity,
             p.omega[i],
             p.mass[i],
             p.inertia[i],
@@ -382,7 +408,7 @@ impl HardEngine {
     }
 
     fn store(&mut self, i: usize, b: &Body, image_velocity: DVec3) {
-        self.particles.vel[i] = b.vel - image_velocity;
+        self.flight[i].v = b.vel - image_velocity;
         self.particles.omega[i] = b.omega;
         self.count[i] = self.count[i].wrapping_add(1);
         self.last_collision[i] = self.time;
@@ -391,9 +417,7 @@ impl HardEngine {
     fn pair_collision(&mut self, i: usize, j: usize) {
         self.sync(i);
         self.sync(j);
-        let s = self
-            .domain
-            .separation(self.particles.pos[i], self.particles.pos[j]);
+        let s = self.domain.separation(self.flight[i].x, self.flight[j].x);
         let n = s.delta.normalize();
         let mut a = self.body(i, DVec3::ZERO);
         let mut b = self.body(j, s.image_velocity);
@@ -439,7 +463,7 @@ impl HardEngine {
         let mut c = self.cells.of[i];
         let n = self.cells.n[axis] as u32;
         let l = self.domain.lengths();
-        let p = &mut self.particles;
+        let f = &mut self.flight[i];
         let wrapped = if up { c[axis] + 1 == n } else { c[axis] == 0 };
         c[axis] = if up {
             (c[axis] + 1) % n
@@ -448,14 +472,14 @@ impl HardEngine {
         };
         if wrapped {
             let sign = if up { -1.0 } else { 1.0 };
-            p.pos[i][axis] += sign * l[axis];
+            f.x[axis] += sign * l[axis];
             if let (1, Some(le)) = (axis, self.domain.lees_edwards) {
                 // Leaving through the top re-enters at the bottom shifted back by the offset,
                 // with v_x reduced by γ̇ L_y (DESIGN.md §2); the reverse through the bottom.
-                let x = &mut p.pos[i].x;
+                let x = &mut f.x.x;
                 *x += sign * le.offset;
                 *x -= ((*x - self.domain.lo.x) / l.x).floor() * l.x;
-                p.vel[i].x += sign * le.shear_rate * l.y;
+                f.v.x += sign * le.shear_rate * l.y;
                 c[0] = self.cells.coordinate(*x, 0);
             }
         }
@@ -465,9 +489,7 @@ impl HardEngine {
     }
 
     fn take_sample(&mut self) {
-        for i in 0..self.particles.len() {
-            self.sync(i);
-        }
+        self.sync_all();
         let v = self.domain.volume();
         let p = &self.particles;
         let n = p.len().max(1) as f64;
@@ -540,9 +562,7 @@ impl HardEngine {
                 }
             }
         }
-        for i in 0..self.particles.len() {
-            self.sync(i);
-        }
+        self.sync_all();
     }
 }
 
