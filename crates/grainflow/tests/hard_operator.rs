@@ -287,3 +287,22 @@ fn config_ranges_and_toml() {
         assert_eq!(cfg.validate().unwrap_err().key, key);
     }
 }
+
+/// The `[hard]` tables shipped in examples/hard parse and validate.
+#[test]
+fn example_hard_tables_are_valid() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/hard");
+    let mut seen = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let text = std::fs::read_to_string(&path).unwrap();
+            let value: toml::Table = toml::from_str(&text).unwrap();
+            let hard: HardConfig = value["hard"].clone().try_into().unwrap();
+            hard.validate()
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            seen += 1;
+        }
+    }
+    assert!(seen >= 3);
+}
