@@ -152,3 +152,41 @@ impl Calendar {
         self.place(k, i);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pops_in_time_order_after_arbitrary_updates() {
+        let n = 200;
+        let mut c = Calendar::new(n);
+        let mut x: u64 = 12345;
+        let mut rand = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x % 10_000) as f64 / 100.0
+        };
+        for _ in 0..5 {
+            for i in 0..n {
+                let time = rand();
+                c.set(
+                    i,
+                    Event {
+                        time,
+                        kind: EventKind::Horizon,
+                    },
+                );
+            }
+        }
+        let mut expect: Vec<(f64, usize)> = (0..n).map(|i| (c.event(i).time, i)).collect();
+        expect.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        for (t, i) in expect {
+            let (j, ev) = c.first().unwrap();
+            assert_eq!((j, ev.time), (i, t));
+            c.set(j, Event::NEVER);
+        }
+        assert_eq!(c.first().unwrap().1.time, f64::INFINITY);
+    }
+}
