@@ -54,12 +54,22 @@ impl Event {
     };
 }
 
-/// Indexed min-heap of the spheres' pending events.
+/// Indexed min-heap of the spheres' pending events. The heap holds (time, sphere) pairs
+/// inline, so a sift walks one contiguous array; `slot` finds a sphere's heap position.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Calendar {
     events: Vec<Event>,
-    heap: Vec<u32>,
+    heap: Vec<(f64, u32)>,
     slot: Vec<u32>,
+}
+
+#[inline]
+fn less(a: (f64, u32), b: (f64, u32)) -> bool {
+    match a.0.total_cmp(&b.0) {
+        std::cmp::Ordering::Less => true,
+        std::cmp::Ordering::Greater => false,
+        std::cmp::Ordering::Equal => a.1 < b.1,
+    }
 }
 
 impl Calendar {
@@ -67,7 +77,7 @@ impl Calendar {
     pub fn new(n: usize) -> Self {
         Calendar {
             events: vec![Event::NEVER; n],
-            heap: (0..n as u32).collect(),
+            heap: (0..n as u32).map(|i| (f64::INFINITY, i)).collect(),
             slot: (0..n as u32).collect(),
         }
     }
@@ -77,7 +87,7 @@ impl Calendar {
     pub fn first(&self) -> Option<(usize, Event)> {
         self.heap
             .first()
-            .map(|&i| (i as usize, self.events[i as usize]))
+            .map(|&(_, i)| (i as usize, self.events[i as usize]))
     }
 
     /// The pending event of sphere `i`.
@@ -89,67 +99,56 @@ impl Calendar {
     /// Replaces the pending event of sphere `i`.
     #[inline]
     pub fn set(&mut self, i: usize, ev: Event) {
-        let old = self.events[i].time;
-        self.events[i] = ev;
         let k = self.slot[i] as usize;
-        if ev.time.total_cmp(&old).is_lt() {
-            self.sift_up(k);
+        let old = self.heap[k];
+        self.events[i] = ev;
+        let new = (ev.time, i as u32);
+        if less(new, old) {
+            self.sift_up(k, new);
         } else {
-            self.sift_down(k);
+            self.sift_down(k, new);
         }
     }
 
     #[inline]
-    fn less(&self, a: u32, b: u32) -> bool {
-        let (ta, tb) = (self.events[a as usize].time, self.events[b as usize].time);
-        match ta.total_cmp(&tb) {
-            std::cmp::Ordering::Less => true,
-            std::cmp::Ordering::Greater => false,
-            std::cmp::Ordering::Equal => a < b,
-        }
+    fn place(&mut self, k: usize, e: (f64, u32)) {
+        self.heap[k] = e;
+        self.slot[e.1 as usize] = k as u32;
     }
 
-    #[inline]
-    fn place(&mut self, k: usize, i: u32) {
-        self.heap[k] = i;
-        self.slot[i as usize] = k as u32;
-    }
-
-    fn sift_up(&mut self, mut k: usize) {
-        let i = self.heap[k];
+    fn sift_up(&mut self, mut k: usize, e: (f64, u32)) {
         while k > 0 {
             let p = (k - 1) / 2;
             let parent = self.heap[p];
-            if !self.less(i, parent) {
+            if !less(e, parent) {
                 break;
             }
             self.place(k, parent);
             k = p;
         }
-        self.place(k, i);
+        self.place(k, e);
     }
 
-    fn sift_down(&mut self, mut k: usize) {
+    fn sift_down(&mut self, mut k: usize, e: (f64, u32)) {
         let n = self.heap.len();
-        let i = self.heap[k];
         loop {
             let l = 2 * k + 1;
             if l >= n {
                 break;
             }
             let r = l + 1;
-            let c = if r < n && self.less(self.heap[r], self.heap[l]) {
+            let c = if r < n && less(self.heap[r], self.heap[l]) {
                 r
             } else {
                 l
             };
-            if !self.less(self.heap[c], i) {
+            if !less(self.heap[c], e) {
                 break;
             }
             self.place(k, self.heap[c]);
             k = c;
         }
-        self.place(k, i);
+        self.place(k, e);
     }
 }
 
