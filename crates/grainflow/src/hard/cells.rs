@@ -151,9 +151,17 @@ impl Cells {
     }
 
     /// Calls `f(j, image)` for every sphere j in the neighbour cells of cell `c` (its own
-    /// cell included), with the periodic image of j's cell that is adjacent to `c`.
+    /// cell included), with the periodic image of j's cell that is adjacent to `c`. With
+    /// `layer = Some((axis, d))` only the cells at offset d along `axis` are visited (the
+    /// layer a sphere gains by crossing into `c`; a whole sheared row is still visited whole).
     #[inline]
-    pub fn for_each_neighbour(&self, c: [u32; 3], mut f: impl FnMut(usize, Image)) {
+    pub fn for_each_neighbour(
+        &self,
+        c: [u32; 3],
+        layer: Option<(usize, i64)>,
+        mut f: impl FnMut(usize, Image),
+    ) {
+        let skip = |axis: usize, d: i64| layer.is_some_and(|(a, dl)| a == axis && d != dl);
         let n = self.n;
         let step = |a: usize, d: i64| -> Option<(u32, i8)> {
             let k = c[a] as i64 + d;
@@ -166,10 +174,16 @@ impl Cells {
             }
         };
         for dz in -1..=1 {
+            if skip(2, dz) {
+                continue;
+            }
             let Some((cz, wz)) = step(2, dz) else {
                 continue;
             };
             for dy in -1..=1 {
+                if skip(1, dy) {
+                    continue;
+                }
                 let Some((cy, wy)) = step(1, dy) else {
                     continue;
                 };
@@ -191,6 +205,9 @@ impl Cells {
                     }
                 } else {
                     for dx in -1..=1 {
+                        if skip(0, dx) {
+                            continue;
+                        }
                         if let Some((cx, wx)) = step(0, dx) {
                             visit(cx, wx);
                         }

@@ -109,6 +109,8 @@ pub struct HardEngine {
     last_collision: Vec<f64>,
     cells: Cells,
     calendar: Calendar,
+    /// Each sphere's earliest pair event from its last scan (NEVER when none).
+    best_pair: Vec<Event>,
     counters: Counters,
     interval: Interval,
     next_sample: f64,
@@ -161,6 +163,7 @@ impl HardEngine {
             last_collision: vec![f64::NEG_INFINITY; n],
             cells,
             calendar: Calendar::new(n),
+            best_pair: vec![Event::NEVER; n],
             counters: Counters::default(),
             interval: Interval::default(),
             next_sample: config.sample_interval,
@@ -238,13 +241,14 @@ impl HardEngine {
         let mut worst: f64 = 0.0;
         for i in 0..p.len() {
             let xi = self.position_now(i).0;
-            self.cells.for_each_neighbour(self.cells.of[i], |j, _| {
-                if j > i {
-                    let d = self.domain.separation(xi, self.position_now(j).0).delta;
-                    let sigma = p.radius[i] + p.radius[j];
-                    worst = worst.max((sigma - d.length()) / sigma);
-                }
-            });
+            self.cells
+                .for_each_neighbour(self.cells.of[i], None, |j, _| {
+                    if j > i {
+                        let d = self.domain.separation(xi, self.position_now(j).0).delta;
+                        let sigma = p.radius[i] + p.radius[j];
+                        worst = worst.max((sigma - d.length()) / sigma);
+                    }
+                });
         }
         worst
     }
@@ -291,6 +295,15 @@ impl HardEngine {
 
     /// Predicts the next event of sphere `i` (brought to the current time) and files it.
     fn predict(&mut self, i: usize) {
+        self.predict_scan(i, None);
+    }
+
+    /// [`Self::predict`], scanning only the neighbour layer `layer` = (axis, ±1) for pairs
+    /// when the sphere just crossed into its cell along that axis and its stored best pair
+    /// event is still valid. That is enough: every old neighbour collides no earlier than
+    /// the stored best unless its course changed, and then it predicted itself against this
+    /// sphere. A stale stored pair falls back to the full scan.
+    fn predict_scan(&mut self, i: usize, layer: Option<(usize, i64)>) {
         self.sync(i);
         let Flight { x, v, r, .. } = self.flight[i];
         let g = self.domain.gravity;
@@ -326,12 +339,21 @@ impl HardEngine {
                 EventKind::Wall { wall: w as u32 },
             );
         }
+        let stored = self.best_pair[i];
+        let layer = layer.filter(|_| match stored.kind {
+            EventKind::Pair { partner, count } => self.count[partner as usize] == count,
+            _ => true,
+        });
+        let mut pair = match layer {
+            Some(_) => (stored.time - self.time, stored.kind),
+            None => (f64::INFINITY, EventKind::Horizon),
+        };
         let l = self.domain.lengths();
         let (offset, jump) = self
             .domain
             .lees_edwards
             .map_or((0.0, 0.0), |le| (le.offset, le.shear_rate * l.y));
-        self.cells.for_each_neighbour(c, |j, image: Image| {
+        self.cells.for_each_neighbour(c, layer, |j, image: Image| {
             if j == i {
                 return;
             }
@@ -355,14 +377,21 @@ impl HardEngine {
                 d.x += f64::from(image.shift[0]) * l.x;
                 pair_time(d, dv, sigma)
             };
-            if let Some(t) = t.filter(|&t| t < best.0) {
+            if let Some(t) = t.filter(|&t| t < pair.0) {
                 let kind = EventKind::Pair {
                     partner: j as u32,
                     count: self.count[j],
                 };
-                best = (t, kind);
+                pair = (t, kind);
             }
         });
+        self.best_pair[i] = Event {
+            time: self.time + pair.0,
+            kind: pair.1,
+        };
+        if pair.0 < best.0 {
+            best = pair;
+        }
         if self.cells.on_sheared_face(c[1]) && self.horizon < best.0 {
             best = (self.horizon, EventKind::Horizon);
         }
@@ -485,7 +514,9 @@ impl HardEngine {
         }
         self.cells.insert(i, c);
         self.counters.cell_crossings += 1;
-        self.predict(i);
+        // A sheared face row has another stencil; there (and after a sheared wrap) scan all.
+        let layer = (!self.cells.on_sheared_face(c[1])).then_some((axis, if up { 1 } else { -1 }));
+        self.predict_scan(i, layer);
     }
 
     fn take_sample(&mut self) {
