@@ -93,7 +93,8 @@ struct Interval {
 }
 
 /// The event-driven hard-sphere engine. Serialises completely (calendar included), so a
-/// checkpoint resumes bit for bit.
+/// checkpoint resumes bit for bit. Use a binary format (postcard): pending event times and
+/// "never collided" marks are ±∞, which JSON cannot hold.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct HardEngine {
     particles: Particles,
