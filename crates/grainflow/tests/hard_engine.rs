@@ -243,9 +243,28 @@ fn refuses_bad_starts() {
     p.push(DVec3::new(1.5, 1.0, 1.0), DVec3::ZERO, 0.5, 1.0, 0);
     let err = HardEngine::new(p.clone(), d.clone(), elastic()).unwrap_err();
     assert_eq!(err.key, "particles");
+    let err = HardEngine::new(Particles::default(), d.clone(), elastic()).unwrap_err();
+    assert_eq!(err.key, "particles");
     d.hi = DVec3::splat(2.5);
     let err = HardEngine::new(p, d, elastic()).unwrap_err();
     assert_eq!(err.key, "domain.lengths");
+}
+
+/// A dilute gas in a huge box gets wider cells (at most ~16 per sphere) instead of an
+/// enormous grid, and still runs without overlaps and conserving energy.
+#[test]
+fn huge_box_caps_the_cell_grid() {
+    let (mut p, _) = simple_cubic(4, 0.3, 1.0, 0.0, 2);
+    let d = Domain::new(DVec3::ZERO, DVec3::splat(1000.0), [true; 3], 0);
+    for x in &mut p.pos {
+        *x *= 100.0;
+    }
+    let e0 = p.kinetic_energy();
+    let mut e = HardEngine::new(p, d, elastic()).unwrap();
+    e.advance_to(2000.0);
+    assert!(e.counters().cell_crossings > 0);
+    assert!(e.max_overlap() < OVERLAP_TOL);
+    assert!((e.particles().kinetic_energy() - e0).abs() < 1e-12 * e0);
 }
 
 /// DESIGN.md §4's collapse trap: 108 frictional spheres (e = 0.8, μ = 0.5, β0 = 0.3)

@@ -48,15 +48,20 @@ impl Cells {
     /// Errors (as a message) when a periodic axis has room for fewer than 3 cells.
     pub fn new(domain: &Domain, min_size: f64, pos: &[DVec3]) -> Result<Self, String> {
         let l = domain.lengths();
+        // At most about 16 cells per sphere: a dilute gas in a huge box gets wider cells.
+        let cap = 16.0 * pos.len() as f64 + 1000.0;
+        let volume_cells = (l.x / min_size) * (l.y / min_size) * (l.z / min_size);
+        let widen = (volume_cells / cap).cbrt().max(1.0);
         let mut n = [1usize; 3];
         for a in 0..3 {
-            n[a] = ((l[a] / min_size).floor() as usize).clamp(1, 1 << 20);
-            if domain.periodic[a] && n[a] < 3 {
+            if domain.periodic[a] && l[a] < 3.0 * min_size {
                 return Err(format!(
                     "periodic length {} along axis {a} is below 3 sphere diameters ({min_size})",
                     l[a]
                 ));
             }
+            let floor = if domain.periodic[a] { 3 } else { 1 };
+            n[a] = ((l[a] / (min_size * widen)).floor() as usize).max(floor);
         }
         let size = DVec3::new(l.x / n[0] as f64, l.y / n[1] as f64, l.z / n[2] as f64);
         let mut cells = Cells {

@@ -135,6 +135,18 @@ impl HardEngine {
             ));
         }
         let n = particles.len();
+        if n == 0
+            || particles
+                .radius
+                .iter()
+                .any(|r| !(r.is_finite() && *r > 0.0))
+        {
+            return Err(InvalidParameter::new(
+                "particles",
+                format!("{n} spheres"),
+                "needs at least one sphere, every radius finite and > 0",
+            ));
+        }
         let diameter = 2.0 * particles.max_radius();
         // A hair wider than a diameter, so round-off at a face never hides a contact.
         let cells = Cells::new(&domain, diameter * (1.0 + 1e-9), &particles.pos)
@@ -213,7 +225,8 @@ impl HardEngine {
         averages(&self.samples, self.config.blocks)
     }
 
-    /// Drops the samples taken so far (after equilibration) and starts a fresh interval.
+    /// Drops the samples taken so far (after equilibration), zeroes the counters and starts
+    /// a fresh interval; the state and the calendar are untouched.
     pub fn reset_measurements(&mut self) {
         self.samples.clear();
         self.interval = Interval {
