@@ -336,3 +336,31 @@ fn fcc_trap_under_shear_reaches_strain_3() {
     assert!(c.collisions - c0.collisions > 5000, "{c:?}");
     assert!(later < 0.005, "guarded fraction after strain 0.5: {later}");
 }
+
+/// The low-speed guard on the same Zeno ball: once the impact speed falls below v_min the
+/// bounces are elastic, so the ball keeps bouncing with an apex of at most v_min²/(2g)
+/// and the collision count stays finite.
+#[test]
+fn low_speed_guard_keeps_a_small_elastic_bounce() {
+    let mut d = Domain::new(DVec3::ZERO, DVec3::splat(4.0), [true, true, false], 0);
+    d.gravity = DVec3::new(0.0, 0.0, -1.0);
+    let mut p = Particles::default();
+    p.push(DVec3::new(2.0, 2.0, 1.5), DVec3::ZERO, 0.5, 1.0, 0);
+    let v_min = 0.05;
+    let cfg = HardConfig {
+        collapse: CollapseKind::LowSpeed,
+        collapse_speed: v_min,
+        ..HardConfig::smooth(0.5)
+    };
+    let mut e = HardEngine::new(p, d, cfg).unwrap();
+    let mut apex: f64 = 0.0;
+    for k in 1..=200 {
+        e.advance_to(5.0 + 0.025 * k as f64);
+        apex = apex.max(e.particles().pos[0].z - 0.5);
+    }
+    let c = e.counters();
+    assert!(c.guarded > 10 && c.wall_collisions < 1000, "{c:?}");
+    // The last inelastic bounce leaves at e × (speed ≥ v_min), after which speed < v_min.
+    assert!(apex <= v_min * v_min / 2.0 * (1.0 + 1e-9), "apex {apex}");
+    assert!(apex > 0.0);
+}
