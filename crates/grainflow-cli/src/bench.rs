@@ -13,20 +13,36 @@ const CASES: &[(&str, &str)] = &[(
     include_str!("../../../examples/bench/gas-32k.toml"),
 )];
 
+/// The event-driven cases, run by collision count (`hard::bench`).
+const HARD_CASES: &[&str] = &["hard-gas-1m", "hard-shear-110k"];
+
 /// Arguments of `grainflow bench`.
 #[derive(Args)]
 pub struct BenchArgs {
-    /// Benchmark name (e.g. gas-32k).
+    /// Benchmark name (e.g. gas-32k, hard-gas-1m).
     name: String,
     /// Runs to take the median of.
     #[arg(long, default_value_t = 1)]
     repeat: usize,
+    /// Hard cases only: lattice side instead of the standard one (scaling studies).
+    #[arg(long)]
+    side: Option<usize>,
+    /// Hard cases only: collisions instead of the standard count.
+    #[arg(long)]
+    collisions: Option<u64>,
 }
 
 /// Runs `grainflow bench`.
 pub fn run(args: &BenchArgs) -> grainflow::Result<ExitCode> {
+    if HARD_CASES.contains(&args.name.as_str()) {
+        return Ok(run_hard(args));
+    }
     let Some((name, text)) = CASES.iter().find(|(n, _)| *n == args.name) else {
-        let names: Vec<&str> = CASES.iter().map(|(n, _)| *n).collect();
+        let names: Vec<&str> = CASES
+            .iter()
+            .map(|(n, _)| *n)
+            .chain(HARD_CASES.iter().copied())
+            .collect();
         eprintln!(
             "error: unknown benchmark `{}`; available: {}",
             args.name,
@@ -72,4 +88,38 @@ pub fn run(args: &BenchArgs) -> grainflow::Result<ExitCode> {
     );
     let _ = std::fs::remove_dir_all(&out);
     Ok(ExitCode::SUCCESS)
+}
+
+/// Runs a hard-sphere case `repeat` times and prints collisions/s and events/s.
+fn run_hard(args: &BenchArgs) -> ExitCode {
+    let mut rates = Vec::new();
+    for run in 0..args.repeat.max(1) {
+        match grainflow::hard::bench::run_benchmark(&args.name, args.side, args.collisions) {
+            Ok(r) => {
+                println!(
+                    "{} run {}: {} spheres, {} collisions, {:.3e} collisions/s, {:.3e} events/s ({:.2} s, 1 thread)",
+                    args.name,
+                    run + 1,
+                    r.spheres,
+                    r.collisions,
+                    r.collisions_per_second,
+                    r.events_per_second,
+                    r.wall_seconds
+                );
+                rates.push(r.collisions_per_second);
+            }
+            Err(message) => {
+                eprintln!("error: {message}");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    rates.sort_by(f64::total_cmp);
+    println!(
+        "{}: median {:.3e} collisions/s over {} runs",
+        args.name,
+        rates[rates.len() / 2],
+        rates.len()
+    );
+    ExitCode::SUCCESS
 }

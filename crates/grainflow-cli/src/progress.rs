@@ -40,8 +40,17 @@ impl Reporter {
     /// Shows one progress report.
     pub fn report(&mut self, p: &Progress) {
         let message = format!(
-            "step {} · t = {:.4e} / {:.4e} · {:.3e} particle-steps/s",
-            p.step, p.time, p.end_time, p.throughput
+            "{} {} · t = {:.4e} / {:.4e} · {:.3e} {}",
+            if p.unit == "collisions/s" {
+                "collisions"
+            } else {
+                "step"
+            },
+            p.step,
+            p.time,
+            p.end_time,
+            p.throughput,
+            p.unit
         );
         match self {
             Reporter::Bar(bar) => {

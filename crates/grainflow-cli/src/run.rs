@@ -65,8 +65,15 @@ pub fn run(args: &RunArgs) -> grainflow::Result<ExitCode> {
     reporter.finish();
     if !args.quiet {
         let s = &outcome.summary;
+        let (rate, unit) = match s["collisions_per_second"].as_f64() {
+            Some(r) => (r, "collisions/s"),
+            None => (
+                s["particle_steps_per_second"].as_f64().unwrap_or(0.0),
+                "particle-steps/s",
+            ),
+        };
         eprintln!(
-            "{} {} spheres, t = {:.4e}, {:.1} s wall, {:.3e} particle-steps/s → {}",
+            "{} {} spheres, t = {:.4e}, {:.1} s wall, {:.3e} {unit} → {}",
             if outcome.interrupted {
                 "interrupted:"
             } else {
@@ -75,7 +82,7 @@ pub fn run(args: &RunArgs) -> grainflow::Result<ExitCode> {
             s["particles"],
             s["simulated_time"].as_f64().unwrap_or(0.0),
             s["wall_seconds"].as_f64().unwrap_or(0.0),
-            s["particle_steps_per_second"].as_f64().unwrap_or(0.0),
+            rate,
             args.out.display()
         );
         if outcome.interrupted {

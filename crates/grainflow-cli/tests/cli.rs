@@ -166,3 +166,49 @@ fn unknown_benchmark_lists_the_known_ones() {
     let dir = tempfile::tempdir().unwrap();
     assert_user_error(&grainflow(&["bench", "gas-1"], dir.path()), &["gas-32k"]);
 }
+
+#[test]
+fn hard_scenario_runs_the_event_driven_engine() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example("hard/fig25_10.toml"))
+        .unwrap()
+        .replace("time = 90.0", "time = 2.0");
+    std::fs::write(dir.path().join("hard.toml"), text).unwrap();
+    let out = grainflow(&["run", "hard.toml", "--out", "h", "-q"], dir.path());
+    assert!(out.status.success(), "{}", stderr(&out));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("h/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["engine"], "hard");
+    assert!(summary["collisions"].as_u64().unwrap() > 1000);
+    assert!(
+        summary["stress_star"]["xy"]["value"].as_f64().unwrap() > 0.0,
+        "forward shear has −P_xy > 0"
+    );
+}
+
+#[test]
+fn out_of_range_hard_parameter_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example("hard/fig25_10.toml"))
+        .unwrap()
+        .replace("restitution = 0.01", "restitution = 0.0");
+    std::fs::write(dir.path().join("bad-hard.toml"), text).unwrap();
+    assert_user_error(
+        &grainflow(&["run", "bad-hard.toml"], dir.path()),
+        &["bad-hard.toml", "hard.restitution", "0"],
+    );
+}
+
+#[test]
+fn out_of_range_collision_study_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example("collide/fig25-3_restitution.toml")).unwrap();
+    let bad = text.replacen("loading = ", "loading = -", 1);
+    assert_ne!(bad, text, "the study has a `loading` key to spoil");
+    std::fs::write(dir.path().join("bad-study.toml"), bad).unwrap();
+    assert_user_error(
+        &grainflow(&["collide", "bad-study.toml", "-o", "c"], dir.path()),
+        &["bad-study.toml", "loading"],
+    );
+}

@@ -10,6 +10,8 @@
 //! `snapshots.pvd` + `snapshot.*.vtu` + `box.vtu` (ParaView), `dump.*.lammpstrj` (OVITO).
 
 use crate::error::{Error, Result};
+use crate::hard::measure::Estimate;
+use crate::hard::HardEngine;
 use crate::io::vtk::PvdCollection;
 use crate::io::{checkpoint, dump, numbered_file_name, summary, thermo::ThermoTable, vtk};
 use crate::scenario::{Built, EngineKind, Interval, SnapshotFormat};
@@ -25,13 +27,15 @@ use std::time::Instant;
 pub enum AnyEngine {
     /// Time-driven soft spheres.
     Soft(Box<SoftEngine>),
+    /// Event-driven hard spheres.
+    Hard(Box<HardEngine>),
 }
 
 impl AnyEngine {
     /// Builds the engine the scenario asks for.
-    pub fn from_built(built: &Built) -> Self {
-        match built.run.engine {
-            EngineKind::Soft | EngineKind::Hard => AnyEngine::Soft(Box::new(SoftEngine::new(
+    pub fn from_built(built: &Built) -> Result<Self> {
+        Ok(match built.run.engine {
+            EngineKind::Soft => AnyEngine::Soft(Box::new(SoftEngine::new(
                 built.particles.clone(),
                 built.domain.clone(),
                 built.laws.clone(),
@@ -40,35 +44,67 @@ impl AnyEngine {
                     skin: built.run.skin,
                 },
             ))),
-        }
+            EngineKind::Hard => AnyEngine::Hard(Box::new(
+                HardEngine::new(
+                    built.particles.clone(),
+                    built.domain.clone(),
+                    built.hard.clone(),
+                )
+                .map_err(|invalid| Error::Invalid {
+                    path: built.source.clone(),
+                    invalid,
+                })?,
+            )),
+        })
     }
 
     /// The engine behind the common interface.
     pub fn engine(&self) -> &dyn Engine {
         match self {
             AnyEngine::Soft(e) => e.as_ref(),
+            AnyEngine::Hard(e) => e.as_ref(),
         }
     }
 
     fn engine_mut(&mut self) -> &mut dyn Engine {
         match self {
             AnyEngine::Soft(e) => e.as_mut(),
+            AnyEngine::Hard(e) => e.as_mut(),
         }
     }
 
-    /// Simulated time between progress reports: about [`CHUNK_WORK`] particle-steps.
-    fn chunk_time(&self, _end: f64) -> f64 {
+    /// Simulated time between progress reports: about [`CHUNK_WORK`] particle-steps for
+    /// the soft engine, a [`HARD_CHUNKS`]th of the run for the hard one.
+    fn chunk_time(&self, end: f64) -> f64 {
         match self {
             AnyEngine::Soft(e) => {
                 (CHUNK_WORK / e.particles().len().max(1) as f64).ceil() * e.settings().dt
             }
+            AnyEngine::Hard(_) => end / HARD_CHUNKS,
         }
     }
 
-    /// Work done so far in the engine's own unit (particle-steps for the soft engine).
+    /// Work done so far in the engine's own unit: particle-steps (soft), collisions (hard).
     fn work(&self) -> f64 {
         match self {
             AnyEngine::Soft(e) => e.step_count() as f64 * e.particles().len() as f64,
+            AnyEngine::Hard(e) => e.counters().collisions as f64,
+        }
+    }
+
+    /// The unit of [`AnyEngine::work`] per second.
+    fn work_unit(&self) -> &'static str {
+        match self {
+            AnyEngine::Soft(_) => "particle-steps/s",
+            AnyEngine::Hard(_) => "collisions/s",
+        }
+    }
+
+    /// Steps taken (soft) or snapshot-numbering events (hard: collisions so far).
+    fn step_count(&self) -> u64 {
+        match self {
+            AnyEngine::Soft(e) => e.step_count(),
+            AnyEngine::Hard(e) => e.counters().collisions,
         }
     }
 }
@@ -95,10 +131,12 @@ pub struct Progress {
     pub time: f64,
     /// Simulated time at the end.
     pub end_time: f64,
-    /// Steps taken (soft engine; 0 otherwise).
+    /// Steps taken (soft engine) or collisions (hard engine).
     pub step: u64,
-    /// Particle-steps per wall second in this part of the run.
+    /// Work per wall second in this part of the run, in [`Progress::unit`].
     pub throughput: f64,
+    /// "particle-steps/s" (soft) or "collisions/s" (hard).
+    pub unit: &'static str,
 }
 
 /// How a run is carried out.
@@ -125,8 +163,11 @@ pub struct RunReport {
 /// Name of the checkpoint file in the output directory.
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
 
-/// Target wall time between progress reports, in particle-steps.
+/// Work between progress reports of the soft engine, in particle-steps.
 const CHUNK_WORK: f64 = 2.0e5;
+
+/// Progress reports over a hard-sphere run.
+const HARD_CHUNKS: f64 = 200.0;
 
 fn interval_time(interval: Interval, dt: f64) -> Option<f64> {
     match interval {
@@ -146,7 +187,7 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
         s.work_before = s.engine.work();
         s
     } else {
-        let engine = AnyEngine::from_built(built);
+        let engine = AnyEngine::from_built(built)?;
         RunState {
             engine,
             thermo: ThermoTable::new(),
@@ -234,15 +275,14 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
 
 fn progress(state: &RunState, end_time: f64, started: Instant) -> Progress {
     let e = state.engine.engine();
-    let step = match &state.engine {
-        AnyEngine::Soft(s) => s.step_count(),
-    };
+    let step = state.engine.step_count();
     let elapsed = started.elapsed().as_secs_f64().max(1e-9);
     Progress {
         time: e.time(),
         end_time,
         step,
         throughput: (state.engine.work() - state.work_before) / elapsed,
+        unit: state.engine.work_unit(),
     }
 }
 
@@ -274,9 +314,7 @@ fn record(
                         .add(&out.join("snapshots.pvd"), e.time(), &name)?;
                 }
                 SnapshotFormat::Dump => {
-                    let step = match &state.engine {
-                        AnyEngine::Soft(s) => s.step_count(),
-                    };
+                    let step = state.engine.step_count();
                     let name = numbered_file_name("dump", step, "lammpstrj");
                     dump::write_lammps_dump(&out.join(name), e.particles(), e.domain(), step)?;
                 }
@@ -293,6 +331,27 @@ fn save(state: &mut RunState, out: &Path, wall_seconds: f64, fingerprint: u64) -
 
 fn solid_fraction(p: &Particles, volume: f64) -> f64 {
     p.solid_volume() / volume
+}
+
+/// Non-dimensional stresses P/(ρ_s σ² γ̇²) of the chapter's §25.6, with xy = −P_xy* (the
+/// shear stress, positive in forward shear), each with its standard error. ρ_s is the
+/// density of the first sphere's material and σ the mean diameter.
+fn stress_star(
+    pressure: &[[Estimate; 3]; 3],
+    built: &Built,
+    p: &Particles,
+    rate: f64,
+) -> serde_json::Value {
+    let rho = built.materials[p.material[0] as usize].density;
+    let sigma = 2.0 * p.radius.iter().sum::<f64>() / p.len() as f64;
+    let scale = rho * sigma * sigma * rate * rate;
+    let entry = |e: Estimate, sign: f64| serde_json::json!({ "value": sign * e.mean / scale, "error": e.stderr / scale });
+    serde_json::json!({
+        "xx": entry(pressure[0][0], 1.0),
+        "yy": entry(pressure[1][1], 1.0),
+        "zz": entry(pressure[2][2], 1.0),
+        "xy": entry(pressure[0][1], -1.0),
+    })
 }
 
 fn summarise(state: &RunState, built: &Built, wall: f64, interrupted: bool) -> serde_json::Value {
@@ -321,6 +380,30 @@ fn summarise(state: &RunState, built: &Built, wall: f64, interrupted: bool) -> s
             map.insert(
                 "particle_steps_per_second".into(),
                 (work / wall.max(1e-9)).into(),
+            );
+        }
+        AnyEngine::Hard(h) => {
+            let c = h.counters();
+            let work = state.engine.work() - state.work_before;
+            map.insert("collisions".into(), c.collisions.into());
+            map.insert("events".into(), c.events().into());
+            map.insert(
+                "collisions_per_second".into(),
+                (work / wall.max(1e-9)).into(),
+            );
+            map.insert("guarded_collisions".into(), c.guarded.into());
+            map.insert("collapse_alarms".into(), c.collapse_alarms.into());
+            let averages = h.averages();
+            let rate = e.domain().shear_rate();
+            if rate != 0.0 {
+                map.insert(
+                    "stress_star".into(),
+                    stress_star(&averages.pressure, built, p, rate),
+                );
+            }
+            map.insert(
+                "averages".into(),
+                serde_json::to_value(averages).unwrap_or_default(),
             );
         }
     }

@@ -112,8 +112,11 @@ fn interrupted_and_resumed_run_matches_a_straight_run_bit_for_bit() {
     let (a, b) = (load_state(straight.path()), load_state(split.path()));
     assert_eq!(a.engine.engine().time(), 3000.0 * 1e-4);
     assert_eq!(a.engine.engine().particles(), b.engine.engine().particles());
-    let contacts = |s: &RunState| match &s.engine {
-        grainflow::run::AnyEngine::Soft(e) => e.pair_contacts(),
+    let contacts = |s: &RunState| {
+        let grainflow::run::AnyEngine::Soft(e) = &s.engine else {
+            panic!("a soft scenario runs the soft engine")
+        };
+        e.pair_contacts()
     };
     assert!(contacts(&a)
         .iter()

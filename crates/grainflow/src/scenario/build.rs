@@ -41,6 +41,8 @@ pub struct Built {
     pub output: OutputSettings,
     /// `[hard]`.
     pub hard: HardConfig,
+    /// The file the scenario came from, for messages about it.
+    pub source: std::path::PathBuf,
 }
 
 /// A particle set checked and ready to place.
@@ -370,6 +372,9 @@ pub fn build(spec: &ScenarioSpec) -> Result<Built, InvalidParameter> {
         .map_err(|e| e.within("run"))?;
     let output = spec.output.settings(&run).map_err(|e| e.within("output"))?;
     validate::periodic_lengths(&domain, max_diameter, run.skin)?;
+    if run.engine == EngineKind::Hard {
+        spec.hard.validate().map_err(|e| e.within("hard"))?;
+    }
     if run.engine == EngineKind::Soft && !run.force_timestep {
         timestep::check(run.timestep, &particles, &domain, &laws, &materials)
             .map_err(|e| e.within("run"))?;
@@ -382,5 +387,6 @@ pub fn build(spec: &ScenarioSpec) -> Result<Built, InvalidParameter> {
         run,
         output,
         hard: spec.hard.clone(),
+        source: std::path::PathBuf::new(),
     })
 }

@@ -106,10 +106,12 @@ impl Scenario {
 
     /// Checks every value and builds the initial state.
     pub fn build(&self) -> Result<Built> {
-        build::build(&self.spec).map_err(|invalid| Error::Invalid {
+        let mut built = build::build(&self.spec).map_err(|invalid| Error::Invalid {
             path: self.path.clone(),
             invalid,
-        })
+        })?;
+        built.source = self.path.clone();
+        Ok(built)
     }
 }
 
