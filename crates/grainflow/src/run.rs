@@ -213,6 +213,7 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
         )?;
     }
     let started = Instant::now();
+    let wall = || wall_before + started.elapsed().as_secs_f64();
     let mut on_progress = options.on_progress;
     let mut interrupted = false;
     let next = |t: f64, every: Option<f64>| {
@@ -241,12 +242,7 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
             record(&mut state, out, built, thermo, snapshot)?;
         }
         if hit(checkpoint_dt) {
-            save(
-                &mut state,
-                out,
-                wall_before + started.elapsed().as_secs_f64(),
-                fingerprint,
-            )?;
+            save(&mut state, out, wall(), fingerprint)?;
         }
         if let Some(report) = on_progress.as_deref_mut() {
             report(&progress(&state, end, started));
@@ -259,12 +255,7 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
             break;
         }
     }
-    save(
-        &mut state,
-        out,
-        wall_before + started.elapsed().as_secs_f64(),
-        fingerprint,
-    )?;
+    save(&mut state, out, wall(), fingerprint)?;
     let summary = summarise(&state, built, started.elapsed().as_secs_f64(), interrupted);
     summary::write_json(&out.join("summary.json"), &summary)?;
     Ok(RunReport {

@@ -194,6 +194,14 @@ mod tests {
         p
     }
 
+    fn pairs(list: &VerletList) -> Vec<(u32, u32)> {
+        list.first
+            .iter()
+            .copied()
+            .zip(list.second.iter().copied())
+            .collect()
+    }
+
     #[test]
     fn cell_list_finds_exactly_the_brute_force_pairs() {
         let mut periodic = Domain::new(
@@ -204,13 +212,7 @@ mod tests {
         );
         let p = random_gas(&periodic, 400);
         let list = VerletList::build(&p, &periodic, 0.3);
-        let got: Vec<_> = list
-            .first
-            .iter()
-            .copied()
-            .zip(list.second.iter().copied())
-            .collect();
-        assert_eq!(got, brute_force(&p, &periodic, 0.3));
+        assert_eq!(pairs(&list), brute_force(&p, &periodic, 0.3));
         // Lees–Edwards images at an awkward offset.
         periodic.periodic = [true; 3];
         periodic.walls.clear();
@@ -219,13 +221,7 @@ mod tests {
             offset: 2.37,
         });
         let list = VerletList::build(&p, &periodic, 0.3);
-        let got: Vec<_> = list
-            .first
-            .iter()
-            .copied()
-            .zip(list.second.iter().copied())
-            .collect();
-        assert_eq!(got, brute_force(&p, &periodic, 0.3));
+        assert_eq!(pairs(&list), brute_force(&p, &periodic, 0.3));
     }
 
     #[test]
