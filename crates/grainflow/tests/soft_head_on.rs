@@ -156,5 +156,9 @@ fn sphere_wall_impact_sees_the_wall_as_infinite_mass_and_radius() {
     assert!((tc / theory - 1.0).abs() < 0.01, "{tc} vs {theory}");
     let vz = eng.particles().vel[0].z;
     assert!((vz / v - 1.0).abs() < 1e-4, "rebound speed {vz}");
-    println!("wall: t_c/theory − 1 = {:+.3e}, rebound/impact − 1 = {:+.3e}", tc / theory - 1.0, vz / v - 1.0);
+    println!(
+        "wall: t_c/theory − 1 = {:+.3e}, rebound/impact − 1 = {:+.3e}",
+        tc / theory - 1.0,
+        vz / v - 1.0
+    );
 }

@@ -41,5 +41,8 @@ fn floor_force_equals_total_weight_once_settled() {
     let f = eng.wall_forces()[floor];
     let rel = (f - weight).length() / weight.length();
     assert!(rel < 0.005, "floor force {f} vs weight {weight}: {rel}");
-    println!("floor force / weight − 1 = {:+.3e} (kinetic energy per mass {ke:.2e})", f.z / weight.z - 1.0);
+    println!(
+        "floor force / weight − 1 = {:+.3e} (kinetic energy per mass {ke:.2e})",
+        f.z / weight.z - 1.0
+    );
 }

@@ -35,6 +35,17 @@ pub struct PairContact {
     pub history: ContactHistory,
 }
 
+/// A sphere–wall contact, as reported to measurement.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallContact {
+    /// The sphere.
+    pub particle: usize,
+    /// Index of the wall in `Domain::walls`.
+    pub wall: usize,
+    /// Force on the sphere from the last evaluation.
+    pub force: DVec3,
+}
+
 /// Time-driven DEM of soft spheres (chapter §25.3–25.4).
 ///
 /// Each step is velocity Verlet for translation and rotation: half kick with the old forces,
@@ -268,6 +279,22 @@ impl SoftEngine {
                     force: self.pair_slots.get(k).map_or(DVec3::ZERO, |s| s.force),
                     history: self.history[k],
                 })
+            })
+            .collect()
+    }
+
+    /// Sphere–wall contacts now touching, sphere by sphere.
+    pub fn wall_contacts(&self) -> Vec<WallContact> {
+        let nw = self.domain.walls.len();
+        self.wall_slots
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.force != DVec3::ZERO)
+            .map(|(k, s)| WallContact {
+                particle: k / nw,
+                wall: k % nw,
+                // The slot holds the force on the wall.
+                force: -s.force,
             })
             .collect()
     }

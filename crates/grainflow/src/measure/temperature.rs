@@ -1,0 +1,40 @@
+//! Granular temperature, translational and rotational.
+
+use super::peculiar_velocity;
+use crate::{Domain, Particles};
+use serde::{Deserialize, Serialize};
+
+/// Granular temperatures of a set of spheres.
+///
+/// Translational: T = ⟨m c²⟩ / (3 ⟨m⟩), with c the peculiar velocity (DESIGN.md §2).
+/// Rotational: T_rot = ⟨I ω²⟩ / (3 ⟨m⟩), so that both are energy per degree of freedom
+/// divided by the mean mass and agree under equipartition.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Temperature {
+    /// Translational granular temperature T.
+    pub translational: f64,
+    /// Rotational granular temperature T_rot.
+    pub rotational: f64,
+}
+
+impl Temperature {
+    /// Measures both temperatures of `particles` in `domain` (zero for no spheres).
+    pub fn measure(particles: &Particles, domain: &Domain) -> Self {
+        let total_mass = particles.total_mass();
+        if total_mass <= 0.0 {
+            return Self::default();
+        }
+        let p = particles;
+        let (trans, rot) = (0..p.len()).fold((0.0, 0.0), |(t, r), i| {
+            let c = peculiar_velocity(domain, p.pos[i], p.vel[i]);
+            (
+                t + p.mass[i] * c.length_squared(),
+                r + p.inertia[i] * p.omega[i].length_squared(),
+            )
+        });
+        Temperature {
+            translational: trans / (3.0 * total_mass),
+            rotational: rot / (3.0 * total_mass),
+        }
+    }
+}
