@@ -8,10 +8,20 @@ use std::path::Path;
 use std::process::ExitCode;
 
 /// The benchmark scenarios shipped under `examples/bench/`.
-const CASES: &[(&str, &str)] = &[(
-    "gas-32k",
-    include_str!("../../../examples/bench/gas-32k.toml"),
-)];
+const CASES: &[(&str, &str)] = &[
+    (
+        "gas-32k",
+        include_str!("../../../examples/bench/gas-32k.toml"),
+    ),
+    (
+        "shear-32k",
+        include_str!("../../../examples/bench/shear-32k.toml"),
+    ),
+    (
+        "shear-1m",
+        include_str!("../../../examples/bench/shear-1m.toml"),
+    ),
+];
 
 /// Arguments of `grainflow bench`.
 #[derive(Args)]
