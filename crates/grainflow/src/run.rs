@@ -12,6 +12,7 @@
 use crate::error::{Error, Result};
 use crate::io::vtk::PvdCollection;
 use crate::io::{checkpoint, dump, numbered_file_name, summary, thermo::ThermoTable, vtk};
+use crate::measure::{MeasurementSeries, Sample};
 use crate::scenario::{Built, EngineKind, Interval, SnapshotFormat};
 use crate::soft::{SoftEngine, SoftSettings};
 use crate::{Engine, Particles};
@@ -65,6 +66,13 @@ impl AnyEngine {
         }
     }
 
+    /// Pressure tensor and temperatures of the current state.
+    fn measure(&self) -> Sample {
+        match self {
+            AnyEngine::Soft(e) => Sample::soft(e),
+        }
+    }
+
     /// Work done so far in the engine's own unit (particle-steps for the soft engine).
     fn work(&self) -> f64 {
         match self {
@@ -80,6 +88,8 @@ pub struct RunState {
     pub engine: AnyEngine,
     /// Thermo rows so far.
     pub thermo: ThermoTable,
+    /// Stress and temperature sampled with every thermo row.
+    pub measurements: MeasurementSeries,
     /// Snapshots written so far.
     pub snapshots: PvdCollection,
     /// Wall-clock seconds spent in earlier parts of the run.
@@ -150,6 +160,7 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
         RunState {
             engine,
             thermo: ThermoTable::new(),
+            measurements: MeasurementSeries::default(),
             snapshots: PvdCollection::new(),
             wall_seconds: 0.0,
             work_before: 0.0,
@@ -256,7 +267,11 @@ fn record(
 ) -> Result<()> {
     let e = state.engine.engine();
     if thermo {
-        state.thermo.push(&e.thermo());
+        let sample = state.engine.measure();
+        let mut row = e.thermo();
+        row.extend(sample.thermo_columns());
+        state.measurements.push(sample);
+        state.thermo.push(&row);
         state.thermo.write(&out.join("thermo.csv"))?;
     }
     if snapshot {
@@ -324,6 +339,7 @@ fn summarise(state: &RunState, built: &Built, wall: f64, interrupted: bool) -> s
             );
         }
     }
+    map.extend(state.measurements.summary(p, e.domain().shear_rate()));
     let last: serde_json::Map<String, serde_json::Value> = e
         .thermo()
         .into_iter()

@@ -5,10 +5,12 @@
 //! a profile with another origin would add a constant to c_x and inflate P_xx and T.
 
 pub mod average;
+pub mod series;
 pub mod stress;
 pub mod temperature;
 
 pub use average::{block_average, BlockAverage};
+pub use series::{MeasurementSeries, Sample};
 pub use stress::PressureTensor;
 pub use temperature::Temperature;
 
