@@ -1,0 +1,158 @@
+//! Lees–Edwards simple shear of soft, inelastic, frictional spheres (DESIGN.md §2):
+//! conserved peculiar momentum, a linear mean velocity profile of slope γ̇, the sign of
+//! the shear stress, and which part of eq. 25.6 dominates in dilute and dense flow.
+
+mod common;
+
+use common::*;
+use glam::{DMat3, DVec3};
+use grainflow::domain::LeesEdwards;
+use grainflow::measure::stress::entry;
+use grainflow::measure::{peculiar_velocity, PressureTensor};
+use grainflow::soft::SoftEngine;
+use grainflow::Engine;
+
+const RATE: f64 = 1.0;
+
+/// n³ unit spheres on a simple cubic lattice at solid fraction `nu`, random velocities of
+/// scale 0.5 γ̇ d on top of the streaming profile, e = 0.7, μ = 0.5, k = 2·10⁴.
+fn sheared_gas(n: usize, nu: f64, seed: u64) -> SoftEngine {
+    let a = (std::f64::consts::PI / (6.0 * nu)).cbrt();
+    let (mut p, mut d) = lattice_gas(n, a, 0.5 * RATE, seed);
+    d.lees_edwards = Some(LeesEdwards {
+        shear_rate: RATE,
+        offset: 0.0,
+    });
+    for i in 0..p.len() {
+        p.vel[i] += d.streaming_velocity(p.pos[i]);
+    }
+    engine(p, d, linear_law(2e4, 0.7, 0.5), 2e-4, 0.2)
+}
+
+/// Σ m c, the momentum of the peculiar velocities.
+fn peculiar_momentum(eng: &SoftEngine) -> DVec3 {
+    let (p, d) = (eng.particles(), eng.domain());
+    (0..p.len())
+        .map(|i| p.mass[i] * peculiar_velocity(d, p.pos[i], p.vel[i]))
+        .sum()
+}
+
+#[test]
+fn peculiar_momentum_is_conserved_across_the_sheared_faces() {
+    // Σ m v_x itself jumps by m γ̇ L_y whenever a sphere crosses a sheared face; what the
+    // images conserve is Σ m c (with Σ m v_y = 0, Σ m y only changes at crossings).
+    let mut eng = sheared_gas(7, 0.3, 3);
+    let scale: f64 = eng.particles().mass.iter().sum::<f64>() * RATE;
+    // What one sphere crossing the top face changes Σ m v_x by.
+    let jump = eng.particles().mass[0] * RATE * eng.domain().lengths().y;
+    let c0 = peculiar_momentum(&eng);
+    let v0 = eng.particles().momentum();
+    let mut lab_change: f64 = 0.0;
+    for _ in 0..40 {
+        eng.advance_to(eng.time() + 0.05);
+        lab_change = lab_change.max((eng.particles().momentum().x - v0.x).abs());
+    }
+    let drift = (peculiar_momentum(&eng) - c0).length() / scale;
+    println!(
+        "peculiar momentum drift {drift:.3e} (per total mass × γ̇); lab Σ m v_x moved by up to {:.2} m γ̇ L_y",
+        lab_change / jump
+    );
+    assert!(drift < 1e-12, "peculiar momentum drift {drift}");
+    assert!(
+        lab_change > 0.5 * jump,
+        "spheres must cross the sheared faces for the test to mean anything"
+    );
+    let p = eng.particles().momentum();
+    assert!(p.y.abs() < 1e-12 * scale && p.z.abs() < 1e-12 * scale);
+}
+
+#[test]
+fn mean_velocity_profile_is_linear_with_slope_of_the_shear_rate() {
+    // 512 spheres at ν = 0.4 sheared to a strain of 6, profile averaged over strain 2–6.
+    let mut eng = sheared_gas(8, 0.4, 5);
+    let l = eng.domain().lengths().y;
+    let bins = 8;
+    let mut sum = vec![0.0; bins];
+    let mut count = vec![0.0; bins];
+    let mut pressure = DMat3::ZERO;
+    let mut samples = 0.0;
+    eng.advance_to(2.0 / RATE);
+    while eng.time() < 6.0 / RATE - 1e-9 {
+        eng.advance_to(eng.time() + 0.02 / RATE);
+        let p = eng.particles();
+        for (x, v) in p.pos.iter().zip(&p.vel) {
+            let b = (((x.y - eng.domain().lo.y) / l * bins as f64) as usize).min(bins - 1);
+            sum[b] += v.x;
+            count[b] += 1.0;
+        }
+        pressure += PressureTensor::soft(&eng).total();
+        samples += 1.0;
+    }
+    // Least-squares line through the bin means at the bin centres.
+    let yc = eng.domain().centre().y;
+    let pts: Vec<(f64, f64)> = (0..bins)
+        .map(|b| {
+            let y = eng.domain().lo.y + (b as f64 + 0.5) * l / bins as f64;
+            (y - yc, sum[b] / count[b])
+        })
+        .collect();
+    let n = bins as f64;
+    let (my, mu) = pts
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (y, u)| (a + y / n, b + u / n));
+    let slope = pts.iter().map(|(y, u)| (y - my) * (u - mu)).sum::<f64>()
+        / pts.iter().map(|(y, _)| (y - my).powi(2)).sum::<f64>();
+    let worst = pts
+        .iter()
+        .map(|(y, u)| (u - RATE * y).abs())
+        .fold(0.0, f64::max);
+    let pxy = entry(&pressure, 0, 1) / samples;
+    println!(
+        "slope {slope:.5} (γ̇ = {RATE}), intercept {mu:.2e}, largest bin deviation {:.2e} γ̇ L_y, P_xy {pxy:.4e}",
+        worst / (RATE * l)
+    );
+    assert!((slope / RATE - 1.0).abs() < 0.02, "slope {slope}");
+    assert!(
+        mu.abs() < 0.02 * RATE * l,
+        "mean velocity at the centre {mu}"
+    );
+    // Forward shear: P_xy < 0 (DESIGN.md §2).
+    assert!(pxy < 0.0, "P_xy = {pxy}");
+}
+
+fn trace(m: &DMat3) -> f64 {
+    (0..3).map(|i| entry(m, i, i)).sum()
+}
+
+/// Time-averaged kinetic and contact traces over strain 1–3.
+fn traces(nu: f64) -> (f64, f64) {
+    let mut eng = sheared_gas(6, nu, 9);
+    eng.advance_to(1.0 / RATE);
+    let (mut kin, mut con, mut n) = (0.0, 0.0, 0.0);
+    while eng.time() < 3.0 / RATE - 1e-9 {
+        eng.advance_to(eng.time() + 0.02 / RATE);
+        let p = PressureTensor::soft(&eng);
+        kin += trace(&p.kinetic);
+        con += trace(&p.contact);
+        n += 1.0;
+    }
+    (kin / n, con / n)
+}
+
+#[test]
+fn dilute_flow_is_kinetic_and_dense_flow_collisional() {
+    // Kinetic theory: P_contact / P_kinetic ≈ 2 (1 + e) ν g₀(ν), about 0.2 at ν = 0.05 and
+    // about 10 at ν = 0.5.
+    let (kin, con) = traces(0.05);
+    println!(
+        "ν = 0.05: kinetic {kin:.4e}, contact {con:.4e}, ratio {:.3}",
+        con / kin
+    );
+    assert!(con < 0.5 * kin);
+    let (kin, con) = traces(0.5);
+    println!(
+        "ν = 0.5: kinetic {kin:.4e}, contact {con:.4e}, ratio {:.3}",
+        con / kin
+    );
+    assert!(con > 2.0 * kin);
+}
