@@ -121,6 +121,7 @@ fn interrupted_and_resumed_run_matches_a_straight_run_bit_for_bit() {
     assert_eq!(contacts(&a), contacts(&b));
     let csv = |d: &Path| std::fs::read_to_string(d.join("thermo.csv")).unwrap();
     assert_eq!(csv(straight.path()), csv(split.path()));
+    assert_eq!(a.measurements, b.measurements);
     assert_eq!(
         std::fs::read_to_string(straight.path().join("snapshots.pvd")).unwrap(),
         std::fs::read_to_string(split.path().join("snapshots.pvd")).unwrap()

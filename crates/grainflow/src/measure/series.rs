@@ -147,3 +147,51 @@ impl MeasurementSeries {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    fn sample(time: f64, pxy: f64) -> Sample {
+        let mut contact = DMat3::from_diagonal(DVec3::new(2.0, 3.0, 4.0));
+        contact.col_mut(1)[0] = pxy;
+        Sample {
+            time,
+            pressure: PressureTensor {
+                kinetic: DMat3::from_diagonal(DVec3::splat(0.5)),
+                contact,
+            },
+            temperature: Temperature {
+                translational: 0.25,
+                rotational: 0.125,
+            },
+        }
+    }
+
+    #[test]
+    fn second_half_is_averaged_and_scaled_by_density_diameter_and_rate() {
+        // Samples before t = 5 carry a P_xy that must not enter the average.
+        let series = MeasurementSeries {
+            samples: (0..=10)
+                .map(|k| sample(k as f64, if k < 5 { -100.0 } else { -1.0 }))
+                .collect(),
+        };
+        assert_eq!(series.averaged().len(), 6);
+        // Two spheres of diameters 1 and 3, density 2: σ = 2, ρ_s = 2.
+        let mut p = Particles::default();
+        p.push(DVec3::ZERO, DVec3::ZERO, 0.5, 2.0, 0);
+        p.push(DVec3::ONE, DVec3::ZERO, 1.5, 2.0, 0);
+        let s = series.summary(&p, 0.5);
+        let scale = 2.0 * 4.0 * 0.25;
+        let star = &s["stress_star"];
+        assert!((star["xx"].as_f64().unwrap() - 2.5 / scale).abs() < 1e-12);
+        assert!((star["zz"].as_f64().unwrap() - 4.5 / scale).abs() < 1e-12);
+        assert!((star["xy"].as_f64().unwrap() - 1.0 / scale).abs() < 1e-12);
+        assert_eq!(s["stress_star_std_error"]["xy"].as_f64(), Some(0.0));
+        assert_eq!(s["pressure_tensor"]["total"][1][1].as_f64(), Some(3.5));
+        assert_eq!(s["temperature"]["rotational"].as_f64(), Some(0.125));
+        // Unsheared: no stress_star.
+        assert!(!series.summary(&p, 0.0).contains_key("stress_star"));
+    }
+}

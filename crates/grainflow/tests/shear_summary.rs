@@ -1,0 +1,108 @@
+//! A sheared run through the driver: thermo.csv carries the stress columns and
+//! summary.json the averaged pressure tensor (eq. 25.6), temperature and stress_star with
+//! block-average errors, non-dimensionalised by ρ_s σ² γ̇² (DESIGN.md §2).
+
+use grainflow::io::checkpoint::fingerprint;
+use grainflow::run::{execute, RunOptions};
+use grainflow::scenario::Scenario;
+use serde_json::Value;
+use std::path::Path;
+
+/// examples/simple-shear.toml (500 spheres, ν = 0.5, γ̇ = 1), sheared to a strain of 2
+/// with a thermo row every 0.02, snapshots off. γ̇ = 2 to check the γ̇² scaling.
+fn scenario() -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/simple-shear.toml");
+    let text = std::fs::read_to_string(path).unwrap();
+    let replaced = text
+        .replace("time = 5.0 ", "time = 1.0 ")
+        .replace("thermo_interval = 0.05", "thermo_interval = 0.01")
+        .replace("snapshot_interval = 0.25", "snapshot_every = 0")
+        .replace("shear = { rate = 1.0 }", "shear = { rate = 2.0 }");
+    assert_eq!(replaced.matches("= 2.0 }").count(), 1);
+    assert!(replaced.contains("time = 1.0") && replaced.contains("snapshot_every = 0"));
+    replaced
+}
+
+fn number(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+#[test]
+fn sheared_run_reports_averaged_stress_with_errors() {
+    let text = scenario();
+    let built = Scenario::parse(&text, Path::new("shear.toml"))
+        .unwrap()
+        .build()
+        .unwrap();
+    let out = tempfile::tempdir().unwrap();
+    let report = execute(
+        &built,
+        fingerprint(&text),
+        RunOptions {
+            out_dir: out.path().into(),
+            resume: false,
+            interrupt: None,
+            on_progress: None,
+        },
+    )
+    .unwrap();
+    let s = &report.summary;
+    let csv = std::fs::read_to_string(out.path().join("thermo.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.ends_with(",p_xx,p_yy,p_zz,p_xy,temperature"),
+        "{header}"
+    );
+    let rows = csv.lines().count() - 1;
+    assert_eq!(rows, 101);
+
+    let p = &s["pressure_tensor"];
+    // The second half: samples at t ≥ 0.5 of the last (t = 1).
+    assert_eq!(p["samples"].as_u64().unwrap(), 51);
+    assert!((number(&p["from_time"]) - 0.5).abs() < 1e-9);
+    for i in 0..3 {
+        for j in 0..3 {
+            let (k, c, t) = (
+                number(&p["kinetic"][i][j]),
+                number(&p["contact"][i][j]),
+                number(&p["total"][i][j]),
+            );
+            assert!((k + c - t).abs() <= 1e-12 * t.abs().max(1.0), "({i},{j})");
+            assert!(number(&p["total_std_error"][i][j]) >= 0.0);
+        }
+    }
+    // Scale ρ_s σ² γ̇² = (6/π) · 1 · 4.
+    let scale = 6.0 / std::f64::consts::PI * 4.0;
+    let star = &s["stress_star"];
+    let err = &s["stress_star_std_error"];
+    for (k, (i, j), sign) in [
+        ("xx", (0, 0), 1.0),
+        ("yy", (1, 1), 1.0),
+        ("zz", (2, 2), 1.0),
+        ("xy", (0, 1), -1.0),
+    ] {
+        let want = sign * number(&p["total"][i][j]) / scale;
+        assert!((number(&star[k]) - want).abs() <= 1e-12 * want.abs(), "{k}");
+        let e = number(&err[k]);
+        assert!(
+            e > 0.0 && e < 0.5 * number(&star[k]).abs(),
+            "{k}: {} ± {e}",
+            number(&star[k])
+        );
+    }
+    // Forward shear: −P_xy > 0 and the normal stresses compressive.
+    assert!(number(&star["xy"]) > 0.0);
+    assert!(number(&star["yy"]) > 0.0);
+    let t = &s["temperature"];
+    assert!(number(&t["translational"]) > 0.0 && number(&t["rotational"]) > 0.0);
+    assert!(number(&t["translational_std_error"]) > 0.0);
+    println!(
+        "stress_star xx {:.4} yy {:.4} zz {:.4} xy {:.4} (± {:.4}), T {:.4e}",
+        number(&star["xx"]),
+        number(&star["yy"]),
+        number(&star["zz"]),
+        number(&star["xy"]),
+        number(&err["xy"]),
+        number(&t["translational"])
+    );
+}
