@@ -64,24 +64,13 @@ impl PressureTensor {
         sum * (1.0 / volume)
     }
 
-    /// The tensor of a soft-sphere state: sphere–sphere contacts with r_ab = x_b − x_a,
-    /// and sphere–wall contacts with the wall as a and r_ab running from the wall plane
-    /// to the sphere's centre along the wall normal.
+    /// The tensor of a soft-sphere state, its contact sum over
+    /// [`SoftEngine::branch_forces`] (sphere pairs and sphere–wall contacts).
     pub fn soft(engine: &SoftEngine) -> Self {
         let domain = engine.domain();
-        let pos = &engine.particles().pos;
-        let pairs = engine
-            .pair_contacts()
-            .into_iter()
-            .map(|c| (c.delta, c.force));
-        let walls = engine.wall_contacts().into_iter().map(|c| {
-            let wall = &domain.walls[c.wall];
-            let r = -wall.gap(pos[c.particle]) * wall.outward_normal();
-            (r, c.force)
-        });
         PressureTensor {
             kinetic: Self::kinetic_part(engine.particles(), domain),
-            contact: Self::contact_part(domain.volume(), pairs.chain(walls)),
+            contact: Self::contact_part(domain.volume(), engine.branch_forces()),
         }
     }
 }

@@ -35,17 +35,6 @@ pub struct PairContact {
     pub history: ContactHistory,
 }
 
-/// A sphere–wall contact, as reported to measurement.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct WallContact {
-    /// The sphere.
-    pub particle: usize,
-    /// Index of the wall in `Domain::walls`.
-    pub wall: usize,
-    /// Force on the sphere from the last evaluation.
-    pub force: DVec3,
-}
-
 /// Time-driven DEM of soft spheres (chapter §25.3–25.4).
 ///
 /// Each step is velocity Verlet for translation and rotation: half kick with the old forces,
@@ -283,20 +272,35 @@ impl SoftEngine {
             .collect()
     }
 
-    /// Sphere–wall contacts now touching, sphere by sphere.
-    pub fn wall_contacts(&self) -> Vec<WallContact> {
-        let nw = self.domain.walls.len();
-        self.wall_slots
+    /// Branch vector r_ab and force F_b←a on b of every contact carrying a force, for the
+    /// contact sum of eq. 25.6 (DESIGN.md §2) without collecting them: sphere pairs with
+    /// r_ab = x_b − x_a (nearest image), then sphere–wall contacts with the wall as a and
+    /// r_ab running from the wall plane to the sphere's centre along the wall normal.
+    pub fn branch_forces(&self) -> impl Iterator<Item = (DVec3, DVec3)> + '_ {
+        let images = self.domain.images();
+        let pos = &self.particles.pos;
+        let pairs = self
+            .pair_slots
             .iter()
             .enumerate()
             .filter(|(_, s)| s.force != DVec3::ZERO)
-            .map(|(k, s)| WallContact {
-                particle: k / nw,
-                wall: k % nw,
-                // The slot holds the force on the wall.
-                force: -s.force,
-            })
-            .collect()
+            .map(move |(k, s)| {
+                let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
+                (images.separation(pos[a], pos[b]).delta, s.force)
+            });
+        let nw = self.domain.walls.len();
+        let walls = self
+            .wall_slots
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.force != DVec3::ZERO)
+            .map(move |(k, s)| {
+                let wall = &self.domain.walls[k % nw];
+                let r = -wall.gap(pos[k / nw]) * wall.outward_normal();
+                // The slot holds the force on the wall; the sphere feels the opposite.
+                (r, -s.force)
+            });
+        pairs.chain(walls)
     }
 
     /// Total force exerted by the spheres on each wall (in `Domain::walls` order).

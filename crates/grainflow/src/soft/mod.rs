@@ -9,4 +9,4 @@ pub mod verlet;
 /// thread, so small systems do not pay for scheduling more than for physics.
 pub const PARTICLES_PER_TASK: usize = 2048;
 
-pub use engine::{PairContact, SoftEngine, SoftSettings, WallContact};
+pub use engine::{PairContact, SoftEngine, SoftSettings};
