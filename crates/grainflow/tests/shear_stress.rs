@@ -126,3 +126,42 @@ fn contact_part_of_a_sphere_pressed_on_a_wall_is_r_times_f() {
     let got = PressureTensor::soft(&eng);
     assert_close(&got.contact, &want, 1e-12 * entry(&want, 2, 2));
 }
+
+#[test]
+fn frictional_contact_keeps_the_asymmetric_part() {
+    // Two spheres pressed together and sliding past each other along x: the tangential
+    // force makes r ⊗ F asymmetric, and eq. 25.6 keeps the full tensor.
+    let l = 10.0;
+    let d = Domain::new(DVec3::ZERO, DVec3::splat(l), [true; 3], 0);
+    let mut p = Particles::default();
+    p.push(
+        DVec3::new(5.0, 5.0, 5.0),
+        DVec3::new(-0.2, 0.0, 0.0),
+        0.5,
+        UNIT_DENSITY,
+        0,
+    );
+    p.push(
+        DVec3::new(5.0, 5.95, 5.0),
+        DVec3::new(0.2, 0.0, 0.0),
+        0.5,
+        UNIT_DENSITY,
+        0,
+    );
+    let mut eng = engine(p, d, linear_law(1e4, 0.9, 0.5), 1e-4, 0.2);
+    for _ in 0..20 {
+        eng.step();
+    }
+    let contacts = eng.pair_contacts();
+    assert_eq!(contacts.len(), 1);
+    let c = contacts[0];
+    let want = outer(c.delta, c.force) * (1.0 / l.powi(3));
+    let got = PressureTensor::soft(&eng).contact;
+    assert_close(&got, &want, 1e-12 * entry(&want, 1, 1).abs());
+    let (xy, yx) = (entry(&got, 0, 1), entry(&got, 1, 0));
+    println!("contact P_xy {xy:.4e}, P_yx {yx:.4e}");
+    assert!(
+        (xy - yx).abs() > 0.1 * xy.abs().max(yx.abs()),
+        "{xy} vs {yx}"
+    );
+}
