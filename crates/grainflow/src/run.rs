@@ -14,6 +14,7 @@ use crate::hard::measure::Estimate;
 use crate::hard::HardEngine;
 use crate::io::vtk::PvdCollection;
 use crate::io::{checkpoint, dump, numbered_file_name, summary, thermo::ThermoTable, vtk};
+use crate::measure::{MeasurementSeries, Sample};
 use crate::scenario::{Built, EngineKind, Interval, SnapshotFormat};
 use crate::soft::{SoftEngine, SoftSettings};
 use crate::{Engine, Particles};
@@ -84,6 +85,15 @@ impl AnyEngine {
         }
     }
 
+    /// Pressure tensor and temperatures of the current state (soft engine; the hard engine
+    /// samples its own, from collision impulses, between events).
+    fn measure(&self) -> Option<Sample> {
+        match self {
+            AnyEngine::Soft(e) => Some(Sample::soft(e)),
+            AnyEngine::Hard(_) => None,
+        }
+    }
+
     /// Work done so far in the engine's own unit: particle-steps (soft), collisions (hard).
     fn work(&self) -> f64 {
         match self {
@@ -116,6 +126,8 @@ pub struct RunState {
     pub engine: AnyEngine,
     /// Thermo rows so far.
     pub thermo: ThermoTable,
+    /// Stress and temperature sampled with every thermo row.
+    pub measurements: MeasurementSeries,
     /// Snapshots written so far.
     pub snapshots: PvdCollection,
     /// Wall-clock seconds spent in earlier parts of the run.
@@ -191,6 +203,7 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
         RunState {
             engine,
             thermo: ThermoTable::new(),
+            measurements: MeasurementSeries::default(),
             snapshots: PvdCollection::new(),
             wall_seconds: 0.0,
             work_before: 0.0,
@@ -287,7 +300,12 @@ fn record(
 ) -> Result<()> {
     let e = state.engine.engine();
     if thermo {
-        state.thermo.push(&e.thermo());
+        let mut row = e.thermo();
+        if let Some(sample) = state.engine.measure() {
+            row.extend(sample.thermo_columns());
+            state.measurements.push(sample);
+        }
+        state.thermo.push(&row);
         state.thermo.write(&out.join("thermo.csv"))?;
     }
     if snapshot {
@@ -398,6 +416,7 @@ fn summarise(state: &RunState, built: &Built, wall: f64, interrupted: bool) -> s
             );
         }
     }
+    map.extend(state.measurements.summary(p, e.domain().shear_rate()));
     let last: serde_json::Map<String, serde_json::Value> = e
         .thermo()
         .into_iter()

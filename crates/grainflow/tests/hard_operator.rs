@@ -288,21 +288,26 @@ fn config_ranges_and_toml() {
     }
 }
 
-/// The `[hard]` tables shipped in examples/hard parse and validate.
+/// The `[hard]` tables shipped in examples/hard and examples/bench parse and validate.
 #[test]
 fn example_hard_tables_are_valid() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/hard");
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
     let mut seen = 0;
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "toml") {
-            let text = std::fs::read_to_string(&path).unwrap();
-            let value: toml::Table = toml::from_str(&text).unwrap();
-            let hard: HardConfig = value["hard"].clone().try_into().unwrap();
-            hard.validate()
-                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            seen += 1;
+    for dir in [root.join("hard"), root.join("bench")] {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                let value: toml::Table = toml::from_str(&text).unwrap();
+                let Some(table) = value.get("hard") else {
+                    continue;
+                };
+                let hard: HardConfig = table.clone().try_into().unwrap();
+                hard.validate()
+                    .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                seen += 1;
+            }
         }
     }
-    assert!(seen >= 3);
+    assert!(seen >= 3, "fig25_10, hard-gas-1m and hard-shear-110k");
 }

@@ -263,6 +263,37 @@ impl SoftEngine {
             .collect()
     }
 
+    /// Branch vector r_ab and force F_b←a on b of every contact carrying a force, for the
+    /// contact sum of eq. 25.6 (DESIGN.md §2) without collecting them: sphere pairs with
+    /// r_ab = x_b − x_a (nearest image), then sphere–wall contacts with the wall as a and
+    /// r_ab running from the wall plane to the sphere's centre along the wall normal.
+    pub fn branch_forces(&self) -> impl Iterator<Item = (DVec3, DVec3)> + '_ {
+        let images = self.domain.images();
+        let pos = &self.particles.pos;
+        let pairs = self
+            .pair_slots
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.force != DVec3::ZERO)
+            .map(move |(k, s)| {
+                let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
+                (images.separation(pos[a], pos[b]).delta, s.force)
+            });
+        let nw = self.domain.walls.len();
+        let walls = self
+            .wall_slots
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| s.force != DVec3::ZERO)
+            .map(move |(k, s)| {
+                let wall = &self.domain.walls[k % nw];
+                let r = -wall.gap(pos[k / nw]) * wall.outward_normal();
+                // The slot holds the force on the wall; the sphere feels the opposite.
+                (r, -s.force)
+            });
+        pairs.chain(walls)
+    }
+
     /// Total force exerted by the spheres on each wall (in `Domain::walls` order).
     pub fn wall_forces(&self) -> Vec<DVec3> {
         let nw = self.domain.walls.len();
