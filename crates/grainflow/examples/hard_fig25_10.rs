@@ -3,8 +3,10 @@
 //! writes, under OUT_DIR: `slice_start.csv` and `slice_end.csv` (x, y, z, r of the spheres
 //! in the slab 0 ≤ z < L/5, the chapter's "1/5 of the total calculation space"),
 //! `clustering.csv` (strain, variance of the local solid fraction on a 4³ grid, T,
-//! collisions, guarded fraction) and `gr_start.csv`, `gr_end.csv` (g(r)). The PNG slices
-//! are left to the plotting module (`io::plot`). ν defaults to 0.1 (the chapter gives none).
+//! collisions, guarded fraction) and `gr_start.csv`, `gr_end.csv` (g(r)), and the figures
+//! `slice_start.png`, `slice_end.png` (the slabs seen along z, disks coloured by depth z),
+//! `clustering.png` (variance against strain) and `gr.png` (g(r) at start and end).
+//! ν defaults to 0.1 (the chapter gives none).
 
 use std::io::Write;
 
@@ -12,27 +14,49 @@ use grainflow::hard::bench::simple_cubic;
 use grainflow::hard::config::HardConfig;
 use grainflow::hard::measure::{radial_distribution, solid_fraction_variance};
 use grainflow::hard::HardEngine;
+use grainflow::io::plot::{DiskPlot, Figure, Series, SeriesStyle};
 use grainflow::{Domain, Engine, Particles};
 
-fn slice(path: &std::path::Path, p: &Particles, d: &Domain) -> std::io::Result<()> {
-    let mut f = std::fs::File::create(path)?;
+/// Writes the spheres of the slab 0 ≤ z < L/5 as `<name>.csv` and as the image `<name>.png`
+/// (seen along z, flow x to the right, gradient y up, coloured by depth z).
+fn slice(
+    out: &std::path::Path,
+    name: &str,
+    title: &str,
+    p: &Particles,
+    d: &Domain,
+) -> std::io::Result<()> {
+    let mut f = std::fs::File::create(out.join(format!("{name}.csv")))?;
     writeln!(f, "x,y,z,r")?;
     let z_max = d.lo.z + d.lengths().z / 5.0;
-    for (x, r) in p.pos.iter().zip(&p.radius) {
+    let mut disks = Vec::new();
+    for (x, &r) in p.pos.iter().zip(&p.radius) {
         if x.z < z_max {
             writeln!(f, "{},{},{},{r}", x.x, x.y, x.z)?;
+            disks.push((x.x, x.y, r, x.z));
         }
     }
-    Ok(())
+    DiskPlot {
+        title: title.into(),
+        disks,
+        x_range: (d.lo.x, d.hi.x),
+        y_range: (d.lo.y, d.hi.y),
+        value_label: "depth z (diameters)".into(),
+        value_range: Some((d.lo.z, z_max)),
+    }
+    .save_png(&out.join(format!("{name}.png")), 900, 760)
+    .map_err(std::io::Error::other)
 }
 
-fn gr(path: &std::path::Path, p: &Particles, d: &Domain) -> std::io::Result<()> {
+/// Writes g(r) as CSV and returns it.
+fn gr(path: &std::path::Path, p: &Particles, d: &Domain) -> std::io::Result<Vec<(f64, f64)>> {
     let mut f = std::fs::File::create(path)?;
     writeln!(f, "r,g")?;
-    for (r, g) in radial_distribution(p, d, 0.45 * d.lengths().min_element(), 200) {
+    let g = radial_distribution(p, d, 0.45 * d.lengths().min_element(), 200);
+    for (r, g) in &g {
         writeln!(f, "{r},{g}")?;
     }
-    Ok(())
+    Ok(g)
 }
 
 fn main() -> std::io::Result<()> {
@@ -47,8 +71,15 @@ fn main() -> std::io::Result<()> {
         ..HardConfig::smooth(0.01)
     };
     let mut e = HardEngine::new(p, d, cfg).expect("valid start");
-    slice(&out.join("slice_start.csv"), e.particles(), e.domain())?;
-    gr(&out.join("gr_start.csv"), e.particles(), e.domain())?;
+    slice(
+        &out,
+        "slice_start",
+        "Fig. 25-10: strain 0 (slab 0 ≤ z < L/5)",
+        e.particles(),
+        e.domain(),
+    )?;
+    let gr_start = gr(&out.join("gr_start.csv"), e.particles(), e.domain())?;
+    let mut clustering = Vec::new();
     let mut f = std::fs::File::create(out.join("clustering.csv"))?;
     writeln!(
         f,
@@ -59,17 +90,47 @@ fn main() -> std::io::Result<()> {
         let t = strain * k as f64 / steps as f64;
         e.advance_to(t);
         let c = e.counters();
+        let var = solid_fraction_variance(e.particles(), e.domain(), 4);
+        clustering.push((t, var));
         writeln!(
             f,
-            "{t},{},{},{},{}",
-            solid_fraction_variance(e.particles(), e.domain(), 4),
+            "{t},{var},{},{},{}",
             e.temperatures().0,
             c.collisions,
             c.guarded as f64 / c.collisions.max(1) as f64
         )?;
     }
-    slice(&out.join("slice_end.csv"), e.particles(), e.domain())?;
-    gr(&out.join("gr_end.csv"), e.particles(), e.domain())?;
+    slice(
+        &out,
+        "slice_end",
+        &format!("Fig. 25-10: strain {strain} (slab 0 ≤ z < L/5)"),
+        e.particles(),
+        e.domain(),
+    )?;
+    let gr_end = gr(&out.join("gr_end.csv"), e.particles(), e.domain())?;
+    let title = format!(
+        "Clustering: {} spheres, e = 0.01, ν = {nu}",
+        e.particles().len()
+    );
+    let mut fig = Figure::new(
+        title,
+        "strain γ̇t",
+        "variance of local solid fraction (4³ cells)",
+    );
+    fig.series
+        .push(Series::new("", clustering, SeriesStyle::Line));
+    fig.save_png(&out.join("clustering.png"), 900, 600)
+        .map_err(std::io::Error::other)?;
+    let mut fig = Figure::new("Radial distribution function", "r / d", "g(r)");
+    fig.series
+        .push(Series::new("strain 0", gr_start, SeriesStyle::Line));
+    fig.series.push(Series::new(
+        format!("strain {strain}"),
+        gr_end,
+        SeriesStyle::Line,
+    ));
+    fig.save_png(&out.join("gr.png"), 900, 600)
+        .map_err(std::io::Error::other)?;
     eprintln!(
         "wrote {} ({} collisions)",
         out.display(),
