@@ -3,7 +3,7 @@
 //! writes, under OUT_DIR: `slice_start.csv` and `slice_end.csv` (x, y, z, r of the spheres
 //! in the slab 0 ≤ z < L/5, the chapter's "1/5 of the total calculation space"),
 //! `clustering.csv` (strain, variance of the local solid fraction on a 4³ grid, T,
-//! collisions, guarded fraction) and `gr_start.csv`, `gr_end.csv` (g(r)), and the figures
+//! collisions, guarded fraction) and `gr_start.csv`, `gr_end.csv` (g(r) to r = 6 d), and the figures
 //! `slice_start.png`, `slice_end.png` (the slabs seen along z, disks coloured by depth z),
 //! `clustering.png` (variance against strain) and `gr.png` (g(r) at start and end).
 //! ν defaults to 0.1 (the chapter gives none).
@@ -18,7 +18,7 @@ use grainflow::io::plot::{DiskPlot, Figure, Series, SeriesStyle};
 use grainflow::{Domain, Engine, Particles};
 
 /// Writes the spheres of the slab 0 ≤ z < L/5 as `<name>.csv` and as the image `<name>.png`
-/// (seen along z, flow x to the right, gradient y up, coloured by depth z).
+/// (seen from +z, flow x to the right, gradient y up, coloured by depth z, higher z on top).
 fn slice(
     out: &std::path::Path,
     name: &str,
@@ -36,8 +36,9 @@ fn slice(
             disks.push((x.x, x.y, r, x.z));
         }
     }
+    disks.sort_by(|a, b| a.3.total_cmp(&b.3));
     DiskPlot {
-        title: title.into(),
+        title: format!("{title}; x flow, y gradient"),
         disks,
         x_range: (d.lo.x, d.hi.x),
         y_range: (d.lo.y, d.hi.y),
@@ -48,11 +49,11 @@ fn slice(
     .map_err(std::io::Error::other)
 }
 
-/// Writes g(r) as CSV and returns it.
+/// Writes g(r) out to six diameters as CSV and returns it.
 fn gr(path: &std::path::Path, p: &Particles, d: &Domain) -> std::io::Result<Vec<(f64, f64)>> {
     let mut f = std::fs::File::create(path)?;
     writeln!(f, "r,g")?;
-    let g = radial_distribution(p, d, 0.45 * d.lengths().min_element(), 200);
+    let g = radial_distribution(p, d, 6.0, 240);
     for (r, g) in &g {
         writeln!(f, "{r},{g}")?;
     }
@@ -74,7 +75,7 @@ fn main() -> std::io::Result<()> {
     slice(
         &out,
         "slice_start",
-        "Fig. 25-10: strain 0 (slab 0 ≤ z < L/5)",
+        "Strain 0, slab 0 ≤ z < L/5",
         e.particles(),
         e.domain(),
     )?;
@@ -103,7 +104,7 @@ fn main() -> std::io::Result<()> {
     slice(
         &out,
         "slice_end",
-        &format!("Fig. 25-10: strain {strain} (slab 0 ≤ z < L/5)"),
+        &format!("Strain {strain}, slab 0 ≤ z < L/5"),
         e.particles(),
         e.domain(),
     )?;
