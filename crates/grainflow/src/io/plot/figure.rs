@@ -152,14 +152,16 @@ impl Figure {
             .x_label_area_size(48)
             .y_label_area_size(72)
             .build_cartesian_2d(x, y)?;
+        let span = |r: Range<f64>| (r.end - r.start).abs();
+        let (x_span, y_span) = (span(chart.x_range()), span(chart.y_range()));
         chart
             .configure_mesh()
             .x_desc(&self.x_label)
             .y_desc(&self.y_label)
             .axis_desc_style(("sans-serif", 18))
             .label_style(("sans-serif", 14))
-            .x_label_formatter(&|v| tick_label(*v))
-            .y_label_formatter(&|v| tick_label(*v))
+            .x_label_formatter(&|v| tick_label(*v, x_span))
+            .y_label_formatter(&|v| tick_label(*v, y_span))
             .light_line_style(WHITE.mix(0.0))
             .bold_line_style(BLACK.mix(0.12))
             .draw()?;
@@ -275,9 +277,13 @@ fn axis_range(values: impl Iterator<Item = f64>, log: bool) -> Range<f64> {
     }
 }
 
-/// Tick text: up to six significant digits, exponent notation outside [1e-3, 1e5).
-fn tick_label(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
+/// Tick text: up to six significant digits, exponent notation outside [1e-3, 1e5); a tick
+/// within 10⁻⁹ of the axis `span` of zero (a rounding residue of the tick step) is "0".
+fn tick_label(v: f64, span: f64) -> String {
+    if v.abs() <= 1e-9 * span {
+        return "0".into();
+    }
+    if !v.is_finite() {
         return format!("{v}");
     }
     let magnitude = v.abs();
@@ -298,11 +304,13 @@ mod tests {
 
     #[test]
     fn tick_labels_are_short() {
-        assert_eq!(tick_label(0.1 + 0.2), "0.3");
-        assert_eq!(tick_label(12345.0), "12345");
-        assert_eq!(tick_label(1e-5), "1e-5");
-        assert_eq!(tick_label(-2.5e7), "-2.5e7");
-        assert_eq!(tick_label(0.0), "0");
+        assert_eq!(tick_label(0.1 + 0.2, 1.0), "0.3");
+        assert_eq!(tick_label(12345.0, 1e4), "12345");
+        assert_eq!(tick_label(1e-5, 1e-5), "1e-5");
+        assert_eq!(tick_label(-2.5e7, 1e8), "-2.5e7");
+        assert_eq!(tick_label(0.0, 1.0), "0");
+        assert_eq!(tick_label(-1.0 + 5.0 * 0.2, 1.4), "0");
+        assert_eq!(tick_label(1e-9, 1e-6), "1e-9");
     }
 
     #[test]
