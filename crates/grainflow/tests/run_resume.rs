@@ -161,3 +161,49 @@ fn a_checkpoint_of_another_scenario_is_refused() {
     .unwrap_err();
     assert!(err.to_string().contains("different scenario"), "{err}");
 }
+
+#[test]
+fn interrupted_hard_sphere_run_resumes_bit_for_bit() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/hard/fig25_10.toml");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("time = 90.0", "time = 3.0")
+        .replace("snapshot_interval = 10.0", "snapshot_interval = 1.0");
+    let built = Scenario::parse(&text, &path).unwrap().build().unwrap();
+    let fp = fingerprint(&text);
+    let options = |dir: &Path, resume| RunOptions {
+        out_dir: dir.into(),
+        resume,
+        interrupt: None,
+        on_progress: None,
+    };
+    let straight = tempfile::tempdir().unwrap();
+    execute(&built, fp, options(straight.path(), false)).unwrap();
+    let split = tempfile::tempdir().unwrap();
+    let flag = AtomicBool::new(false);
+    let mut stop_early = |p: &grainflow::run::Progress| {
+        if p.time >= 1.2 {
+            flag.store(true, Ordering::Relaxed);
+        }
+    };
+    let first = execute(
+        &built,
+        fp,
+        RunOptions {
+            interrupt: Some(&flag),
+            on_progress: Some(&mut stop_early),
+            ..options(split.path(), false)
+        },
+    )
+    .unwrap();
+    assert!(first.interrupted);
+    execute(&built, fp, options(split.path(), true)).unwrap();
+    let load = |d: &Path| -> RunState {
+        grainflow::io::checkpoint::load(&d.join(CHECKPOINT_FILE), fp).unwrap()
+    };
+    let (a, b) = (load(straight.path()), load(split.path()));
+    assert_eq!(a.engine.engine().particles(), b.engine.engine().particles());
+    assert_eq!(a.engine.engine().time(), 3.0);
+    let csv = |d: &Path| std::fs::read_to_string(d.join("thermo.csv")).unwrap();
+    assert_eq!(csv(straight.path()), csv(split.path()));
+}
