@@ -18,6 +18,7 @@ pub mod particles;
 pub mod run;
 pub mod scenario;
 pub mod soft;
+pub mod sweep;
 
 pub use domain::Domain;
 pub use engine::Engine;
