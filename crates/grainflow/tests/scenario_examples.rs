@@ -9,6 +9,13 @@ fn examples() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
 }
 
+/// A parameter study (`grainflow sweep`, a file with a top-level `base =`), not a scenario;
+/// `tests/sweep_study.rs` checks those.
+fn is_study(path: &Path) -> bool {
+    let text = std::fs::read_to_string(path).unwrap();
+    text.lines().any(|line| line.starts_with("base ="))
+}
+
 fn toml_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
@@ -18,7 +25,7 @@ fn toml_files(dir: &Path, out: &mut Vec<PathBuf>) {
                 continue;
             }
             toml_files(&path, out);
-        } else if path.extension().is_some_and(|e| e == "toml") {
+        } else if path.extension().is_some_and(|e| e == "toml") && !is_study(&path) {
             out.push(path);
         }
     }

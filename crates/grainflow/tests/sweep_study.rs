@@ -165,3 +165,24 @@ fn a_range_expands_to_evenly_spaced_values() {
     assert!(study.scenario_text(4).contains("restitution = 1.0"));
     assert!(study.scenario_text(1).contains("restitution = 0.4"));
 }
+
+#[test]
+fn every_example_study_loads_and_its_points_build() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/studies");
+    let mut studies = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        if !text.lines().any(|line| line.starts_with("base =")) {
+            continue;
+        }
+        let study = Study::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        for point in 0..study.points() {
+            grainflow::scenario::Scenario::parse(study.scenario_text(point), &path)
+                .and_then(|s| s.build())
+                .unwrap_or_else(|e| panic!("{} point {point}: {e}", path.display()));
+        }
+        studies += 1;
+    }
+    assert!(studies >= 1);
+}
