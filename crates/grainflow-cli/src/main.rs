@@ -1,4 +1,5 @@
-//! The `grainflow` command: run a scenario, run a benchmark, run binary collisions.
+//! The `grainflow` command: run a scenario, run a benchmark, run binary collisions, run a
+//! parameter study.
 //!
 //! Every user error (a bad scenario file, a missing file, a checkpoint from another
 //! scenario) is printed as one message and exits with status 2; an interrupted run exits
@@ -8,6 +9,7 @@ mod bench;
 mod collide;
 mod progress;
 mod run;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -31,6 +33,8 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Binary-collision laboratory: sweep impact speed and angle, write CSV and PNG plots.
     Collide(collide::CollideArgs),
+    /// Parameter study: run a scenario over a grid of values, write a CSV table and plots.
+    Sweep(sweep::SweepArgs),
 }
 
 fn main() -> ExitCode {
@@ -48,6 +52,7 @@ fn main() -> ExitCode {
         Command::Run(args) => run::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Collide(args) => collide::run(args).map(|()| ExitCode::SUCCESS),
+        Command::Sweep(args) => sweep::run(args).map(|()| ExitCode::SUCCESS),
     };
     match outcome {
         Ok(code) => code,

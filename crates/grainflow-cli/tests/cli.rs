@@ -212,3 +212,66 @@ fn out_of_range_collision_study_is_refused() {
         &["bad-study.toml", "loading"],
     );
 }
+
+/// Copies `examples/studies/restitution.toml` (spoiled by `edit`) and its base into `dir`.
+fn restitution_study(dir: &Path, edit: impl Fn(String) -> String) {
+    for name in ["restitution.toml", "head-on-linear.toml"] {
+        let text = std::fs::read_to_string(example(&format!("studies/{name}"))).unwrap();
+        let text = if name == "restitution.toml" {
+            edit(text)
+        } else {
+            text
+        };
+        std::fs::write(dir.join(name), text).unwrap();
+    }
+}
+
+#[test]
+fn sweep_writes_table_and_plot_and_skips_finished_points() {
+    let dir = tempfile::tempdir().unwrap();
+    restitution_study(dir.path(), |t| t);
+    let first = grainflow(&["sweep", "restitution.toml"], dir.path());
+    assert!(first.status.success(), "{}", stderr(&first));
+    assert!(
+        stderr(&first).contains("3 run, 0 already finished"),
+        "{}",
+        stderr(&first)
+    );
+    let csv = std::fs::read_to_string(dir.path().join("out/restitution/results.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 4, "{csv}");
+    assert!(dir
+        .path()
+        .join("out/restitution/kinetic_energy_vs_interactions.0.normal.restitution.png")
+        .exists());
+    let second = grainflow(&["sweep", "restitution.toml"], dir.path());
+    assert!(
+        stderr(&second).contains("0 run, 3 already finished"),
+        "{}",
+        stderr(&second)
+    );
+}
+
+#[test]
+fn sweep_key_missing_from_the_base_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    restitution_study(dir.path(), |t| t.replace("normal.restitution", "normal.e"));
+    assert_user_error(
+        &grainflow(&["sweep", "restitution.toml", "--out", "s"], dir.path()),
+        &[
+            "restitution.toml",
+            "vary[0].key",
+            "interactions.0.normal.e",
+            "does not exist",
+        ],
+    );
+}
+
+#[test]
+fn sweep_value_out_of_range_names_the_point() {
+    let dir = tempfile::tempdir().unwrap();
+    restitution_study(dir.path(), |t| t.replace("0.9]", "1.2]"));
+    assert_user_error(
+        &grainflow(&["sweep", "restitution.toml", "--out", "s"], dir.path()),
+        &["restitution.toml[point 2]", "restitution", "1.2", "≤ 1"],
+    );
+}
