@@ -393,6 +393,9 @@ impl Study {
                 fields.push(
                     match (i < self.spec.vary.len()).then(|| self.value(point, i)) {
                         Some(toml::Value::String(s)) => csv_field(s),
+                        Some(v @ (toml::Value::Array(_) | toml::Value::Table(_))) => {
+                            csv_field(&v.to_string())
+                        }
                         _ => x.to_string(),
                     },
                 );
@@ -508,7 +511,8 @@ fn lookup(v: &serde_json::Value, path: &str) -> Option<f64> {
         .as_f64()
 }
 
-/// A varied value as a number (NaN for text).
+/// A varied value as a number (NaN for text, arrays and tables, which the table writes as
+/// they are and plots cannot use as x).
 fn number(v: &toml::Value) -> f64 {
     match v {
         toml::Value::Float(f) => *f,
