@@ -64,7 +64,7 @@ fn restitution_sweep_scales_energy_as_e_squared_and_skips_finished_points() {
             100.0 * (fields[2] / expected - 1.0)
         );
         assert!(
-            (fields[2] / expected - 1.0).abs() < 0.03,
+            (fields[2] / expected - 1.0).abs() < 0.005,
             "e = {e}: KE = {}, expected {expected}",
             fields[2]
         );
