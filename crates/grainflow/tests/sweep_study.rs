@@ -186,3 +186,42 @@ fn every_example_study_loads_and_its_points_build() {
     }
     assert!(studies >= 1);
 }
+
+#[test]
+fn a_two_key_grid_is_their_product_first_key_slowest() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = r#"
+base = "head-on-linear.toml"
+[[vary]]
+key = "interactions.0.normal.restitution"
+values = [0.5, 0.9]
+[[vary]]
+key = "interactions.0.normal.stiffness"
+values = [2e5, 4e5]
+[[results]]
+name = "KE"
+path = "kinetic_energy"
+[[plots]]
+x = "interactions.0.normal.restitution"
+y = ["KE"]
+series = "interactions.0.normal.stiffness"
+"#;
+    let study = Study::load(&write_study(dir.path(), text)).unwrap();
+    assert_eq!(study.points(), 4);
+    let out = dir.path().join("out");
+    let report = study.run(&out).unwrap();
+    assert_eq!(report.written.len(), 2);
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|f| f.parse().unwrap()).collect())
+        .collect();
+    let grid: Vec<(f64, f64)> = rows.iter().map(|r| (r[1], r[2])).collect();
+    assert_eq!(grid, [(0.5, 2e5), (0.5, 4e5), (0.9, 2e5), (0.9, 4e5)]);
+    for r in &rows {
+        // The restitution of the linear dashpot does not depend on the stiffness.
+        let expected = 0.25 * r[1] * r[1];
+        assert!((r[3] / expected - 1.0).abs() < 0.005, "{r:?}");
+    }
+}
