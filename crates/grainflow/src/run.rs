@@ -14,6 +14,7 @@ use crate::hard::measure::Estimate;
 use crate::hard::HardEngine;
 use crate::io::vtk::PvdCollection;
 use crate::io::{checkpoint, dump, numbered_file_name, summary, thermo::ThermoTable, vtk};
+use crate::measure::stress::shear_stress_scale;
 use crate::measure::{MeasurementSeries, Sample};
 use crate::scenario::{Built, EngineKind, Interval, SnapshotFormat};
 use crate::soft::{SoftEngine, SoftSettings};
@@ -132,8 +133,6 @@ pub struct RunState {
     pub snapshots: PvdCollection,
     /// Wall-clock seconds spent in earlier parts of the run.
     pub wall_seconds: f64,
-    /// Engine work done before this part of the run started (for its throughput).
-    work_before: f64,
 }
 
 /// Where the run is, for a progress display.
@@ -195,9 +194,7 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let checkpoint_path = out.join(CHECKPOINT_FILE);
     let mut state = if options.resume {
-        let mut s: RunState = checkpoint::load(&checkpoint_path, fingerprint)?;
-        s.work_before = s.engine.work();
-        s
+        checkpoint::load::<RunState>(&checkpoint_path, fingerprint)?
     } else {
         let engine = AnyEngine::from_built(built)?;
         RunState {
@@ -206,9 +203,10 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
             measurements: MeasurementSeries::default(),
             snapshots: PvdCollection::new(),
             wall_seconds: 0.0,
-            work_before: 0.0,
         }
     };
+    // Throughput counts only the work of this part of the run.
+    let work_before = state.engine.work();
     let dt = built.run.timestep;
     let end = built.run.end_time();
     let thermo_dt = interval_time(built.output.thermo_every, dt);
@@ -258,7 +256,7 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
             save(&mut state, out, wall(), fingerprint)?;
         }
         if let Some(report) = on_progress.as_deref_mut() {
-            report(&progress(&state, end, started));
+            report(&progress(&state, end, started, work_before));
         }
         if options
             .interrupt
@@ -269,7 +267,13 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
         }
     }
     save(&mut state, out, wall(), fingerprint)?;
-    let summary = summarise(&state, built, started.elapsed().as_secs_f64(), interrupted);
+    let summary = summarise(
+        &state,
+        built,
+        started.elapsed().as_secs_f64(),
+        work_before,
+        interrupted,
+    );
     summary::write_json(&out.join("summary.json"), &summary)?;
     Ok(RunReport {
         summary,
@@ -277,7 +281,7 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
     })
 }
 
-fn progress(state: &RunState, end_time: f64, started: Instant) -> Progress {
+fn progress(state: &RunState, end_time: f64, started: Instant, work_before: f64) -> Progress {
     let e = state.engine.engine();
     let step = state.engine.step_count();
     let elapsed = started.elapsed().as_secs_f64().max(1e-9);
@@ -285,7 +289,7 @@ fn progress(state: &RunState, end_time: f64, started: Instant) -> Progress {
         time: e.time(),
         end_time,
         step,
-        throughput: (state.engine.work() - state.work_before) / elapsed,
+        throughput: (state.engine.work() - work_before) / elapsed,
         unit: state.engine.work_unit(),
     }
 }
@@ -338,22 +342,10 @@ fn save(state: &mut RunState, out: &Path, wall_seconds: f64, fingerprint: u64) -
     checkpoint::save(&out.join(CHECKPOINT_FILE), state, fingerprint)
 }
 
-fn solid_fraction(p: &Particles, volume: f64) -> f64 {
-    p.solid_volume() / volume
-}
-
 /// Non-dimensional stresses P/(ρ_s σ² γ̇²) of the chapter's §25.6, with xy = −P_xy* (the
-/// shear stress, positive in forward shear), each with its standard error. ρ_s is the
-/// density of the first sphere's material and σ the mean diameter.
-fn stress_star(
-    pressure: &[[Estimate; 3]; 3],
-    built: &Built,
-    p: &Particles,
-    rate: f64,
-) -> serde_json::Value {
-    let rho = built.materials[p.material[0] as usize].density;
-    let sigma = 2.0 * p.radius.iter().sum::<f64>() / p.len() as f64;
-    let scale = rho * sigma * sigma * rate * rate;
+/// shear stress, positive in forward shear), each with its standard error.
+fn stress_star(pressure: &[[Estimate; 3]; 3], p: &Particles, rate: f64) -> serde_json::Value {
+    let scale = shear_stress_scale(p, rate);
     let entry = |e: Estimate, sign: f64| serde_json::json!({ "value": sign * e.mean / scale, "error": e.stderr / scale });
     serde_json::json!({
         "xx": entry(pressure[0][0], 1.0),
@@ -363,7 +355,13 @@ fn stress_star(
     })
 }
 
-fn summarise(state: &RunState, built: &Built, wall: f64, interrupted: bool) -> serde_json::Value {
+fn summarise(
+    state: &RunState,
+    built: &Built,
+    wall: f64,
+    work_before: f64,
+    interrupted: bool,
+) -> serde_json::Value {
     let e = state.engine.engine();
     let p = e.particles();
     let mut summary = serde_json::json!({
@@ -373,33 +371,26 @@ fn summarise(state: &RunState, built: &Built, wall: f64, interrupted: bool) -> s
         "wall_seconds": state.wall_seconds,
         "interrupted": interrupted,
         "threads": rayon::current_num_threads(),
-        "solid_fraction": solid_fraction(p, e.domain().volume()),
+        "solid_fraction": p.solid_volume() / e.domain().volume(),
         "shear_rate": e.domain().shear_rate(),
         "kinetic_energy": p.kinetic_energy(),
         "rotational_energy": p.rotational_energy(),
         "seed": built.run.seed,
     });
     let map = summary.as_object_mut().expect("summary is an object");
+    let throughput = (state.engine.work() - work_before) / wall.max(1e-9);
     match &state.engine {
         AnyEngine::Soft(s) => {
             map.insert("steps".into(), s.step_count().into());
             map.insert("timestep".into(), s.settings().dt.into());
             map.insert("neighbour_rebuilds".into(), s.rebuild_count().into());
-            let work = state.engine.work() - state.work_before;
-            map.insert(
-                "particle_steps_per_second".into(),
-                (work / wall.max(1e-9)).into(),
-            );
+            map.insert("particle_steps_per_second".into(), throughput.into());
         }
         AnyEngine::Hard(h) => {
             let c = h.counters();
-            let work = state.engine.work() - state.work_before;
             map.insert("collisions".into(), c.collisions.into());
             map.insert("events".into(), c.events().into());
-            map.insert(
-                "collisions_per_second".into(),
-                (work / wall.max(1e-9)).into(),
-            );
+            map.insert("collisions_per_second".into(), throughput.into());
             map.insert("guarded_collisions".into(), c.guarded.into());
             map.insert("collapse_alarms".into(), c.collapse_alarms.into());
             let averages = h.averages();
@@ -407,7 +398,7 @@ fn summarise(state: &RunState, built: &Built, wall: f64, interrupted: bool) -> s
             if rate != 0.0 {
                 map.insert(
                     "stress_star".into(),
-                    stress_star(&averages.pressure, built, p, rate),
+                    stress_star(&averages.pressure, p, rate),
                 );
             }
             map.insert(

@@ -37,6 +37,16 @@ material = "m"
 velocity = { distribution = "gaussian", std = 2.0 }
 "#;
 
+/// Options for a run into `dir` with no interrupt flag and no progress report.
+fn plain(dir: &Path, resume: bool) -> RunOptions<'static> {
+    RunOptions {
+        out_dir: dir.into(),
+        resume,
+        interrupt: None,
+        on_progress: None,
+    }
+}
+
 fn load_state(dir: &Path) -> RunState {
     grainflow::io::checkpoint::load(&dir.join(CHECKPOINT_FILE), fingerprint(SCENARIO)).unwrap()
 }
@@ -47,17 +57,7 @@ fn interrupted_and_resumed_run_matches_a_straight_run_bit_for_bit() {
     let built = scenario.build().unwrap();
     let fp = fingerprint(SCENARIO);
     let straight = tempfile::tempdir().unwrap();
-    let report = execute(
-        &built,
-        fp,
-        RunOptions {
-            out_dir: straight.path().into(),
-            resume: false,
-            interrupt: None,
-            on_progress: None,
-        },
-    )
-    .unwrap();
+    let report = execute(&built, fp, plain(straight.path(), false)).unwrap();
     assert!(!report.interrupted);
 
     let split = tempfile::tempdir().unwrap();
@@ -71,10 +71,9 @@ fn interrupted_and_resumed_run_matches_a_straight_run_bit_for_bit() {
         &built,
         fp,
         RunOptions {
-            out_dir: split.path().into(),
-            resume: false,
             interrupt: Some(&flag),
             on_progress: Some(&mut stop_early),
+            ..plain(split.path(), false)
         },
     )
     .unwrap();
@@ -97,17 +96,7 @@ fn interrupted_and_resumed_run_matches_a_straight_run_bit_for_bit() {
             > 1
     );
 
-    let resumed = execute(
-        &built,
-        fp,
-        RunOptions {
-            out_dir: split.path().into(),
-            resume: true,
-            interrupt: None,
-            on_progress: None,
-        },
-    )
-    .unwrap();
+    let resumed = execute(&built, fp, plain(split.path(), true)).unwrap();
     assert!(!resumed.interrupted);
     let (a, b) = (load_state(straight.path()), load_state(split.path()));
     assert_eq!(a.engine.engine().time(), 3000.0 * 1e-4);
@@ -136,29 +125,9 @@ fn a_checkpoint_of_another_scenario_is_refused() {
     let scenario = Scenario::parse(SCENARIO, Path::new("resume.toml")).unwrap();
     let built = scenario.build().unwrap();
     let dir = tempfile::tempdir().unwrap();
-    execute(
-        &built,
-        fingerprint(SCENARIO),
-        RunOptions {
-            out_dir: dir.path().into(),
-            resume: false,
-            interrupt: None,
-            on_progress: None,
-        },
-    )
-    .unwrap();
+    execute(&built, fingerprint(SCENARIO), plain(dir.path(), false)).unwrap();
     let other = format!("{SCENARIO}\n# edited\n");
-    let err = execute(
-        &built,
-        fingerprint(&other),
-        RunOptions {
-            out_dir: dir.path().into(),
-            resume: true,
-            interrupt: None,
-            on_progress: None,
-        },
-    )
-    .unwrap_err();
+    let err = execute(&built, fingerprint(&other), plain(dir.path(), true)).unwrap_err();
     assert!(err.to_string().contains("different scenario"), "{err}");
 }
 
@@ -171,14 +140,8 @@ fn interrupted_hard_sphere_run_resumes_bit_for_bit() {
         .replace("snapshot_interval = 10.0", "snapshot_interval = 1.0");
     let built = Scenario::parse(&text, &path).unwrap().build().unwrap();
     let fp = fingerprint(&text);
-    let options = |dir: &Path, resume| RunOptions {
-        out_dir: dir.into(),
-        resume,
-        interrupt: None,
-        on_progress: None,
-    };
     let straight = tempfile::tempdir().unwrap();
-    execute(&built, fp, options(straight.path(), false)).unwrap();
+    execute(&built, fp, plain(straight.path(), false)).unwrap();
     let split = tempfile::tempdir().unwrap();
     let flag = AtomicBool::new(false);
     let mut stop_early = |p: &grainflow::run::Progress| {
@@ -192,12 +155,12 @@ fn interrupted_hard_sphere_run_resumes_bit_for_bit() {
         RunOptions {
             interrupt: Some(&flag),
             on_progress: Some(&mut stop_early),
-            ..options(split.path(), false)
+            ..plain(split.path(), false)
         },
     )
     .unwrap();
     assert!(first.interrupted);
-    execute(&built, fp, options(split.path(), true)).unwrap();
+    execute(&built, fp, plain(split.path(), true)).unwrap();
     let load = |d: &Path| -> RunState {
         grainflow::io::checkpoint::load(&d.join(CHECKPOINT_FILE), fp).unwrap()
     };

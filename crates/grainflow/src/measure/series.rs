@@ -121,9 +121,7 @@ impl MeasurementSeries {
             }),
         );
         if shear_rate != 0.0 && !particles.is_empty() {
-            let density = particles.total_mass() / particles.solid_volume();
-            let diameter = 2.0 * particles.radius.iter().sum::<f64>() / particles.len() as f64;
-            let scale = density * diameter * diameter * shear_rate * shear_rate;
+            let scale = super::stress::shear_stress_scale(particles, shear_rate);
             // (name, entry, sign): the shear stress is reported as −P_xy.
             let parts = [
                 ("xx", (0, 0), 1.0),
