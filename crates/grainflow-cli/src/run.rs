@@ -85,6 +85,16 @@ pub fn run(args: &RunArgs) -> grainflow::Result<ExitCode> {
             rate,
             args.out.display()
         );
+        let steady = &s["steady_state"];
+        if s["shear_rate"].as_f64().is_some_and(|r| r != 0.0)
+            && steady["detected"].as_bool() == Some(false)
+        {
+            eprintln!(
+                "note: no steady state detected ({}); the averages in summary.json may include \
+                 the start-up transient: run longer",
+                steady["reason"].as_str().unwrap_or("unknown")
+            );
+        }
         if outcome.interrupted {
             eprintln!(
                 "continue with: grainflow run {} --resume --out {}",

@@ -10,15 +10,13 @@
 //! `snapshots.pvd` + `snapshot.*.vtu` + `box.vtu` (ParaView), `dump.*.lammpstrj` (OVITO).
 
 use crate::error::{Error, Result};
-use crate::hard::measure::Estimate;
 use crate::hard::HardEngine;
 use crate::io::vtk::PvdCollection;
 use crate::io::{checkpoint, dump, numbered_file_name, summary, thermo::ThermoTable, vtk};
-use crate::measure::stress::shear_stress_scale;
 use crate::measure::{MeasurementSeries, Sample};
 use crate::scenario::{Built, EngineKind, Interval, SnapshotFormat};
 use crate::soft::{SoftEngine, SoftSettings};
-use crate::{Engine, Particles};
+use crate::Engine;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -127,12 +125,25 @@ pub struct RunState {
     pub engine: AnyEngine,
     /// Thermo rows so far.
     pub thermo: ThermoTable,
-    /// Stress and temperature sampled with every thermo row.
+    /// Stress and temperature sampled with every thermo row (soft engine; the event
+    /// engine keeps its own samples, see [`RunState::measurements`]).
     pub measurements: MeasurementSeries,
     /// Snapshots written so far.
     pub snapshots: PvdCollection,
     /// Wall-clock seconds spent in earlier parts of the run.
     pub wall_seconds: f64,
+}
+
+impl RunState {
+    /// The run's measurement samples, whichever engine took them.
+    pub fn measurements(&self) -> MeasurementSeries {
+        match &self.engine {
+            AnyEngine::Soft(_) => self.measurements.clone(),
+            AnyEngine::Hard(h) => MeasurementSeries {
+                samples: h.samples().to_vec(),
+            },
+        }
+    }
 }
 
 /// Where the run is, for a progress display.
@@ -342,19 +353,6 @@ fn save(state: &mut RunState, out: &Path, wall_seconds: f64, fingerprint: u64) -
     checkpoint::save(&out.join(CHECKPOINT_FILE), state, fingerprint)
 }
 
-/// Non-dimensional stresses P/(ρ_s σ² γ̇²) of the chapter's §25.6, with xy = −P_xy* (the
-/// shear stress, positive in forward shear), each with its standard error.
-fn stress_star(pressure: &[[Estimate; 3]; 3], p: &Particles, rate: f64) -> serde_json::Value {
-    let scale = shear_stress_scale(p, rate);
-    let entry = |e: Estimate, sign: f64| serde_json::json!({ "value": sign * e.mean / scale, "error": e.stderr / scale });
-    serde_json::json!({
-        "xx": entry(pressure[0][0], 1.0),
-        "yy": entry(pressure[1][1], 1.0),
-        "zz": entry(pressure[2][2], 1.0),
-        "xy": entry(pressure[0][1], -1.0),
-    })
-}
-
 fn summarise(
     state: &RunState,
     built: &Built,
@@ -393,21 +391,9 @@ fn summarise(
             map.insert("collisions_per_second".into(), throughput.into());
             map.insert("guarded_collisions".into(), c.guarded.into());
             map.insert("collapse_alarms".into(), c.collapse_alarms.into());
-            let averages = h.averages();
-            let rate = e.domain().shear_rate();
-            if rate != 0.0 {
-                map.insert(
-                    "stress_star".into(),
-                    stress_star(&averages.pressure, p, rate),
-                );
-            }
-            map.insert(
-                "averages".into(),
-                serde_json::to_value(averages).unwrap_or_default(),
-            );
         }
     }
-    map.extend(state.measurements.summary(p, e.domain().shear_rate()));
+    map.extend(state.measurements().summary(p, e.domain().shear_rate()));
     let last: serde_json::Map<String, serde_json::Value> = e
         .thermo()
         .into_iter()

@@ -12,7 +12,6 @@ fn elastic(cfg: HardConfig, sample_interval: f64) -> HardConfig {
     HardConfig {
         collapse: CollapseKind::None,
         sample_interval,
-        blocks: 10,
         ..cfg
     }
 }

@@ -8,18 +8,18 @@ use grainflow::scenario::Scenario;
 use serde_json::Value;
 use std::path::Path;
 
-/// examples/simple-shear.toml (500 spheres, ν = 0.5, γ̇ = 1), sheared to a strain of 2
-/// with a thermo row every 0.02, snapshots off. γ̇ = 2 to check the γ̇² scaling.
+/// examples/simple-shear.toml (500 spheres, ν = 0.5, γ̇ = 1), sheared to a strain of 6
+/// with a thermo row every 0.01, snapshots off. γ̇ = 2 to check the γ̇² scaling.
 fn scenario() -> String {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/simple-shear.toml");
     let text = std::fs::read_to_string(path).unwrap();
     let replaced = text
-        .replace("time = 5.0 ", "time = 1.0 ")
+        .replace("time = 5.0 ", "time = 3.0 ")
         .replace("thermo_interval = 0.05", "thermo_interval = 0.01")
         .replace("snapshot_interval = 0.25", "snapshot_every = 0")
         .replace("shear = { rate = 1.0 }", "shear = { rate = 2.0 }");
     assert_eq!(replaced.matches("= 2.0 }").count(), 1);
-    assert!(replaced.contains("time = 1.0") && replaced.contains("snapshot_every = 0"));
+    assert!(replaced.contains("time = 3.0") && replaced.contains("snapshot_every = 0"));
     replaced
 }
 
@@ -54,12 +54,20 @@ fn sheared_run_reports_averaged_stress_with_errors() {
         "{header}"
     );
     let rows = csv.lines().count() - 1;
-    assert_eq!(rows, 101);
+    assert_eq!(rows, 301);
 
     let p = &s["pressure_tensor"];
-    // The second half: samples at t ≥ 0.5 of the last (t = 1).
-    assert_eq!(p["samples"].as_u64().unwrap(), 51);
-    assert!((number(&p["from_time"]) - 0.5).abs() < 1e-9);
+    // The averaged part starts where the start-up transient (the lattice melting) was
+    // detected to end, inside the first half, on a thermo row.
+    let steady = &s["steady_state"];
+    let from = number(&steady["from_time"]);
+    assert!(steady["detected"].as_bool().unwrap(), "{steady}");
+    assert!(from > 0.0 && from < 1.5, "steady from {from}");
+    assert!((from / 0.01 - (from / 0.01).round()).abs() < 1e-6);
+    assert_eq!(
+        steady["samples"].as_u64().unwrap(),
+        301 - (from / 0.01).round() as u64
+    );
     for i in 0..3 {
         for j in 0..3 {
             let (k, c, t) = (
@@ -74,7 +82,6 @@ fn sheared_run_reports_averaged_stress_with_errors() {
     // Scale ρ_s σ² γ̇² = (6/π) · 1 · 4.
     let scale = 6.0 / std::f64::consts::PI * 4.0;
     let star = &s["stress_star"];
-    let err = &s["stress_star_std_error"];
     for (k, (i, j), sign) in [
         ("xx", (0, 0), 1.0),
         ("yy", (1, 1), 1.0),
@@ -82,27 +89,30 @@ fn sheared_run_reports_averaged_stress_with_errors() {
         ("xy", (0, 1), -1.0),
     ] {
         let want = sign * number(&p["total"][i][j]) / scale;
-        assert!((number(&star[k]) - want).abs() <= 1e-12 * want.abs(), "{k}");
-        let e = number(&err[k]);
-        assert!(
-            e > 0.0 && e < 0.5 * number(&star[k]).abs(),
-            "{k}: {} ± {e}",
-            number(&star[k])
-        );
+        let (value, e) = (number(&star[k]["value"]), number(&star[k]["error"]));
+        assert!((value - want).abs() <= 1e-12 * want.abs(), "{k}");
+        let want_error = number(&p["total_std_error"][i][j]) / scale;
+        assert!((e - want_error).abs() <= 1e-12 * want_error, "{k}");
+        assert!(e > 0.0 && e < 0.5 * value.abs(), "{k}: {value} ± {e}");
     }
     // Forward shear: −P_xy > 0 and the normal stresses compressive.
-    assert!(number(&star["xy"]) > 0.0);
-    assert!(number(&star["yy"]) > 0.0);
+    assert!(number(&star["xy"]["value"]) > 0.0);
+    assert!(number(&star["yy"]["value"]) > 0.0);
     let t = &s["temperature"];
-    assert!(number(&t["translational"]) > 0.0 && number(&t["rotational"]) > 0.0);
-    assert!(number(&t["translational_std_error"]) > 0.0);
+    for part in ["translational", "rotational"] {
+        assert!(number(&t[part]["value"]) > 0.0 && number(&t[part]["error"]) > 0.0);
+    }
+    // A dense flow (ν = 0.5): spheres touch others at any instant.
+    let z = number(&s["coordination_number"]["value"]);
+    assert!(z > 0.1 && z < 12.0, "coordination {z}");
     println!(
-        "stress_star xx {:.4} yy {:.4} zz {:.4} xy {:.4} (± {:.4}), T {:.4e}",
-        number(&star["xx"]),
-        number(&star["yy"]),
-        number(&star["zz"]),
-        number(&star["xy"]),
-        number(&err["xy"]),
-        number(&t["translational"])
+        "steady from t = {from} ({}), stress_star xx {:.4} yy {:.4} zz {:.4} xy {:.4} (± {:.4}), T {:.4e}, Z {z:.3}",
+        steady["detected"],
+        number(&star["xx"]["value"]),
+        number(&star["yy"]["value"]),
+        number(&star["zz"]["value"]),
+        number(&star["xy"]["value"]),
+        number(&star["xy"]["error"]),
+        number(&t["translational"]["value"])
     );
 }

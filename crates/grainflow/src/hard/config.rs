@@ -13,7 +13,6 @@
 //! # collapse_speed = 1e-6    # v_min below which e = 1 (collapse = "low_speed")
 //! alarm_ratio = 100.0        # diagnostic: collision rate rise that raises an alarm
 //! sample_interval = 0.1      # time between measurement samples
-//! blocks = 10                # blocks for the block-averaged standard errors
 //! ```
 
 use serde::{Deserialize, Serialize};
@@ -77,8 +76,6 @@ pub struct HardConfig {
     pub alarm_ratio: f64,
     /// Simulated time between measurement samples (> 0).
     pub sample_interval: f64,
-    /// Number of blocks for block-averaged standard errors (≥ 2).
-    pub blocks: usize,
 }
 
 impl Default for HardConfig {
@@ -95,7 +92,6 @@ impl Default for HardConfig {
             collapse_speed: 0.0,
             alarm_ratio: 100.0,
             sample_interval: 0.1,
-            blocks: 10,
         }
     }
 }
@@ -147,9 +143,6 @@ impl HardConfig {
             ));
         }
         check_range("sample_interval", self.sample_interval, Range::Positive)?;
-        if self.blocks < 2 {
-            return Err(InvalidParameter::new("blocks", self.blocks, "must be ≥ 2"));
-        }
         if self.collapse == CollapseKind::None && self.restitution < 1.0 {
             return Err(InvalidParameter::new(
                 "collapse",

@@ -37,10 +37,12 @@ use serde::{Deserialize, Serialize};
 use super::calendar::{Calendar, Event, EventKind};
 use super::cells::{Cells, Image};
 use super::config::{CollapseKind, HardConfig};
-use super::measure::{averages, outer, Averages, Sample};
+use super::measure::{averages, Averages};
 use super::operator::{apply, Body, Contact, Operator};
 use super::predict::{fly, gap_closing_time, pair_time};
 use crate::error::InvalidParameter;
+use crate::measure::stress::outer;
+use crate::measure::{PressureTensor, Sample, Temperature};
 use crate::{Domain, Engine, Particles};
 
 /// Running totals of what the engine did.
@@ -214,15 +216,15 @@ impl HardEngine {
         &self.samples
     }
 
-    /// Block averages (with `blocks` blocks) of the samples after time `from`.
+    /// Block averages of the samples whose intervals start at or after time `from`.
     pub fn averages_since(&self, from: f64) -> Averages {
-        let k = self.samples.partition_point(|s| s.time - s.interval < from);
-        averages(&self.samples[k..], self.config.blocks)
+        let k = self.samples.partition_point(|s| s.time - s.span < from);
+        averages(&self.samples[k..])
     }
 
     /// Block averages of all samples.
     pub fn averages(&self) -> Averages {
-        averages(&self.samples, self.config.blocks)
+        averages(&self.samples)
     }
 
     /// Drops the samples taken so far (after equilibration), zeroes the counters and starts
@@ -239,13 +241,11 @@ impl HardEngine {
     }
 
     /// Translational and rotational granular temperature of the current state.
+    /// (Between runs the engine holds every sphere at the current time, so the peculiar
+    /// velocities are those of now.)
     pub fn temperatures(&self) -> (f64, f64) {
-        let p = &self.particles;
-        let n = p.len().max(1) as f64;
-        let t: f64 = (0..p.len())
-            .map(|i| p.mass[i] * self.peculiar(i).length_squared())
-            .sum();
-        (t / (3.0 * n), 2.0 * p.rotational_energy() / (3.0 * n))
+        let t = Temperature::measure(&self.particles, &self.domain);
+        (t.translational, t.rotational)
     }
 
     /// Largest overlap of any pair, as a fraction of its contact distance (0 when none).
@@ -543,7 +543,7 @@ impl HardEngine {
             .map(|i| p.mass[i] * outer(self.peculiar(i), self.peculiar(i)))
             .fold(DMat3::ZERO, |a, b| a + b)
             * (1.0 / v);
-        let (temperature, rotational_temperature) = self.temperatures();
+        let temperature = Temperature::measure(p, &self.domain);
         let frequency = 2.0 * self.interval.collisions as f64 / (n * dt);
         // The alarm compares all collisions (walls included) per unit time with the mean so far.
         let now = self.interval.collisions + self.interval.wall_collisions;
@@ -554,12 +554,14 @@ impl HardEngine {
         }
         self.samples.push(Sample {
             time: self.time,
-            interval: dt,
-            kinetic,
-            collisional: self.interval.virial * (1.0 / (v * dt)),
+            span: dt,
+            pressure: PressureTensor {
+                kinetic,
+                contact: self.interval.virial * (1.0 / (v * dt)),
+            },
             temperature,
-            rotational_temperature,
-            collision_frequency: frequency,
+            coordination: None,
+            collision_frequency: Some(frequency),
         });
         self.interval = Interval {
             start: self.time,
@@ -644,10 +646,10 @@ impl Engine for HardEngine {
             ("events", c.events() as f64),
             ("temperature", t),
             ("rotational_temperature", t_rot),
-            ("pressure", last.map_or(f64::NAN, |s| s.mean_pressure())),
+            ("pressure", last.map_or(f64::NAN, |s| s.pressure.mean())),
             (
                 "collision_frequency",
-                last.map_or(f64::NAN, |s| s.collision_frequency),
+                last.and_then(|s| s.collision_frequency).unwrap_or(f64::NAN),
             ),
             (
                 "guarded_fraction",

@@ -1,89 +1,39 @@
 //! Measurements of the event engine, sampled by time (the engine has no steps).
 //!
-//! Pressure tensor (DESIGN.md §2, eq. 25.6 for hard spheres), compressive positive:
-//! P = (1/V) Σ_i m_i c_i ⊗ c_i + (1/(V Δt)) Σ_collisions r_ab ⊗ J_b, with c = v − u(y) the
-//! peculiar velocity about the streaming profile through the box centre, r_ab = x_b − x_a
+//! The engine takes one [`Sample`] (the common type of [`crate::measure`]) every
+//! `sample_interval`. Pressure tensor (DESIGN.md §2, eq. 25.6 for hard spheres), compressive
+//! positive: P = (1/V) Σ_i m_i c_i ⊗ c_i + (1/(V Δt)) Σ_collisions r_ab ⊗ J_b, with c = v − u(y)
+//! the peculiar velocity about the streaming profile through the box centre, r_ab = x_b − x_a
 //! the nearest-image separation at contact and J_b the impulse on b. The kinetic part is
 //! taken at the sample instants, the collisional part accumulated over each interval Δt
-//! between samples. Granular temperatures T = Σ m c²/(3N), T_rot = Σ I ω²/(3N) (k = 1),
-//! collision frequency = collisions per sphere per unit time (2 × pair collisions/(N Δt)).
-//! Averages over samples come with standard errors from block averages.
+//! between samples (the sample's `span`). Collision frequency = collisions per sphere per
+//! unit time (2 × pair collisions/(N Δt)). [`averages`] gives means with block-averaged
+//! (Flyvbjerg–Petersen) standard errors; this module also holds the clustering measures of
+//! Fig. 25-10.
 
 use glam::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 
+use crate::measure::{block_average, Sample};
 use crate::{Domain, Particles};
-
-/// One measurement over the interval that ends at `time`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Sample {
-    /// End of the interval.
-    pub time: f64,
-    /// Length Δt of the interval.
-    pub interval: f64,
-    /// Kinetic pressure tensor (1/V) Σ m c ⊗ c at `time`.
-    pub kinetic: DMat3,
-    /// Collisional pressure tensor (1/(V Δt)) Σ r_ab ⊗ J_b over the interval.
-    pub collisional: DMat3,
-    /// Translational granular temperature at `time`.
-    pub temperature: f64,
-    /// Rotational granular temperature at `time`.
-    pub rotational_temperature: f64,
-    /// Collisions per sphere per unit time over the interval.
-    pub collision_frequency: f64,
-}
-
-impl Sample {
-    /// Total pressure tensor.
-    pub fn pressure(&self) -> DMat3 {
-        self.kinetic + self.collisional
-    }
-
-    /// Scalar pressure tr(P)/3.
-    pub fn mean_pressure(&self) -> f64 {
-        let p = self.pressure();
-        (p.x_axis.x + p.y_axis.y + p.z_axis.z) / 3.0
-    }
-}
 
 /// A mean with its standard error.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {
     /// Mean over all samples.
     pub mean: f64,
-    /// Standard error from the scatter of block means (NaN with fewer than 2 blocks).
+    /// Standard error of the mean from block averages (NaN with fewer than 2 samples).
     pub stderr: f64,
 }
 
-/// Mean and block-average standard error of `values` split into `blocks` contiguous blocks
-/// of equal length (a remainder at the start is left out of the error, not of the mean).
-pub fn block_average(values: &[f64], blocks: usize) -> Estimate {
-    let n = values.len();
-    if n == 0 {
-        return Estimate {
-            mean: f64::NAN,
-            stderr: f64::NAN,
-        };
-    }
-    let mean = values.iter().sum::<f64>() / n as f64;
-    let nb = blocks.min(n);
-    if nb < 2 {
-        return Estimate {
+impl Estimate {
+    /// Mean and block-averaged standard error of `values` (NaN for an empty series).
+    pub fn of(values: &[f64]) -> Self {
+        let mean = values.iter().sum::<f64>() / values.len() as f64;
+        Estimate {
             mean,
-            stderr: f64::NAN,
-        };
-    }
-    let len = n / nb;
-    let skip = n - nb * len;
-    let means: Vec<f64> = values[skip..]
-        .chunks(len)
-        .map(|c| c.iter().sum::<f64>() / len as f64)
-        .collect();
-    let m = means.iter().sum::<f64>() / nb as f64;
-    let var = means.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (nb - 1) as f64;
-    Estimate {
-        mean,
-        stderr: (var / nb as f64).sqrt(),
+            stderr: block_average(values).map_or(f64::NAN, |b| b.std_error),
+        }
     }
 }
 
@@ -106,11 +56,9 @@ pub struct Averages {
     pub mean_pressure: Estimate,
 }
 
-/// Block averages of `samples` with `blocks` blocks.
-pub fn averages(samples: &[Sample], blocks: usize) -> Averages {
-    let est = |f: &dyn Fn(&Sample) -> f64| {
-        block_average(&samples.iter().map(f).collect::<Vec<_>>(), blocks)
-    };
+/// Block averages of `samples`.
+pub fn averages(samples: &[Sample]) -> Averages {
+    let est = |f: &dyn Fn(&Sample) -> f64| Estimate::of(&samples.iter().map(f).collect::<Vec<_>>());
     let tensor = |f: &dyn Fn(&Sample) -> DMat3| {
         let mut out = [[Estimate::default(); 3]; 3];
         for (r, row) in out.iter_mut().enumerate() {
@@ -121,20 +69,14 @@ pub fn averages(samples: &[Sample], blocks: usize) -> Averages {
         out
     };
     Averages {
-        pressure: tensor(&|s| s.pressure()),
-        kinetic: tensor(&|s| s.kinetic),
-        collisional: tensor(&|s| s.collisional),
-        temperature: est(&|s| s.temperature),
-        rotational_temperature: est(&|s| s.rotational_temperature),
-        collision_frequency: est(&|s| s.collision_frequency),
-        mean_pressure: est(&|s| s.mean_pressure()),
+        pressure: tensor(&|s| s.pressure.total()),
+        kinetic: tensor(&|s| s.pressure.kinetic),
+        collisional: tensor(&|s| s.pressure.contact),
+        temperature: est(&|s| s.temperature.translational),
+        rotational_temperature: est(&|s| s.temperature.rotational),
+        collision_frequency: est(&|s| s.collision_frequency.unwrap_or(f64::NAN)),
+        mean_pressure: est(&|s| s.pressure.mean()),
     }
-}
-
-/// Outer product a ⊗ b (element [row i][column j] = a_i b_j).
-#[inline]
-pub fn outer(a: DVec3, b: DVec3) -> DMat3 {
-    DMat3::from_cols(a * b.x, a * b.y, a * b.z)
 }
 
 /// Clustering measure (Fig. 25-10): the variance over a coarse `grid`³ of cells of the
@@ -193,18 +135,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn block_average_of_alternating_series() {
-        // Blocks of two: every block mean is 0.5, so the error vanishes; the mean is exact.
-        let v: Vec<f64> = (0..20).map(|k| (k % 2) as f64).collect();
-        let e = block_average(&v, 10);
-        assert_eq!(e.mean, 0.5);
-        assert_eq!(e.stderr, 0.0);
-        // Two blocks 0,0,0 and 1,1,1: block means 0 and 1, s.e. = sqrt(0.5/2) = 0.5.
-        let e = block_average(&[0.0, 0.0, 0.0, 1.0, 1.0, 1.0], 2);
-        assert!((e.stderr - 0.5).abs() < 1e-15);
-    }
-
-    #[test]
     fn uniform_lattice_has_no_solid_fraction_variance_and_a_first_shell() {
         let (p, d) = crate::hard::bench::simple_cubic(8, 0.3, 0.0, 0.0, 1);
         // 8 lattice sites per axis, 4 coarse cells per axis: 8 spheres in every cell.
@@ -224,12 +154,5 @@ mod tests {
             g[k].1
         );
         assert_eq!(g[k - 1].1, 0.0);
-    }
-
-    #[test]
-    fn outer_layout() {
-        let m = outer(DVec3::new(1.0, 2.0, 3.0), DVec3::new(0.0, 1.0, 0.0));
-        assert_eq!(m.col(1), DVec3::new(1.0, 2.0, 3.0));
-        assert_eq!(m.col(0), DVec3::ZERO);
     }
 }

@@ -1,4 +1,5 @@
-//! Measurement: pressure tensor (eq. 25.6), granular temperature, block averages.
+//! Measurement: pressure tensor (eq. 25.6), granular temperature, block averages,
+//! steady-state detection.
 //!
 //! Everything here is measured against the streaming profile of DESIGN.md §2,
 //! u_x = γ̇ (y − y_c) about the box centre (see [`crate::Domain::streaming_velocity`]):
@@ -6,11 +7,13 @@
 
 pub mod average;
 pub mod series;
+pub mod steady;
 pub mod stress;
 pub mod temperature;
 
 pub use average::{block_average, BlockAverage};
 pub use series::{MeasurementSeries, Sample};
+pub use steady::SteadyState;
 pub use stress::PressureTensor;
 pub use temperature::Temperature;
 

@@ -1,11 +1,24 @@
-//! Measurements sampled at thermo times, and their steady-state averages for summary.json.
+//! Measurements sampled over a run, and their steady-state averages for summary.json.
 //!
-//! The run driver takes one [`Sample`] with every thermo row and keeps the series in its
-//! checkpoint. The summary averages the second half of the run (samples at t ≥ t_last/2,
-//! a fixed rule rather than a detected steady state) with block averages for the standard
-//! errors, and, when sheared, scales the total pressure tensor by ρ_s σ² γ̇² (DESIGN.md §2).
+//! Both engines produce the same [`Sample`]: the soft engine one per thermo row (an
+//! instantaneous state), the event engine one per `sample_interval` (kinetic part at the
+//! instant, collisional part accumulated over the interval). The summary
+//!
+//! 1. finds the steady part of the series ([`super::steady::detect`], MSER-5 on the total
+//!    stress components and the temperature) — the start-up transient is cut where it is
+//!    detected to end, not at a fixed fraction of the run;
+//! 2. averages what is kept, with Flyvbjerg–Petersen block-average standard errors
+//!    ([`super::block_average`]);
+//! 3. when sheared, scales the total tensor by ρ_s σ² γ̇² (§25.6, DESIGN.md §2).
+//!
+//! Layout (one for both engines): `steady_state`, `pressure_tensor` {kinetic, contact,
+//! total, and their `*_std_error`, 3×3 rows}, `temperature` {translational, rotational},
+//! `coordination_number` (soft) or `collision_frequency` (hard), `stress_star` {xx, yy, zz,
+//! xy = −P_xy*}; every scalar as `{ "value": …, "error": … }` (error `null` when it cannot
+//! be estimated).
 
-use super::stress::entry;
+use super::steady::{detect, SteadyState};
+use super::stress::{entry, shear_stress_scale};
 use super::{block_average, PressureTensor, Temperature};
 use crate::soft::SoftEngine;
 use crate::{Engine, Particles};
@@ -13,24 +26,34 @@ use glam::DMat3;
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
-/// What is measured at one instant.
+/// What is measured at one instant, or over one sampling interval.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Sample {
-    /// Simulated time.
+    /// Simulated time at the end of the sample.
     pub time: f64,
+    /// Length of time the sample's contact part is averaged over (0: instantaneous).
+    pub span: f64,
     /// Pressure tensor, eq. 25.6.
     pub pressure: PressureTensor,
     /// Granular temperatures.
     pub temperature: Temperature,
+    /// Mean number of sphere–sphere contacts per sphere (soft engine).
+    pub coordination: Option<f64>,
+    /// Collisions per sphere per unit time over the span (event engine).
+    pub collision_frequency: Option<f64>,
 }
 
 impl Sample {
     /// Measures a soft-sphere state.
     pub fn soft(engine: &SoftEngine) -> Self {
+        let n = engine.particles().len().max(1) as f64;
         Sample {
             time: engine.time(),
+            span: 0.0,
             pressure: PressureTensor::soft(engine),
             temperature: Temperature::measure(engine.particles(), engine.domain()),
+            coordination: Some(2.0 * engine.pair_contacts().len() as f64 / n),
+            collision_frequency: None,
         }
     }
 
@@ -50,15 +73,31 @@ impl Sample {
 /// The samples of a run, in time order.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct MeasurementSeries {
-    /// One sample per thermo row.
+    /// One sample per thermo row (soft) or sampling interval (hard).
     pub samples: Vec<Sample>,
 }
 
+/// Mean and standard error of `f` over `window`, as `{ "value", "error" }`.
+fn estimate(window: &[Sample], f: impl Fn(&Sample) -> f64) -> Value {
+    let series: Vec<f64> = window.iter().map(f).collect();
+    let mean = series.iter().sum::<f64>() / series.len().max(1) as f64;
+    json!({ "value": mean, "error": block_average(&series).map(|b| b.std_error) })
+}
+
 /// Rows of a 3×3 matrix, for JSON.
-fn rows(m: impl Fn(usize, usize) -> Option<f64>) -> Value {
+fn rows(m: impl Fn(usize, usize) -> Value) -> Value {
     json!((0..3)
         .map(|i| (0..3).map(|j| m(i, j)).collect::<Vec<_>>())
         .collect::<Vec<_>>())
+}
+
+/// Mean tensor of `part` over `window` with the standard error of every entry.
+fn tensor(window: &[Sample], part: impl Fn(&Sample) -> DMat3) -> (Value, Value) {
+    let cell = |i, j| estimate(window, |s| entry(&part(s), i, j));
+    (
+        rows(|i, j| cell(i, j)["value"].clone()),
+        rows(|i, j| cell(i, j)["error"].clone()),
+    )
 }
 
 impl MeasurementSeries {
@@ -67,61 +106,77 @@ impl MeasurementSeries {
         self.samples.push(sample);
     }
 
-    /// The samples averaged: those at t ≥ t_last / 2.
-    pub fn averaged(&self) -> &[Sample] {
-        let t_last = self.samples.last().map_or(0.0, |s| s.time);
-        let start = self.samples.partition_point(|s| s.time < 0.5 * t_last);
-        &self.samples[start..]
+    /// The steady part of the series: the stress components and the temperature searched
+    /// together ([`detect`]); for a sheared flow P_xy is among them.
+    pub fn steady_state(&self) -> SteadyState {
+        let total = |i, j| -> Vec<f64> {
+            self.samples
+                .iter()
+                .map(|s| entry(&s.pressure.total(), i, j))
+                .collect()
+        };
+        let temperature = self.samples.iter().map(|s| s.temperature.translational);
+        detect(&[
+            ("P_xx", total(0, 0)),
+            ("P_yy", total(1, 1)),
+            ("P_zz", total(2, 2)),
+            ("P_xy", total(0, 1)),
+            ("T", temperature.collect()),
+        ])
     }
 
-    /// Summary entries `pressure_tensor`, `temperature` and, for γ̇ ≠ 0, `stress_star` and
-    /// `stress_star_std_error`. Standard errors are `null` where fewer than two samples
-    /// are averaged. ρ_s is the spheres' mass over their volume and σ their mean diameter.
+    /// Summary entries (see the module documentation) over the steady part, ρ_s being the
+    /// spheres' mass over their volume and σ their mean diameter. Empty without samples.
     pub fn summary(
         &self,
         particles: &Particles,
         shear_rate: f64,
     ) -> serde_json::Map<String, Value> {
-        let window = self.averaged();
         let mut out = serde_json::Map::new();
-        if window.is_empty() {
+        if self.samples.is_empty() {
             return out;
         }
-        let n = window.len() as f64;
-        let mean_of = |f: &dyn Fn(&Sample) -> DMat3| {
-            window.iter().fold(DMat3::ZERO, |acc, s| acc + f(s)) * (1.0 / n)
-        };
-        let kinetic = mean_of(&|s| s.pressure.kinetic);
-        let contact = mean_of(&|s| s.pressure.contact);
-        let total = kinetic + contact;
-        let error = |f: &dyn Fn(&Sample) -> f64| {
-            let series: Vec<f64> = window.iter().map(f).collect();
-            block_average(&series).map(|b| b.std_error)
-        };
-        let total_error = |i, j| error(&|s| entry(&s.pressure.total(), i, j));
+        let steady = self.steady_state();
+        let window = &self.samples[steady.start..];
+        let first = window[0];
+        out.insert(
+            "steady_state".into(),
+            json!({
+                "detected": steady.detected,
+                "reason": steady.reason,
+                "method": "MSER-5 on P_xx, P_yy, P_zz, P_xy, T; halves agree within 3 standard errors",
+                "from_time": first.time - first.span,
+                "samples": window.len(),
+            }),
+        );
+        let (kinetic, kinetic_error) = tensor(window, |s| s.pressure.kinetic);
+        let (contact, contact_error) = tensor(window, |s| s.pressure.contact);
+        let (total, total_error) = tensor(window, |s| s.pressure.total());
         out.insert(
             "pressure_tensor".into(),
             json!({
-                "kinetic": rows(|i, j| Some(entry(&kinetic, i, j))),
-                "contact": rows(|i, j| Some(entry(&contact, i, j))),
-                "total": rows(|i, j| Some(entry(&total, i, j))),
-                "total_std_error": rows(total_error),
-                "samples": window.len(),
-                "from_time": window[0].time,
+                "kinetic": kinetic, "kinetic_std_error": kinetic_error,
+                "contact": contact, "contact_std_error": contact_error,
+                "total": total, "total_std_error": total_error,
             }),
         );
-        let mean_t = |f: &dyn Fn(&Sample) -> f64| window.iter().map(f).sum::<f64>() / n;
         out.insert(
             "temperature".into(),
             json!({
-                "translational": mean_t(&|s| s.temperature.translational),
-                "translational_std_error": error(&|s| s.temperature.translational),
-                "rotational": mean_t(&|s| s.temperature.rotational),
-                "rotational_std_error": error(&|s| s.temperature.rotational),
+                "translational": estimate(window, |s| s.temperature.translational),
+                "rotational": estimate(window, |s| s.temperature.rotational),
             }),
         );
+        if window.iter().all(|s| s.coordination.is_some()) {
+            let z = estimate(window, |s| s.coordination.unwrap_or(f64::NAN));
+            out.insert("coordination_number".into(), z);
+        }
+        if window.iter().all(|s| s.collision_frequency.is_some()) {
+            let f = estimate(window, |s| s.collision_frequency.unwrap_or(f64::NAN));
+            out.insert("collision_frequency".into(), f);
+        }
         if shear_rate != 0.0 && !particles.is_empty() {
-            let scale = super::stress::shear_stress_scale(particles, shear_rate);
+            let scale = shear_stress_scale(particles, shear_rate);
             // (name, entry, sign): the shear stress is reported as −P_xy.
             let parts = [
                 ("xx", (0, 0), 1.0),
@@ -132,15 +187,11 @@ impl MeasurementSeries {
             let star: serde_json::Map<String, Value> = parts
                 .iter()
                 .map(|&(k, (i, j), sign)| {
-                    (k.to_string(), json!(sign * entry(&total, i, j) / scale))
+                    let e = estimate(window, |s| sign * entry(&s.pressure.total(), i, j) / scale);
+                    (k.to_string(), e)
                 })
                 .collect();
-            let star_error: serde_json::Map<String, Value> = parts
-                .iter()
-                .map(|&(k, (i, j), _)| (k.to_string(), json!(total_error(i, j).map(|e| e / scale))))
-                .collect();
             out.insert("stress_star".into(), star.into());
-            out.insert("stress_star_std_error".into(), star_error.into());
         }
         out
     }
@@ -151,11 +202,13 @@ mod tests {
     use super::*;
     use glam::DVec3;
 
+    /// A sample whose contact P_xy is `pxy` (and whose other entries are fixed).
     fn sample(time: f64, pxy: f64) -> Sample {
         let mut contact = DMat3::from_diagonal(DVec3::new(2.0, 3.0, 4.0));
         contact.col_mut(1)[0] = pxy;
         Sample {
             time,
+            span: 0.0,
             pressure: PressureTensor {
                 kinetic: DMat3::from_diagonal(DVec3::splat(0.5)),
                 contact,
@@ -164,18 +217,30 @@ mod tests {
                 translational: 0.25,
                 rotational: 0.125,
             },
+            coordination: Some(4.0),
+            collision_frequency: None,
         }
     }
 
     #[test]
-    fn second_half_is_averaged_and_scaled_by_density_diameter_and_rate() {
-        // Samples before t = 5 carry a P_xy that must not enter the average.
+    fn the_transient_is_cut_and_the_rest_scaled_by_density_diameter_and_rate() {
+        // 40 samples of a start-up transient carrying P_xy = −100, then 160 steady ones
+        // alternating about −1: MSER-5 cuts exactly the transient.
         let series = MeasurementSeries {
-            samples: (0..=10)
-                .map(|k| sample(k as f64, if k < 5 { -100.0 } else { -1.0 }))
+            samples: (0..200)
+                .map(|k| {
+                    let pxy = if k < 40 {
+                        -100.0
+                    } else {
+                        -1.0 + 0.1 * (k % 2) as f64
+                    };
+                    sample(k as f64, pxy)
+                })
                 .collect(),
         };
-        assert_eq!(series.averaged().len(), 6);
+        let steady = series.steady_state();
+        assert_eq!(steady.start, 40);
+        assert!(steady.detected, "{:?}", steady.reason);
         // Two spheres of diameters 1 and 3, density 2: σ = 2, ρ_s = 2.
         let mut p = Particles::default();
         p.push(DVec3::ZERO, DVec3::ZERO, 0.5, 2.0, 0);
@@ -183,12 +248,20 @@ mod tests {
         let s = series.summary(&p, 0.5);
         let scale = 2.0 * 4.0 * 0.25;
         let star = &s["stress_star"];
-        assert!((star["xx"].as_f64().unwrap() - 2.5 / scale).abs() < 1e-12);
-        assert!((star["zz"].as_f64().unwrap() - 4.5 / scale).abs() < 1e-12);
-        assert!((star["xy"].as_f64().unwrap() - 1.0 / scale).abs() < 1e-12);
-        assert_eq!(s["stress_star_std_error"]["xy"].as_f64(), Some(0.0));
+        let value = |k: &str| star[k]["value"].as_f64().unwrap();
+        assert!((value("xx") - 2.5 / scale).abs() < 1e-12);
+        assert!((value("zz") - 4.5 / scale).abs() < 1e-12);
+        assert!((value("xy") - 0.95 / scale).abs() < 1e-12);
+        assert_eq!(star["xx"]["error"].as_f64(), Some(0.0));
+        assert!(star["xy"]["error"].as_f64().unwrap() > 0.0);
         assert_eq!(s["pressure_tensor"]["total"][1][1].as_f64(), Some(3.5));
-        assert_eq!(s["temperature"]["rotational"].as_f64(), Some(0.125));
+        assert_eq!(s["steady_state"]["from_time"].as_f64(), Some(40.0));
+        assert_eq!(
+            s["temperature"]["rotational"]["value"].as_f64(),
+            Some(0.125)
+        );
+        assert_eq!(s["coordination_number"]["value"].as_f64(), Some(4.0));
+        assert!(!s.contains_key("collision_frequency"));
         // Unsheared: no stress_star.
         assert!(!series.summary(&p, 0.0).contains_key("stress_star"));
     }

@@ -41,6 +41,12 @@ impl PressureTensor {
         self.kinetic + self.contact
     }
 
+    /// Scalar pressure tr(P)/3 of the total tensor.
+    pub fn mean(&self) -> f64 {
+        let p = self.total();
+        (p.x_axis.x + p.y_axis.y + p.z_axis.z) / 3.0
+    }
+
     /// Shear stress −P_xy of the total tensor (positive in forward shear, DESIGN.md §2).
     pub fn shear_stress(&self) -> f64 {
         -entry(&self.total(), 0, 1)
