@@ -243,7 +243,7 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
     };
     loop {
         let t = state.engine.engine().time();
-        if t >= end * (1.0 - 1e-12) {
+        if t >= end * (1.0 - 1e-12) || steady_long_enough(&state, built.run.until_steady) {
             break;
         }
         let target = [
@@ -290,6 +290,22 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
         summary,
         interrupted,
     })
+}
+
+/// True when `until_steady` asks for a steady part of `average_time` and the samples so far
+/// hold one: detected, and spanning that long up to the last sample. A function of the
+/// samples alone, so a resumed run stops where a straight one does.
+fn steady_long_enough(state: &RunState, average_time: Option<f64>) -> bool {
+    let Some(average_time) = average_time else {
+        return false;
+    };
+    let series = state.measurements();
+    let steady = series.steady_state();
+    let (Some(first), Some(last)) = (series.samples.get(steady.start), series.samples.last())
+    else {
+        return false;
+    };
+    steady.detected && last.time - (first.time - first.span) >= average_time * (1.0 - 1e-12)
 }
 
 fn progress(state: &RunState, end_time: f64, started: Instant, work_before: f64) -> Progress {
@@ -394,6 +410,15 @@ fn summarise(
         }
     }
     map.extend(state.measurements().summary(p, e.domain().shear_rate()));
+    if let Some(average_time) = built.run.until_steady {
+        map.insert(
+            "until_steady".into(),
+            serde_json::json!({
+                "average_time": average_time,
+                "reached": steady_long_enough(state, Some(average_time)),
+            }),
+        );
+    }
     let last: serde_json::Map<String, serde_json::Value> = e
         .thermo()
         .into_iter()

@@ -458,3 +458,27 @@ fn output_intervals_are_exclusive() {
     );
     assert_invalid(&text, "output.thermo_every", "10", "at most one of");
 }
+
+#[test]
+fn until_steady_needs_a_positive_average_shorter_than_the_run_and_thermo_rows() {
+    // steps = 100 of 1e-5: the run may last 1e-3 at most.
+    let run = |average: &str| {
+        edit(
+            "steps = 100\n",
+            &format!("steps = 100\nuntil_steady = {{ average_time = {average} }}\n"),
+        )
+    };
+    assert_invalid(&run("0.0"), "run.until_steady.average_time", "0", "> 0");
+    assert_invalid(
+        &run("2e-3"),
+        "run.until_steady.average_time",
+        "0.002",
+        "shorter than the longest run",
+    );
+    let no_thermo = format!("{}\n[output]\nthermo_every = 0\n", run("5e-4"));
+    assert_invalid(&no_thermo, "output.thermo_every", "0", "until_steady");
+    assert!(Scenario::parse(&run("5e-4"), Path::new("ok.toml"))
+        .unwrap()
+        .build()
+        .is_ok());
+}

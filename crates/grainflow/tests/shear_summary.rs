@@ -3,10 +3,11 @@
 //! block-average errors, non-dimensionalised by ρ_s σ² γ̇² (DESIGN.md §2).
 
 use grainflow::io::checkpoint::fingerprint;
-use grainflow::run::{execute, RunOptions};
+use grainflow::run::{execute, Progress, RunOptions};
 use grainflow::scenario::Scenario;
 use serde_json::Value;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// examples/simple-shear.toml (500 spheres, ν = 0.5, γ̇ = 1), sheared to a strain of 6
 /// with a thermo row every 0.01, snapshots off. γ̇ = 2 to check the γ̇² scaling.
@@ -21,6 +22,34 @@ fn scenario() -> String {
     assert_eq!(replaced.matches("= 2.0 }").count(), 1);
     assert!(replaced.contains("time = 3.0") && replaced.contains("snapshot_every = 0"));
     replaced
+}
+
+/// Runs `text` into `dir`; with `stop_after` progress reports the interrupt flag is set.
+fn run_into(text: &str, dir: &Path, resume: bool, stop_after: Option<usize>) -> Value {
+    let built = Scenario::parse(text, Path::new("shear.toml"))
+        .unwrap()
+        .build()
+        .unwrap();
+    let flag = AtomicBool::new(false);
+    let mut reports = 0;
+    let mut on_progress = |_: &Progress| {
+        reports += 1;
+        if stop_after.is_some_and(|n| reports >= n) {
+            flag.store(true, Ordering::Relaxed);
+        }
+    };
+    execute(
+        &built,
+        fingerprint(text),
+        RunOptions {
+            out_dir: dir.into(),
+            resume,
+            interrupt: Some(&flag),
+            on_progress: Some(&mut on_progress),
+        },
+    )
+    .unwrap()
+    .summary
 }
 
 fn number(v: &Value) -> f64 {
@@ -115,4 +144,40 @@ fn sheared_run_reports_averaged_stress_with_errors() {
         number(&star["xy"]["error"]),
         number(&t["translational"]["value"])
     );
+}
+
+#[test]
+fn until_steady_stops_once_the_steady_part_is_long_enough_and_resumes_to_the_same_stop() {
+    // At most t = 20 (strain 40); stop once a detected steady part spans 1.5.
+    let text = scenario().replace(
+        "time = 3.0 ",
+        "time = 20.0\nuntil_steady = { average_time = 1.5 }\n",
+    );
+    let straight = tempfile::tempdir().unwrap();
+    let s = run_into(&text, straight.path(), false, None);
+    let end = number(&s["simulated_time"]);
+    let from = number(&s["steady_state"]["from_time"]);
+    assert_eq!(s["until_steady"]["reached"], Value::Bool(true), "{s}");
+    assert_eq!(s["steady_state"]["detected"], Value::Bool(true));
+    assert_eq!(s["interrupted"], Value::Bool(false));
+    assert!(end < 10.0, "stopped at t = {end}");
+    assert!(end - from >= 1.5 - 1e-9, "steady part {from}..{end}");
+    // The check is made on the samples, so the run stops on a thermo row.
+    let rows = std::fs::read_to_string(straight.path().join("thermo.csv"))
+        .unwrap()
+        .lines()
+        .count()
+        - 1;
+    assert_eq!(rows as f64, (end / 0.01).round() + 1.0);
+
+    // Interrupted after a few chunks, checkpointed, resumed: the same stop, the same averages.
+    let split = tempfile::tempdir().unwrap();
+    let first = run_into(&text, split.path(), false, Some(3));
+    assert_eq!(first["interrupted"], Value::Bool(true));
+    assert!(number(&first["simulated_time"]) < end);
+    let resumed = run_into(&text, split.path(), true, None);
+    assert_eq!(resumed["simulated_time"], s["simulated_time"]);
+    assert_eq!(resumed["stress_star"], s["stress_star"]);
+    assert_eq!(resumed["steady_state"], s["steady_state"]);
+    println!("stopped at t = {end:.2}, steady from {from:.2}");
 }

@@ -65,6 +65,17 @@ pub struct RunSpec {
     /// Seed of every random choice in the build.
     #[serde(default)]
     pub seed: u64,
+    /// `until_steady = { average_time = … }`: stop once the detected steady part spans
+    /// this much simulated time (`steps`/`time` is then the longest the run may go).
+    pub until_steady: Option<UntilSteadySpec>,
+}
+
+/// `[run] until_steady`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UntilSteadySpec {
+    /// Simulated time the steady part must span before the run stops (> 0).
+    pub average_time: f64,
 }
 
 /// `[output]`. Each output has a `…_every` (steps) and a `…_interval` (time) key; give at

@@ -27,6 +27,9 @@ pub struct RunSettings {
     pub skin: f64,
     /// Seed of every random choice.
     pub seed: u64,
+    /// Stop once the detected steady part spans this much simulated time (the run length
+    /// is then a maximum); `None`: run the full length.
+    pub until_steady: Option<f64>,
 }
 
 impl RunSettings {
@@ -125,6 +128,24 @@ impl RunSpec {
             Some(s) => check_range("skin", s, Range::NonNegative)?,
             None => 0.1 * max_diameter,
         };
+        let until_steady = match self.until_steady {
+            None => None,
+            Some(u) => {
+                let t = check_range("until_steady.average_time", u.average_time, Range::Positive)?;
+                let longest = match length {
+                    RunLength::Steps(n) => n as f64 * timestep,
+                    RunLength::Time(t) => t,
+                };
+                if t >= longest {
+                    return Err(InvalidParameter::new(
+                        "until_steady.average_time",
+                        t,
+                        format!("must be shorter than the longest run allowed ({longest}, from `steps`/`time`)"),
+                    ));
+                }
+                Some(t)
+            }
+        };
         Ok(RunSettings {
             engine: self.engine,
             timestep,
@@ -132,6 +153,7 @@ impl RunSpec {
             force_timestep: self.force_timestep,
             skin,
             seed: self.seed,
+            until_steady,
         })
     }
 }
@@ -189,14 +211,25 @@ impl OutputSpec {
                 ));
             }
         }
+        let thermo_every = interval(
+            "thermo",
+            self.thermo_every,
+            self.thermo_interval,
+            run.engine,
+            thermo_default,
+        )?;
+        if run.until_steady.is_some()
+            && run.engine == EngineKind::Soft
+            && thermo_every == Interval::Off
+        {
+            return Err(InvalidParameter::new(
+                "thermo_every",
+                0,
+                "must be on with `run.until_steady`: the soft engine samples the stress with each thermo row",
+            ));
+        }
         Ok(OutputSettings {
-            thermo_every: interval(
-                "thermo",
-                self.thermo_every,
-                self.thermo_interval,
-                run.engine,
-                thermo_default,
-            )?,
+            thermo_every,
             snapshot_every: interval(
                 "snapshot",
                 self.snapshot_every,
@@ -228,6 +261,7 @@ mod tests {
             force_timestep: false,
             skin: 0.1,
             seed: 0,
+            until_steady: None,
         }
     }
 
