@@ -482,3 +482,55 @@ fn until_steady_needs_a_positive_average_shorter_than_the_run_and_thermo_rows() 
         .build()
         .is_ok());
 }
+
+#[test]
+fn an_automatic_timestep_is_a_fiftieth_of_the_linear_contact_time() {
+    // Only the list sphere and one more of the same size: m* = m/2 for the sphere pair.
+    let text = with_set(
+        r#"[[particles]]
+kind = "list"
+material = "glass"
+spheres = [ { pos = [0.002, 0.002, 0.002], diameter = 1e-3 } ]"#,
+    )
+    .replace("timestep = 1e-5", "timestep = \"auto\"");
+    let built = Scenario::parse(&text, Path::new("auto.toml"))
+        .unwrap()
+        .build()
+        .unwrap();
+    let m = 2500.0 * std::f64::consts::PI / 6.0 * 1e-9;
+    let ln_e = 0.7f64.ln();
+    let zeta = -ln_e / (std::f64::consts::PI.powi(2) + ln_e * ln_e).sqrt();
+    let omega = (500.0 / (0.5 * m)).sqrt() * (1.0 - zeta * zeta).sqrt();
+    let want = std::f64::consts::PI / omega / 50.0;
+    let dt = built.run.timestep;
+    assert!((dt - want).abs() < 1e-9 * want, "{dt} vs {want}");
+}
+
+#[test]
+fn a_timestep_name_other_than_auto_is_refused() {
+    assert_invalid(
+        &edit("timestep = 1e-5", "timestep = \"fast\""),
+        "run.timestep",
+        "\"fast\"",
+        "\"auto\"",
+    );
+}
+
+#[test]
+fn an_automatic_timestep_needs_an_impact_speed_for_hertz() {
+    let text = edit("gravity = [0, 0, -9.81]", "gravity = [0, 0, 0]")
+        .replace("timestep = 1e-5", "timestep = \"auto\"")
+        .replace(
+            r#"normal = { model = "linear", stiffness = 500.0, restitution = 0.7 }"#,
+            r#"normal = { model = "hertz" }"#,
+        )
+        .replace(
+            "density = 2500.0",
+            "density = 2500.0\nyoungs_modulus = 6.3e10\npoisson_ratio = 0.23",
+        )
+        .replace(
+            "density = 7800.0",
+            "density = 7800.0\nyoungs_modulus = 2e11\npoisson_ratio = 0.3",
+        );
+    assert_invalid(&text, "run.timestep", "\"auto\"", "impact speed");
+}

@@ -368,7 +368,9 @@ pub fn build(spec: &ScenarioSpec) -> Result<Built, InvalidParameter> {
     let max_diameter = 2.0 * particles.max_radius();
     let run = spec
         .run
-        .settings(max_diameter)
+        .settings(max_diameter, || {
+            timestep::automatic(&particles, &domain, &laws, &materials)
+        })
         .map_err(|e| e.within("run"))?;
     let output = spec.output.settings(&run).map_err(|e| e.within("output"))?;
     validate::periodic_lengths(&domain, max_diameter, run.skin)?;

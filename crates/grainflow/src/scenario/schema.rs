@@ -51,8 +51,9 @@ pub enum EngineKind {
 pub struct RunSpec {
     /// Which engine runs the scenario.
     pub engine: EngineKind,
-    /// Fixed time step (soft engine only).
-    pub timestep: Option<f64>,
+    /// Time step (soft engine): a number, or `"auto"` for a fiftieth of the shortest
+    /// contact time ([`TimestepSpec`]).
+    pub timestep: Option<TimestepSpec>,
     /// Run length in steps (soft engine only); exclusive with `time`.
     pub steps: Option<u64>,
     /// Run length in simulated time; exclusive with `steps`.
@@ -68,6 +69,16 @@ pub struct RunSpec {
     /// `until_steady = { average_time = … }`: stop once the detected steady part spans
     /// this much simulated time (`steps`/`time` is then the longest the run may go).
     pub until_steady: Option<UntilSteadySpec>,
+}
+
+/// `[run] timestep`: a fixed step, or a name (only `"auto"` is valid, checked when built).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum TimestepSpec {
+    /// A fixed time step.
+    Fixed(f64),
+    /// `"auto"`: chosen from the shortest contact time (the event engine needs none).
+    Named(String),
 }
 
 /// `[run] until_steady`.

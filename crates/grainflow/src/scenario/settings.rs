@@ -1,6 +1,6 @@
 //! The `[run]` and `[output]` tables, checked and in the form the engines use.
 
-use super::schema::{EngineKind, OutputSpec, RunSpec, SnapshotFormat};
+use super::schema::{EngineKind, OutputSpec, RunSpec, SnapshotFormat, TimestepSpec};
 use crate::error::{check_range, InvalidParameter, Range};
 
 /// How long a run lasts.
@@ -78,25 +78,40 @@ pub struct OutputSettings {
 const DEFAULT_THERMO_STEPS: u64 = 100;
 
 impl RunSpec {
-    /// Checks the table (keys relative to `[run]`); `max_diameter` sets the default skin.
-    pub fn settings(&self, max_diameter: f64) -> Result<RunSettings, InvalidParameter> {
-        let timestep = match (self.engine, self.timestep) {
-            (EngineKind::Soft, Some(dt)) => check_range("timestep", dt, Range::Positive)?,
+    /// Checks the table (keys relative to `[run]`); `max_diameter` sets the default skin and
+    /// `automatic_timestep` gives the soft engine's step for `timestep = "auto"`.
+    pub fn settings(
+        &self,
+        max_diameter: f64,
+        automatic_timestep: impl FnOnce() -> Result<f64, InvalidParameter>,
+    ) -> Result<RunSettings, InvalidParameter> {
+        let timestep = match (self.engine, &self.timestep) {
+            (_, Some(TimestepSpec::Named(name))) if name != "auto" => {
+                return Err(InvalidParameter::new(
+                    "timestep",
+                    format!("\"{name}\""),
+                    "a number > 0 or \"auto\"",
+                ))
+            }
+            (EngineKind::Soft, Some(TimestepSpec::Fixed(dt))) => {
+                check_range("timestep", *dt, Range::Positive)?
+            }
+            (EngineKind::Soft, Some(TimestepSpec::Named(_))) => automatic_timestep()?,
             (EngineKind::Soft, None) => {
                 return Err(InvalidParameter::new(
                     "timestep",
                     "(missing)",
-                    "the soft engine needs a time step > 0",
+                    "the soft engine needs a time step > 0 or \"auto\"",
                 ))
             }
-            (EngineKind::Hard, Some(dt)) => {
+            (EngineKind::Hard, Some(TimestepSpec::Fixed(dt))) => {
                 return Err(InvalidParameter::new(
                     "timestep",
-                    dt,
+                    *dt,
                     "only for the soft engine; the event-driven engine has no time step",
                 ))
             }
-            (EngineKind::Hard, None) => 0.0,
+            (EngineKind::Hard, _) => 0.0,
         };
         let length = match (self.steps, self.time) {
             (Some(n), None) if self.engine == EngineKind::Hard => {

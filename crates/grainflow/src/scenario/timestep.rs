@@ -1,4 +1,5 @@
-//! The time-step check of the soft engine (DESIGN.md §3): dt ≤ t_c / 10.
+//! The time-step check of the soft engine (DESIGN.md §3): dt ≤ t_c / 10, and the
+//! automatic step of `timestep = "auto"`: dt = t_c / 50.
 //!
 //! t_c is the shortest binary contact time over every pair of materials in use, each
 //! taken with the smallest and the largest sphere of its material (m* = m_a m_b/(m_a+m_b),
@@ -19,6 +20,9 @@ pub const MIN_SPEED_PER_STEP: f64 = 1e-3;
 
 /// Steps per shortest contact time that the check asks for.
 pub const STEPS_PER_CONTACT: f64 = 10.0;
+
+/// Steps per shortest contact time of `timestep = "auto"`.
+pub const AUTO_STEPS_PER_CONTACT: f64 = 50.0;
 
 /// The estimated impact speed of the check.
 pub fn impact_speed(particles: &Particles, domain: &Domain, dt: f64) -> f64 {
@@ -93,6 +97,29 @@ pub fn shortest_contact_time(
         }
     }
     best
+}
+
+/// The step of `timestep = "auto"`: t_c / [`AUTO_STEPS_PER_CONTACT`], t_c taken at the
+/// impact speed estimate without its per-step floor (key `timestep`, relative to `[run]`).
+pub fn automatic(
+    particles: &Particles,
+    domain: &Domain,
+    laws: &PairTable,
+    materials: &[Material],
+) -> Result<f64, InvalidParameter> {
+    let speed = impact_speed(particles, domain, f64::INFINITY);
+    let (tc, what) = shortest_contact_time(particles, domain, laws, materials, speed);
+    if !(tc.is_finite() && tc > 0.0) {
+        return Err(InvalidParameter::new(
+            "timestep",
+            "\"auto\"",
+            format!(
+                "cannot be chosen: the contact time of {what} depends on the impact speed, and \
+                 the scenario sets none (no velocities, gravity or shear); give a number > 0"
+            ),
+        ));
+    }
+    Ok(tc / AUTO_STEPS_PER_CONTACT)
 }
 
 /// Refuses `dt` above t_c / 10 (key `timestep`, relative to `[run]`).
