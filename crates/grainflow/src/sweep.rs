@@ -54,18 +54,30 @@ pub struct StudySpec {
     pub plots: Vec<Plot>,
 }
 
-/// One varied scenario key with its values.
+/// One factor of the grid: a scenario key with its values, or several keys that change
+/// together (a linked table), one row of values per setting.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Vary {
     /// Dotted path into the scenario TOML (`interactions.0.normal.restitution`).
-    pub key: String,
-    /// The values, as written.
+    #[serde(default)]
+    pub key: Option<String>,
+    /// Or several such paths, set together from one row of `values`.
+    #[serde(default)]
+    pub keys: Option<Vec<String>>,
+    /// The linked table's name, for plots' `series` and the label column (required with
+    /// `keys`, not allowed with `key`).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// The values, as written; with `keys`, one list per setting, one value per key.
     #[serde(default)]
     pub values: Option<Vec<toml::Value>>,
-    /// Or evenly spaced values.
+    /// Or evenly spaced values (with `key` only).
     #[serde(default)]
     pub range: Option<Steps>,
+    /// One label per row of a linked table, for legends and the label column.
+    #[serde(default)]
+    pub labels: Option<Vec<String>>,
 }
 
 /// `steps` evenly spaced values from `from` to `to` inclusive.
@@ -78,6 +90,22 @@ pub struct Steps {
     pub to: f64,
     /// Number of values (≥ 1).
     pub steps: usize,
+}
+
+impl Steps {
+    /// The values: `from`, then evenly spaced up to `to`.
+    fn values(&self) -> Vec<toml::Value> {
+        (0..self.steps)
+            .map(|k| {
+                let f = if self.steps > 1 {
+                    k as f64 / (self.steps - 1) as f64
+                } else {
+                    0.0
+                };
+                toml::Value::Float(self.from + f * (self.to - self.from))
+            })
+            .collect()
+    }
 }
 
 /// A column of the results table.
@@ -97,14 +125,44 @@ pub struct ResultColumn {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Plot {
-    /// The varied key on the x axis.
+    /// The varied key on the x axis (a single key or one of a linked table's keys).
     pub x: String,
     /// Result names, one figure each.
     pub y: Vec<String>,
-    /// The varied key whose values label the curves. Points that differ in any varied key
-    /// other than `x` are always on separate curves.
-    #[serde(default)]
-    pub series: Option<String>,
+    /// The `[[vary]]` tables (a single key, or a linked table's name) that label the curves,
+    /// first in the legend; written as one name or a list. Points that differ in any
+    /// `[[vary]]` table other than x's are always on separate curves.
+    #[serde(default, deserialize_with = "one_or_many")]
+    pub series: Vec<String>,
+}
+
+/// A name or a list of names.
+fn one_or_many<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<Vec<String>, D::Error> {
+    #[derive(Deserialize)]
+    #[serde(untagged, expecting = "a name or a list of names")]
+    enum OneOrMany {
+        One(String),
+        Many(Vec<String>),
+    }
+    Ok(match OneOrMany::deserialize(d)? {
+        OneOrMany::One(s) => vec![s],
+        OneOrMany::Many(v) => v,
+    })
+}
+
+/// A checked `[[vary]]` table: one factor of the grid.
+#[derive(Clone, Debug)]
+struct Factor {
+    /// A linked table's name; `None` for a single key.
+    name: Option<String>,
+    /// The scenario keys it sets.
+    keys: Vec<String>,
+    /// Its settings, one value per key.
+    rows: Vec<Vec<toml::Value>>,
+    /// A linked table's label of each row.
+    labels: Option<Vec<String>>,
 }
 
 /// A checked study, ready to run.
@@ -114,8 +172,8 @@ pub struct Study {
     pub path: PathBuf,
     /// Its contents.
     pub spec: StudySpec,
-    /// The values of each `[[vary]]`, in order.
-    values: Vec<Vec<toml::Value>>,
+    /// The `[[vary]]` tables, in order.
+    factors: Vec<Factor>,
     /// One scenario text per grid point.
     texts: Vec<String>,
 }
@@ -163,68 +221,30 @@ impl Study {
         if spec.vary.is_empty() {
             return Err(invalid(path, "vary", "[]", "at least one [[vary]] table"));
         }
-        let mut values = Vec::new();
-        for (i, v) in spec.vary.iter().enumerate() {
-            let list = match (&v.values, v.range) {
-                (Some(list), None) if !list.is_empty() => list.clone(),
-                (None, Some(r)) if r.steps >= 1 => (0..r.steps)
-                    .map(|k| {
-                        let f = if r.steps > 1 {
-                            k as f64 / (r.steps - 1) as f64
-                        } else {
-                            0.0
-                        };
-                        toml::Value::Float(r.from + f * (r.to - r.from))
-                    })
-                    .collect(),
-                _ => {
-                    return Err(invalid(
-                        path,
-                        format!("vary[{i}]"),
-                        &v.key,
-                        "exactly one of a non-empty `values` list or `range` with steps ≥ 1",
-                    ))
-                }
-            };
-            if spec.vary[..i].iter().any(|w| w.key == v.key) {
-                return Err(invalid(
-                    path,
-                    format!("vary[{i}].key"),
-                    &v.key,
-                    "varied once",
-                ));
-            }
-            values.push(list);
-        }
-        let names: Vec<&str> = spec.results.iter().map(|r| r.name.as_str()).collect();
-        for (i, p) in spec.plots.iter().enumerate() {
-            let varied = |k: &str| spec.vary.iter().any(|v| v.key == k);
-            if !varied(&p.x) {
-                return Err(invalid(path, format!("plots[{i}].x"), &p.x, "a varied key"));
-            }
-            if let Some(s) = p.series.as_deref().filter(|s| !varied(s) || *s == p.x) {
-                let allowed = "a varied key other than x";
-                return Err(invalid(path, format!("plots[{i}].series"), s, allowed));
-            }
-            if let Some(y) = p.y.iter().find(|y| !names.contains(&y.as_str())) {
-                let allowed = "the name of a [[results]] table";
-                return Err(invalid(path, format!("plots[{i}].y"), y, allowed));
-            }
-        }
+        let factors = spec
+            .vary
+            .iter()
+            .enumerate()
+            .map(|(i, v)| Factor::new(v, i, path))
+            .collect::<Result<Vec<_>>>()?;
         let mut study = Study {
             path: path.to_path_buf(),
             spec,
-            values,
+            factors,
             texts: Vec::new(),
         };
+        study.check_names()?;
+        study.check_plots()?;
         for point in 0..study.points() {
             let mut table = base.clone();
-            for (i, v) in study.spec.vary.iter().enumerate() {
-                let value = study.values[i][study.coordinate(point, i)].clone();
-                set(&mut table, &v.key, value).map_err(|missing| {
-                    let allowed = format!("`{missing}` does not exist in {}", base_path.display());
-                    invalid(path, format!("vary[{i}].key"), &v.key, &allowed)
-                })?;
+            for (i, f) in study.factors.iter().enumerate() {
+                for (j, (key, value)) in f.keys.iter().zip(study.setting(point, i)).enumerate() {
+                    set(&mut table, key, value.clone()).map_err(|missing| {
+                        let allowed =
+                            format!("`{missing}` does not exist in {}", base_path.display());
+                        invalid(path, f.key_field(i, j), key, &allowed)
+                    })?;
+                }
             }
             let text = toml::to_string(&table).map_err(|e| Error::Parse {
                 path: path.to_path_buf(),
@@ -236,20 +256,107 @@ impl Study {
         Ok(study)
     }
 
+    /// Refuses a key or linked-table name that appears in more than one place.
+    fn check_names(&self) -> Result<()> {
+        let mut seen: Vec<&str> = Vec::new();
+        for (i, f) in self.factors.iter().enumerate() {
+            let name = f.name.as_deref().map(|n| (format!("vary[{i}].name"), n));
+            let keys = f
+                .keys
+                .iter()
+                .enumerate()
+                .map(|(j, k)| (f.key_field(i, j), k.as_str()));
+            for (field, name) in name.into_iter().chain(keys) {
+                if seen.contains(&name) {
+                    let allowed = "used once among the [[vary]] keys and names";
+                    return Err(invalid(&self.path, field, name, allowed));
+                }
+                seen.push(name);
+            }
+        }
+        Ok(())
+    }
+
+    /// Refuses a plot whose x is not a varied key, whose series are not other `[[vary]]`
+    /// tables, or whose y is not a result.
+    fn check_plots(&self) -> Result<()> {
+        let names: Vec<&str> = self.spec.results.iter().map(|r| r.name.as_str()).collect();
+        for (i, p) in self.spec.plots.iter().enumerate() {
+            let Some((xf, _)) = self.find_key(&p.x) else {
+                return Err(invalid(
+                    &self.path,
+                    format!("plots[{i}].x"),
+                    &p.x,
+                    "a varied key",
+                ));
+            };
+            for (k, s) in p.series.iter().enumerate() {
+                let other_table = self.find_factor(s).is_some_and(|f| f != xf);
+                if !other_table || p.series[..k].contains(s) {
+                    let allowed = "a [[vary]] table (its `key`, or the `name` of linked `keys`) \
+                                   other than x's, named once";
+                    return Err(invalid(
+                        &self.path,
+                        format!("plots[{i}].series"),
+                        s,
+                        allowed,
+                    ));
+                }
+            }
+            if let Some(y) = p.y.iter().find(|y| !names.contains(&y.as_str())) {
+                let allowed = "the name of a [[results]] table";
+                return Err(invalid(&self.path, format!("plots[{i}].y"), y, allowed));
+            }
+        }
+        Ok(())
+    }
+
+    /// The `[[vary]]` table that sets scenario key `key`, and the key's place in it.
+    fn find_key(&self, key: &str) -> Option<(usize, usize)> {
+        self.factors
+            .iter()
+            .enumerate()
+            .find_map(|(i, f)| f.keys.iter().position(|k| k == key).map(|j| (i, j)))
+    }
+
+    /// The `[[vary]]` table called `name` (its key, or a linked table's name).
+    fn find_factor(&self, name: &str) -> Option<usize> {
+        self.factors.iter().position(|f| f.name() == name)
+    }
+
     /// Number of grid points.
     pub fn points(&self) -> usize {
-        self.values.iter().map(Vec::len).product()
+        self.factors.iter().map(|f| f.rows.len()).product()
     }
 
-    /// Index into the values of `[[vary]]` `i` at grid point `point`.
+    /// Index into the rows of `[[vary]]` `i` at grid point `point`.
     fn coordinate(&self, point: usize, i: usize) -> usize {
-        let inner: usize = self.values[i + 1..].iter().map(Vec::len).product();
-        (point / inner) % self.values[i].len()
+        let inner: usize = self.factors[i + 1..].iter().map(|f| f.rows.len()).product();
+        (point / inner) % self.factors[i].rows.len()
     }
 
-    /// The value of `[[vary]]` `i` at `point`.
-    fn value(&self, point: usize, i: usize) -> &toml::Value {
-        &self.values[i][self.coordinate(point, i)]
+    /// The values of `[[vary]]` `i` at `point`, one per key.
+    fn setting(&self, point: usize, i: usize) -> &[toml::Value] {
+        &self.factors[i].rows[self.coordinate(point, i)]
+    }
+
+    /// The parameter columns of `point`, named: for every `[[vary]]` in order, a labelled
+    /// linked table's label (under its name), then the value of each of its keys.
+    fn parameters(&self, point: usize) -> Vec<(&str, toml::Value)> {
+        let mut columns = Vec::new();
+        for (i, f) in self.factors.iter().enumerate() {
+            let row = self.coordinate(point, i);
+            if let Some(labels) = &f.labels {
+                columns.push((f.name(), toml::Value::String(labels[row].clone())));
+            }
+            columns.extend(
+                f.keys
+                    .iter()
+                    .map(String::as_str)
+                    .zip(f.rows[row].iter().cloned()),
+            );
+        }
+        columns
     }
 
     /// The scenario text of grid point `point`.
@@ -278,7 +385,7 @@ impl Study {
                     Some(summary) => (summary, 0),
                     None => (self.run_point(point, &dir, fp)?, 1),
                 };
-                let row = self.row(point, &dir, &summary)?;
+                let row = self.row(&dir, &summary)?;
                 let mut rows = rows.lock().expect("no point panicked");
                 rows[point] = Some(row);
                 write_atomic(&csv_path, self.csv(&rows).as_bytes())?;
@@ -338,11 +445,9 @@ impl Study {
                 })
             })?;
         let parameters: serde_json::Map<String, serde_json::Value> = self
-            .spec
-            .vary
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (v.key.clone(), toml_to_json(self.value(point, i))))
+            .parameters(point)
+            .into_iter()
+            .map(|(name, v)| (name.to_string(), toml_to_json(&v)))
             .collect();
         let record = serde_json::json!({
             "point": point,
@@ -354,11 +459,9 @@ impl Study {
         Ok(summary)
     }
 
-    /// The numbers of a point's row: every varied value, then every result and its error.
-    fn row(&self, point: usize, dir: &Path, summary: &serde_json::Value) -> Result<Vec<f64>> {
-        let mut row: Vec<f64> = (0..self.spec.vary.len())
-            .map(|i| number(self.value(point, i)))
-            .collect();
+    /// The results of a point's row: every result and its error.
+    fn row(&self, dir: &Path, summary: &serde_json::Value) -> Result<Vec<f64>> {
+        let mut row = Vec::new();
         for (i, r) in self.spec.results.iter().enumerate() {
             let field = |p: &str, key: String| {
                 lookup(summary, p).ok_or_else(|| {
@@ -375,10 +478,11 @@ impl Study {
         Ok(row)
     }
 
-    /// `results.csv` with the rows finished so far.
+    /// `results.csv` with the rows finished so far: index, parameters, results.
     fn csv(&self, rows: &[Option<Vec<f64>>]) -> String {
         let mut header: Vec<String> = vec!["point".into()];
-        header.extend(self.spec.vary.iter().map(|v| csv_field(&v.key)));
+        // Every point has the same parameter columns.
+        header.extend(self.parameters(0).iter().map(|(name, _)| csv_field(name)));
         for r in &self.spec.results {
             header.push(csv_field(&r.name));
             if r.error.is_some() {
@@ -389,17 +493,8 @@ impl Study {
         for (point, row) in rows.iter().enumerate() {
             let Some(row) = row else { continue };
             let mut fields = vec![point.to_string()];
-            for (i, x) in row.iter().enumerate() {
-                fields.push(
-                    match (i < self.spec.vary.len()).then(|| self.value(point, i)) {
-                        Some(toml::Value::String(s)) => csv_field(s),
-                        Some(v @ (toml::Value::Array(_) | toml::Value::Table(_))) => {
-                            csv_field(&v.to_string())
-                        }
-                        _ => x.to_string(),
-                    },
-                );
-            }
+            fields.extend(self.parameters(point).iter().map(|(_, v)| csv_value(v)));
+            fields.extend(row.iter().map(f64::to_string));
             text += &(fields.join(",") + "\n");
         }
         text
@@ -407,7 +502,7 @@ impl Study {
 
     /// Column of the row where result `name` (or its error) is.
     fn result_column(&self, name: &str) -> (usize, Option<usize>) {
-        let mut column = self.spec.vary.len();
+        let mut column = 0;
         for r in &self.spec.results {
             let error = r.error.as_ref().map(|_| column + 1);
             if r.name == name {
@@ -418,25 +513,29 @@ impl Study {
         unreachable!("plot names were checked against the results")
     }
 
-    /// Result `y` against `plot.x`, one curve per combination of the other varied keys.
+    /// Result `y` against `plot.x`, one curve per combination of the other `[[vary]]`
+    /// tables, `plot.series` first in the legend.
     fn figure(&self, plot: &Plot, y: &str, rows: &[Vec<f64>]) -> Figure {
-        let vary = &self.spec.vary;
-        let xi = vary.iter().position(|v| v.key == plot.x).expect("checked");
-        let mut others: Vec<usize> = (0..vary.len()).filter(|&i| i != xi).collect();
-        if let Some(s) = &plot.series {
-            let si = vary.iter().position(|v| &v.key == s).expect("checked");
-            others.retain(|&i| i != si);
-            others.insert(0, si);
-        }
+        let (xf, xk) = self.find_key(&plot.x).expect("checked");
+        let mut others: Vec<usize> = plot
+            .series
+            .iter()
+            .map(|s| self.find_factor(s).expect("checked"))
+            .collect();
+        let rest: Vec<usize> = (0..self.factors.len())
+            .filter(|i| *i != xf && !others.contains(i))
+            .collect();
+        others.extend(rest);
         let (yc, ec) = self.result_column(y);
         let mut curves: Vec<(String, Vec<Point>)> = Vec::new();
         for (point, row) in rows.iter().enumerate() {
             let label = others
                 .iter()
-                .map(|&i| format!("{} = {}", short(&vary[i].key), self.value(point, i)))
+                .map(|&i| self.factors[i].legend(self.coordinate(point, i)))
                 .collect::<Vec<_>>()
                 .join(", ");
-            let p = (row[xi], row[yc], ec.map_or(0.0, |c| row[c]));
+            let x = number(&self.setting(point, xf)[xk]);
+            let p = (x, row[yc], ec.map_or(0.0, |c| row[c]));
             if !(p.0.is_finite() && p.1.is_finite()) {
                 continue;
             }
@@ -456,6 +555,118 @@ impl Study {
             figure.series.push(series);
         }
         figure
+    }
+}
+
+impl Factor {
+    /// Checks `[[vary]]` table `i` of the study at `path` and expands its values.
+    fn new(v: &Vary, i: usize, path: &Path) -> Result<Factor> {
+        let at = |field: &str| format!("vary[{i}]{field}");
+        let values = match (&v.values, v.range) {
+            (Some(list), None) if !list.is_empty() => list.clone(),
+            (None, Some(r)) if r.steps >= 1 => r.values(),
+            _ => {
+                let value = v.key.as_ref().or(v.name.as_ref()).cloned();
+                let value = value.or_else(|| v.keys.as_ref().map(|k| k.join(", ")));
+                let allowed = "exactly one of a non-empty `values` list or `range` with steps ≥ 1";
+                return Err(invalid(path, at(""), value.unwrap_or_default(), allowed));
+            }
+        };
+        match (&v.key, &v.keys) {
+            (Some(key), None) => {
+                if v.name.is_some() || v.labels.is_some() {
+                    let allowed =
+                        "a single `key` without `name` or `labels` (those are for linked `keys`)";
+                    return Err(invalid(path, at(".key"), key, allowed));
+                }
+                Ok(Factor {
+                    name: None,
+                    keys: vec![key.clone()],
+                    rows: values.into_iter().map(|value| vec![value]).collect(),
+                    labels: None,
+                })
+            }
+            (None, Some(keys)) if !keys.is_empty() => {
+                let Some(name) = &v.name else {
+                    let allowed = "a `name` for the linked `keys` (the series and column name)";
+                    return Err(invalid(path, at(".name"), keys.join(", "), allowed));
+                };
+                if let Some(r) = v.range {
+                    let value = format!(
+                        "{{ from = {}, to = {}, steps = {} }}",
+                        r.from, r.to, r.steps
+                    );
+                    let allowed = "no `range` with linked `keys`: a `values` list of rows";
+                    return Err(invalid(path, at(".range"), value, allowed));
+                }
+                let rows = values
+                    .iter()
+                    .enumerate()
+                    .map(|(r, row)| match row {
+                        toml::Value::Array(row) if row.len() == keys.len() => Ok(row.clone()),
+                        _ => {
+                            let allowed = format!(
+                                "a list of {} values, one for each of `keys` ({})",
+                                keys.len(),
+                                keys.join(", ")
+                            );
+                            Err(invalid(path, at(&format!(".values[{r}]")), row, &allowed))
+                        }
+                    })
+                    .collect::<Result<Vec<_>>>()?;
+                if let Some(labels) = v.labels.as_ref().filter(|l| l.len() != rows.len()) {
+                    let allowed = format!("one label per row of `values` ({})", rows.len());
+                    return Err(invalid(path, at(".labels"), labels.len(), &allowed));
+                }
+                Ok(Factor {
+                    name: Some(name.clone()),
+                    keys: keys.clone(),
+                    rows,
+                    labels: v.labels.clone(),
+                })
+            }
+            (Some(key), Some(keys)) => {
+                let value = format!("key = {key:?}, keys = {keys:?}");
+                let allowed = "either one scenario `key` or linked `keys`, not both";
+                Err(invalid(path, at(""), value, allowed))
+            }
+            (None, Some(_)) => {
+                let allowed = "a non-empty list of scenario keys";
+                Err(invalid(path, at(".keys"), "[]", allowed))
+            }
+            (None, None) => {
+                let allowed = "one scenario `key`, or linked `keys` with a `name`";
+                Err(invalid(path, at(""), "no `key` or `keys`", allowed))
+            }
+        }
+    }
+
+    /// What plots' `series` call it: a linked table's name, or the single key.
+    fn name(&self) -> &str {
+        self.name.as_deref().unwrap_or(&self.keys[0])
+    }
+
+    /// Where key `j` of this table, `[[vary]]` `i`, is written in the study.
+    fn key_field(&self, i: usize, j: usize) -> String {
+        if self.name.is_some() {
+            format!("vary[{i}].keys[{j}]")
+        } else {
+            format!("vary[{i}].key")
+        }
+    }
+
+    /// Row `row` in a legend: its label, or `key = value` for each key.
+    fn legend(&self, row: usize) -> String {
+        match &self.labels {
+            Some(labels) => labels[row].clone(),
+            None => self
+                .keys
+                .iter()
+                .zip(&self.rows[row])
+                .map(|(k, v)| format!("{} = {v}", short(k)))
+                .collect::<Vec<_>>()
+                .join(", "),
+        }
     }
 }
 
@@ -526,6 +737,16 @@ fn toml_to_json(v: &toml::Value) -> serde_json::Value {
     serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
 }
 
+/// A varied value in `results.csv`: numbers (and booleans, as 0 and 1) as numbers, text as
+/// it is, arrays and tables in TOML.
+fn csv_value(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => csv_field(s),
+        toml::Value::Array(_) | toml::Value::Table(_) => csv_field(&v.to_string()),
+        _ => number(v).to_string(),
+    }
+}
+
 /// A CSV field, quoted when it holds a comma, a quote or a line break.
 fn csv_field(s: &str) -> String {
     if s.contains([',', '"', '\n']) {
@@ -551,4 +772,94 @@ fn file_safe(name: &str) -> String {
 /// The last part of a dotted key, for legends.
 fn short(key: &str) -> &str {
     key.rsplit('.').next().unwrap_or(key)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const STUDY: &str = r#"
+base = "head-on-linear.toml"
+[[vary]]
+name = "spring"
+keys = ["interactions.0.normal.stiffness", "run.timestep"]
+values = [[2e5, 1e-5], [8e5, 5e-6]]
+labels = ["soft spring", "stiff spring"]
+[[vary]]
+key = "interactions.0.normal.restitution"
+values = [0.5, 0.9]
+[[vary]]
+name = "start"
+keys = ["run.seed", "run.time"]
+values = [[1, 0.2], [2, 0.3]]
+[[results]]
+name = "KE"
+path = "kinetic_energy"
+[[plots]]
+x = "interactions.0.normal.restitution"
+y = ["KE"]
+series = ["start", "spring"]
+[[plots]]
+x = "run.time"
+y = ["KE"]
+series = "spring"
+"#;
+
+    /// Checks the curves of plot `plot` of [`STUDY`], with result KE = the point's index,
+    /// against `expected`: legend and (x, KE) points.
+    fn assert_curves(plot: usize, expected: [(&str, [(f64, f64); 2]); 4]) {
+        let dir = tempfile::tempdir().unwrap();
+        let base = include_str!("../../../examples/studies/head-on-linear.toml");
+        std::fs::write(dir.path().join("head-on-linear.toml"), base).unwrap();
+        let study = Study::parse(STUDY, &dir.path().join("study.toml")).unwrap();
+        let rows: Vec<Vec<f64>> = (0..study.points()).map(|p| vec![p as f64]).collect();
+        let figure = study.figure(&study.spec.plots[plot], "KE", &rows);
+        let curves: Vec<(&str, &[(f64, f64)])> = figure
+            .series
+            .iter()
+            .map(|s| (s.label.as_str(), s.points.as_slice()))
+            .collect();
+        let expected: Vec<(&str, &[(f64, f64)])> =
+            expected.iter().map(|(l, p)| (*l, p.as_slice())).collect();
+        assert_eq!(curves, expected);
+    }
+
+    #[test]
+    fn a_list_series_gives_one_curve_per_combination_in_its_order() {
+        // Points: spring slowest, then restitution, start fastest.
+        assert_curves(
+            0,
+            [
+                (
+                    "seed = 1, time = 0.2, soft spring",
+                    [(0.5, 0.0), (0.9, 2.0)],
+                ),
+                (
+                    "seed = 2, time = 0.3, soft spring",
+                    [(0.5, 1.0), (0.9, 3.0)],
+                ),
+                (
+                    "seed = 1, time = 0.2, stiff spring",
+                    [(0.5, 4.0), (0.9, 6.0)],
+                ),
+                (
+                    "seed = 2, time = 0.3, stiff spring",
+                    [(0.5, 5.0), (0.9, 7.0)],
+                ),
+            ],
+        );
+    }
+
+    #[test]
+    fn x_may_be_a_key_of_a_linked_table() {
+        assert_curves(
+            1,
+            [
+                ("soft spring, restitution = 0.5", [(0.2, 0.0), (0.3, 1.0)]),
+                ("soft spring, restitution = 0.9", [(0.2, 2.0), (0.3, 3.0)]),
+                ("stiff spring, restitution = 0.5", [(0.2, 4.0), (0.3, 5.0)]),
+                ("stiff spring, restitution = 0.9", [(0.2, 6.0), (0.3, 7.0)]),
+            ],
+        );
+    }
 }
