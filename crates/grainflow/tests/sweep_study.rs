@@ -1,5 +1,6 @@
 //! `grainflow::sweep`: a restitution study over two spheres meeting head-on, its table,
-//! the skipping of finished points on a second run, and bad key paths.
+//! the skipping of finished points on a second run, bad key paths, and linked keys (their
+//! grid, label column, plots with a list of series and the study errors they can make).
 
 use grainflow::sweep::Study;
 use grainflow::Error;
@@ -224,4 +225,264 @@ series = "interactions.0.normal.stiffness"
         let expected = 0.25 * r[1] * r[1];
         assert!((r[3] / expected - 1.0).abs() < 0.005, "{r:?}");
     }
+}
+
+/// The number at dotted `key` of a point's scenario text.
+fn scenario_number(text: &str, key: &str) -> f64 {
+    let table: toml::Value = toml::from_str(text).unwrap();
+    let value = key.split('.').fold(&table, |v, part| match v {
+        toml::Value::Array(a) => &a[part.parse::<usize>().unwrap()],
+        _ => &v[part],
+    });
+    value
+        .as_float()
+        .or(value.as_integer().map(|i| i as f64))
+        .unwrap()
+}
+
+const LINKED: &str = r#"
+[[vary]]
+name = "contact"
+keys = ["interactions.0.normal.restitution", "interactions.0.normal.stiffness"]
+values = [[0.5, 2e5], [0.9, 4e5]]
+"#;
+
+const TIME: &str = r#"
+[[vary]]
+key = "run.time"
+values = [0.2, 0.25, 0.3]
+"#;
+
+#[test]
+fn a_linked_table_is_one_factor_of_the_grid_first_table_slowest() {
+    let dir = tempfile::tempdir().unwrap();
+    let keys = [
+        "interactions.0.normal.restitution",
+        "interactions.0.normal.stiffness",
+        "run.time",
+    ];
+    let rows = [(0.5, 2e5), (0.9, 4e5)];
+    let times = [0.2, 0.25, 0.3];
+    for linked_first in [true, false] {
+        let vary = if linked_first {
+            [LINKED, TIME]
+        } else {
+            [TIME, LINKED]
+        };
+        let text = format!("base = \"head-on-linear.toml\"\n{}{}", vary[0], vary[1]);
+        let study = Study::load(&write_study(dir.path(), &text)).unwrap();
+        assert_eq!(study.points(), 6);
+        let expected: Vec<[f64; 3]> = if linked_first {
+            rows.iter()
+                .flat_map(|&(e, k)| times.map(|t| [e, k, t]))
+                .collect()
+        } else {
+            times
+                .iter()
+                .flat_map(|&t| rows.map(|(e, k)| [e, k, t]))
+                .collect()
+        };
+        for (point, expected) in expected.iter().enumerate() {
+            let got = keys.map(|k| scenario_number(study.scenario_text(point), k));
+            assert_eq!(
+                &got, expected,
+                "linked first: {linked_first}, point {point}"
+            );
+        }
+    }
+}
+
+const LABELLED: &str = r#"
+base = "head-on-linear.toml"
+[[vary]]
+key = "interactions.0.normal.restitution"
+values = [0.5, 0.9]
+[[vary]]
+name = "spring"
+keys = ["interactions.0.normal.stiffness", "run.timestep"]
+values = [[2e5, 1e-5], [8e5, 5e-6]]
+labels = ["soft, k = 2e5", "stiff"]
+[[vary]]
+key = "run.time"
+values = [0.2, 0.25]
+[[results]]
+name = "KE"
+path = "kinetic_energy"
+[[plots]]
+x = "interactions.0.normal.restitution"
+y = ["KE"]
+series = ["spring", "run.time"]
+"#;
+
+#[test]
+fn a_labelled_linked_table_has_a_label_column_and_a_list_series_plot() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = Study::load(&write_study(dir.path(), LABELLED)).unwrap();
+    let out = dir.path().join("out");
+    let report = study.run(&out).unwrap();
+    assert_eq!((report.points, report.ran), (8, 8));
+
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(
+        lines[0],
+        "point,interactions.0.normal.restitution,spring,interactions.0.normal.stiffness,\
+         run.timestep,run.time,KE"
+    );
+    assert_eq!(lines.len(), 9, "{csv}");
+    let springs = [
+        ("\"soft, k = 2e5\"", "200000,0.00001"),
+        ("stiff", "800000,0.000005"),
+    ];
+    let mut point = 0;
+    for e in [0.5, 0.9] {
+        for (label, spring) in springs {
+            for t in [0.2, 0.25] {
+                let line = lines[point + 1];
+                let prefix = format!("{point},{e},{label},{spring},{t},");
+                assert!(line.starts_with(&prefix), "{line} vs {prefix}");
+                // Initial kinetic energy 0.25, e² of it after the impact, whatever the spring.
+                let ke: f64 = line.rsplit(',').next().unwrap().parse().unwrap();
+                assert!((ke / (0.25 * e * e) - 1.0).abs() < 0.005, "{line}");
+                point += 1;
+            }
+        }
+    }
+    let marker: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("points/002/point.json")).unwrap())
+            .unwrap();
+    assert_eq!(marker["parameters"]["spring"], "stiff");
+    assert_eq!(marker["parameters"]["interactions.0.normal.stiffness"], 8e5);
+
+    let png = out.join("KE_vs_interactions.0.normal.restitution.png");
+    assert!(std::fs::metadata(&png).unwrap().len() > 0);
+    let again = study.run(&out).unwrap();
+    assert_eq!((again.ran, again.skipped), (0, 8));
+}
+
+/// The key and value of the error the study `text` is refused with, checking that it is
+/// an [`Error::Invalid`] naming the study file.
+fn refusal(text: &str) -> (String, String, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = write_study(dir.path(), text);
+    let Err(err) = Study::load(&path) else {
+        panic!("loaded:\n{text}");
+    };
+    let Error::Invalid { path: p, invalid } = &err else {
+        panic!("expected Error::Invalid, got {err}");
+    };
+    assert_eq!(p, &path);
+    assert!(err.to_string().contains("study.toml"), "{err}");
+    (
+        invalid.key.clone(),
+        invalid.value.clone(),
+        invalid.allowed.clone(),
+    )
+}
+
+#[test]
+fn a_bad_linked_table_is_refused_naming_the_file_and_key() {
+    let good = format!("base = \"head-on-linear.toml\"\n{LINKED}{TIME}");
+    let plot = |series: &str| {
+        format!(
+            "{good}[[results]]\nname = \"KE\"\npath = \"kinetic_energy\"\n[[plots]]\n\
+             x = \"interactions.0.normal.restitution\"\ny = [\"KE\"]\nseries = {series}\n"
+        )
+    };
+    let keys =
+        "keys = [\"interactions.0.normal.restitution\", \"interactions.0.normal.stiffness\"]";
+    let cases = [
+        // `key` and `keys`, or neither.
+        (
+            good.replace("name =", "key = \"run.seed\"\nname ="),
+            "vary[0]",
+            "run.seed",
+        ),
+        (good.replace(keys, ""), "vary[0]", "no `key`"),
+        (good.replace(keys, "keys = []"), "vary[0].keys", "[]"),
+        // A row of the wrong length, or not a row.
+        (
+            good.replace("[0.9, 4e5]", "[0.9]"),
+            "vary[0].values[1]",
+            "[0.9]",
+        ),
+        (
+            good.replace("[0.9, 4e5]", "0.9"),
+            "vary[0].values[1]",
+            "0.9",
+        ),
+        // Three labels for two rows.
+        (
+            good.replace("4e5]]\n", "4e5]]\nlabels = [\"a\", \"b\", \"c\"]\n"),
+            "vary[0].labels",
+            "3",
+        ),
+        // `range` with `keys`; `name` missing; `labels` with a single `key`.
+        (
+            good.replace(
+                "values = [[0.5, 2e5], [0.9, 4e5]]",
+                "range = { from = 0.5, to = 0.9, steps = 2 }",
+            ),
+            "vary[0].range",
+            "steps = 2",
+        ),
+        (
+            good.replace("name = \"contact\"\n", ""),
+            "vary[0].name",
+            "interactions.0.normal.restitution",
+        ),
+        (
+            good.replace("key = \"run.time\"", "key = \"run.time\"\nlabels = [\"a\"]"),
+            "vary[1].key",
+            "run.time",
+        ),
+        // A linked key missing from the base.
+        (
+            good.replace("normal.stiffness", "normal.stifness"),
+            "vary[0].keys[1]",
+            "interactions.0.normal.stifness",
+        ),
+        // Duplicate keys and names, within a table and across tables.
+        (
+            good.replace("normal.stiffness", "normal.restitution"),
+            "vary[0].keys[1]",
+            "interactions.0.normal.restitution",
+        ),
+        (
+            good.replace("interactions.0.normal.stiffness", "run.time"),
+            "vary[1].key",
+            "run.time",
+        ),
+        (
+            good.replace("name = \"contact\"", "name = \"run.time\""),
+            "vary[1].key",
+            "run.time",
+        ),
+        // A series that is x's own table, a key inside a linked table, or named twice.
+        (plot("\"contact\""), "plots[0].series", "contact"),
+        (
+            plot("[\"run.time\", \"interactions.0.normal.stiffness\"]"),
+            "plots[0].series",
+            "interactions.0.normal.stiffness",
+        ),
+        (
+            plot("[\"run.time\", \"run.time\"]"),
+            "plots[0].series",
+            "run.time",
+        ),
+    ];
+    for (text, key, value) in cases {
+        let (k, v, allowed) = refusal(&text);
+        assert_eq!(k, key, "{text}\n{allowed}");
+        assert!(v.contains(value), "{text}\nvalue {v}, expected {value}");
+    }
+    let missing = good.replace("normal.stiffness", "normal.stifness");
+    let (_, _, allowed) = refusal(&missing);
+    assert!(
+        allowed.contains("`interactions.0.normal.stifness` does not exist"),
+        "{allowed}"
+    );
+    // The same plot with another table as its series loads.
+    let dir = tempfile::tempdir().unwrap();
+    Study::load(&write_study(dir.path(), &plot("\"run.time\""))).unwrap();
 }
