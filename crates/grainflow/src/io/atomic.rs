@@ -9,7 +9,7 @@
 //!
 //! Rename alone protects against an interrupted or killed process. Surviving a power cut
 //! also needs the data flushed to disk before the rename (fsync), which costs milliseconds
-//! per file: [`write_atomic_durable`] does that and is what checkpoints use; the frequent
+//! per file: [`write_atomic_durable_with`] does that and is what checkpoints use; the frequent
 //! outputs (thermo rows, snapshots) use the plain form, which was a third of a small run's
 //! wall time with fsync.
 
@@ -28,10 +28,13 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     write_atomic_with(path, |w| w.write_all(bytes))
 }
 
-/// Like [`write_atomic`], and the bytes and the directory entry are flushed to disk before
-/// it returns, so the file also survives a power cut.
-pub fn write_atomic_durable(path: &Path, bytes: &[u8]) -> Result<()> {
-    replace(path, Durability::Flushed, |w| w.write_all(bytes))
+/// Like [`write_atomic_with`], and the bytes and the directory entry are flushed to disk
+/// before it returns, so the file also survives a power cut.
+pub fn write_atomic_durable_with<F>(path: &Path, fill: F) -> Result<()>
+where
+    F: FnOnce(&mut dyn Write) -> std::io::Result<()>,
+{
+    replace(path, Durability::Flushed, fill)
 }
 
 /// Whether a replacement is flushed to disk.

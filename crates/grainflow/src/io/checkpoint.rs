@@ -23,7 +23,7 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::io::atomic::write_atomic_durable;
+use crate::io::atomic::write_atomic_durable_with;
 
 /// First bytes of every checkpoint.
 pub const MAGIC: &[u8; 14] = b"GRAINFLOW-CKPT";
@@ -42,28 +42,64 @@ pub fn fingerprint(text: &str) -> u64 {
     fnv1a(text.as_bytes())
 }
 
+const FNV_OFFSET_BASIS: u64 = 0xcbf2_9ce4_8422_2325;
+
 fn fnv1a(bytes: &[u8]) -> u64 {
-    const OFFSET_BASIS: u64 = 0xcbf2_9ce4_8422_2325;
+    fnv1a_continue(FNV_OFFSET_BASIS, bytes)
+}
+
+/// FNV-1a 64 of the bytes hashed so far (`hash`) followed by `bytes`.
+fn fnv1a_continue(hash: u64, bytes: &[u8]) -> u64 {
     const PRIME: u64 = 0x0000_0100_0000_01b3;
-    bytes.iter().fold(OFFSET_BASIS, |hash, &byte| {
+    bytes.iter().fold(hash, |hash, &byte| {
         (hash ^ u64::from(byte)).wrapping_mul(PRIME)
     })
 }
 
+/// Length and FNV-1a 64 hash of everything written to it: the header's payload fields,
+/// computed without holding the payload in memory.
+struct Digest {
+    length: u64,
+    hash: u64,
+}
+
+impl std::io::Write for Digest {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.length += buf.len() as u64;
+        self.hash = fnv1a_continue(self.hash, buf);
+        Ok(buf.len())
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
 /// Writes `state` to `path` atomically, tagged with the scenario `fingerprint`.
+///
+/// The state is encoded twice, streaming: once into a [`Digest`] for the header's length
+/// and checksum, then into the file. A checkpoint of a million spheres thus never exists
+/// as a second copy in memory (it was the peak of a run's memory use when it was built in
+/// a growing buffer first).
 pub fn save<T: Serialize + ?Sized>(path: &Path, state: &T, fingerprint: u64) -> Result<()> {
-    let payload = postcard::to_stdvec(state).map_err(|e| Error::Checkpoint {
+    let mut digest = Digest {
+        length: 0,
+        hash: FNV_OFFSET_BASIS,
+    };
+    postcard::to_io(state, &mut digest).map_err(|e| Error::Checkpoint {
         path: path.into(),
         message: format!("cannot encode the state: {e}"),
     })?;
-    let mut bytes = Vec::with_capacity(HEADER_LEN + payload.len());
-    bytes.extend_from_slice(MAGIC);
-    bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-    bytes.extend_from_slice(&fingerprint.to_le_bytes());
-    bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    bytes.extend_from_slice(&fnv1a(&payload).to_le_bytes());
-    bytes.extend_from_slice(&payload);
-    write_atomic_durable(path, &bytes)
+    write_atomic_durable_with(path, |w| {
+        w.write_all(MAGIC)?;
+        w.write_all(&FORMAT_VERSION.to_le_bytes())?;
+        w.write_all(&fingerprint.to_le_bytes())?;
+        w.write_all(&digest.length.to_le_bytes())?;
+        w.write_all(&digest.hash.to_le_bytes())?;
+        postcard::to_io(state, w)
+            .map(|_| ())
+            .map_err(std::io::Error::other)
+    })
 }
 
 /// Reads the state saved at `path`, checking that it is a grainflow checkpoint of this

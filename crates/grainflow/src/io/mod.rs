@@ -25,5 +25,5 @@ pub mod summary;
 pub mod thermo;
 pub mod vtk;
 
-pub use atomic::{write_atomic, write_atomic_durable, write_atomic_with};
+pub use atomic::{write_atomic, write_atomic_durable_with, write_atomic_with};
 pub use naming::numbered_file_name;
