@@ -267,9 +267,9 @@ fn collisional_pressure_is_zero_without_collisions() {
     let m = std::f64::consts::PI / 6.0;
     let kinetic_xx = 2.0 * m * 0.01 / 1000.0;
     for s in e.samples() {
-        assert_eq!(s.collisional, glam::DMat3::ZERO, "at t = {}", s.time);
-        assert!((s.kinetic.x_axis.x - kinetic_xx).abs() < 1e-12 * kinetic_xx);
-        assert_eq!(s.kinetic.y_axis.y, 0.0);
+        assert_eq!(s.pressure.contact, glam::DMat3::ZERO, "at t = {}", s.time);
+        assert!((s.pressure.kinetic.x_axis.x - kinetic_xx).abs() < 1e-12 * kinetic_xx);
+        assert_eq!(s.pressure.kinetic.y_axis.y, 0.0);
     }
 }
 
