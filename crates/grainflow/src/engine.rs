@@ -14,6 +14,11 @@ pub trait Engine {
     fn domain(&self) -> &Domain;
     /// Advances the state to simulated time `t` (the soft engine to the nearest whole step).
     fn advance_to(&mut self, t: f64);
+    /// The time [`Engine::advance_to`]`(t)` would stop at: `t`, or the soft engine's nearest
+    /// whole step.
+    fn time_reached_by(&self, t: f64) -> f64 {
+        t
+    }
     /// One row of time-series observables, as (column name, value) pairs. The set and order
     /// of columns never changes during a run.
     fn thermo(&self) -> Vec<(&'static str, f64)>;

@@ -238,8 +238,16 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
     let wall = || wall_before + started.elapsed().as_secs_f64();
     let mut on_progress = options.on_progress;
     let mut interrupted = false;
-    let next = |t: f64, every: Option<f64>| {
-        every.map_or(f64::INFINITY, |e| ((t / e + 1e-9).floor() + 1.0) * e)
+    // The first output time after `t` that advancing actually reaches: a multiple of
+    // `every` whose nearest step is still `t`'s would never be passed.
+    let next = |engine: &AnyEngine, t: f64, every: Option<f64>| {
+        every.map_or(f64::INFINITY, |e| {
+            let mut k = (t / e + 1e-9).floor() + 1.0;
+            while engine.engine().time_reached_by(k * e) <= t {
+                k += 1.0;
+            }
+            k * e
+        })
     };
     loop {
         let t = state.engine.engine().time();
@@ -247,9 +255,9 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
             break;
         }
         let target = [
-            next(t, thermo_dt),
-            next(t, snapshot_dt),
-            next(t, checkpoint_dt),
+            next(&state.engine, t, thermo_dt),
+            next(&state.engine, t, snapshot_dt),
+            next(&state.engine, t, checkpoint_dt),
             t + chunk,
             end,
         ]
@@ -257,13 +265,17 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
         .fold(f64::INFINITY, f64::min);
         state.engine.engine_mut().advance_to(target);
         let now = state.engine.engine().time();
-        let hit =
-            |every: Option<f64>| every.is_some_and(|e| next(t, Some(e)) <= now * (1.0 + 1e-12));
-        let (thermo, snapshot) = (hit(thermo_dt), hit(snapshot_dt));
+        let hit = |every: Option<f64>| {
+            every.is_some_and(|e| {
+                let due = next(&state.engine, t, Some(e));
+                state.engine.engine().time_reached_by(due) <= now * (1.0 + 1e-12)
+            })
+        };
+        let (thermo, snapshot, checkpoint) = (hit(thermo_dt), hit(snapshot_dt), hit(checkpoint_dt));
         if thermo || snapshot {
             record(&mut state, out, built, thermo, snapshot)?;
         }
-        if hit(checkpoint_dt) {
+        if checkpoint {
             save(&mut state, out, wall(), fingerprint)?;
         }
         if let Some(report) = on_progress.as_deref_mut() {

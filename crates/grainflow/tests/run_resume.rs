@@ -170,3 +170,40 @@ fn interrupted_hard_sphere_run_resumes_bit_for_bit() {
     let csv = |d: &Path| std::fs::read_to_string(d.join("thermo.csv")).unwrap();
     assert_eq!(csv(straight.path()), csv(split.path()));
 }
+
+#[test]
+fn an_output_interval_that_is_no_whole_number_of_steps_never_stalls_the_run() {
+    // Δt = 7e-5, thermo every 0.01: the multiple 0.04 is nearest to step 571, at
+    // t = 0.03997 < 0.04; a driver aiming at "the next multiple after t" stalled there.
+    let text = SCENARIO
+        .replace("timestep = 1e-4", "timestep = 7e-5")
+        .replace("steps = 3000", "time = 0.1")
+        .replace("thermo_every = 100", "thermo_interval = 0.01")
+        .replace("snapshot_every = 1000", "snapshot_every = 0");
+    let (sender, receiver) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let built = Scenario::parse(&text, Path::new("odd.toml"))
+            .unwrap()
+            .build()
+            .unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        execute(&built, fingerprint(&text), plain(dir.path(), false)).unwrap();
+        let csv = std::fs::read_to_string(dir.path().join("thermo.csv")).unwrap();
+        sender.send(csv).unwrap();
+    });
+    let csv = receiver
+        .recv_timeout(std::time::Duration::from_secs(120))
+        .expect("the run stalled");
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let step = header.iter().position(|c| *c == "step").unwrap();
+    // One row per multiple of 0.01 (t = 0 included), each at the step nearest to it.
+    let steps: Vec<u64> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(step).unwrap().parse::<f64>().unwrap() as u64)
+        .collect();
+    let want: Vec<u64> = (0..=10)
+        .map(|k| (k as f64 * 0.01 / 7e-5).round() as u64)
+        .collect();
+    assert_eq!(steps, want);
+}

@@ -375,6 +375,10 @@ impl Engine for SoftEngine {
         }
     }
 
+    fn time_reached_by(&self, t: f64) -> f64 {
+        (t / self.settings.dt).round() * self.settings.dt
+    }
+
     fn thermo(&self) -> Vec<(&'static str, f64)> {
         let (elastic, max_overlap) = self.contact_energy_and_overlap();
         vec![
