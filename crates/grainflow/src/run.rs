@@ -185,6 +185,14 @@ pub struct RunReport {
 /// Name of the checkpoint file in the output directory.
 pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
 
+/// Name of the thermo table in the output directory.
+pub const THERMO_FILE: &str = "thermo.csv";
+
+/// Wall seconds between rewrites of thermo.csv during a run (it is always written with a
+/// checkpoint and at the end). Rewriting it at every row made small, finely sampled runs
+/// quadratic in their row count.
+const THERMO_WRITE_SECONDS: f64 = 2.0;
+
 /// Work between progress reports of the soft engine, in particle-steps.
 const CHUNK_WORK: f64 = 2.0e5;
 
@@ -237,6 +245,7 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
     let started = Instant::now();
     let wall = || wall_before + started.elapsed().as_secs_f64();
     let mut on_progress = options.on_progress;
+    let mut thermo_written = Instant::now();
     let mut interrupted = false;
     // The first output time after `t` that advancing actually reaches: a multiple of
     // `every` whose nearest step is still `t`'s would never be passed.
@@ -277,6 +286,10 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
         }
         if checkpoint {
             save(&mut state, out, wall(), fingerprint)?;
+            thermo_written = Instant::now();
+        } else if thermo && thermo_written.elapsed().as_secs_f64() >= THERMO_WRITE_SECONDS {
+            state.thermo.write(&out.join(THERMO_FILE))?;
+            thermo_written = Instant::now();
         }
         if let Some(report) = on_progress.as_deref_mut() {
             report(&progress(&state, end, started, work_before));
@@ -349,7 +362,6 @@ fn record(
             state.measurements.push(sample);
         }
         state.thermo.push(&row);
-        state.thermo.write(&out.join("thermo.csv"))?;
     }
     if snapshot {
         let index = state.snapshots.entries().len() as u64;
@@ -376,7 +388,9 @@ fn record(
     Ok(())
 }
 
+/// Writes thermo.csv and the checkpoint, so the two always agree.
 fn save(state: &mut RunState, out: &Path, wall_seconds: f64, fingerprint: u64) -> Result<()> {
+    state.thermo.write(&out.join(THERMO_FILE))?;
     state.wall_seconds = wall_seconds;
     checkpoint::save(&out.join(CHECKPOINT_FILE), state, fingerprint)
 }
