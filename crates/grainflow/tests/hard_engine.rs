@@ -234,6 +234,45 @@ fn checkpoint_resume_is_bit_identical() {
     assert_eq!(straight.particles().pos, resumed.particles().pos);
 }
 
+/// No collision, no collisional stress: two spheres flying apart in a periodic box never
+/// meet within the run, so every sample's collisional tensor must be exactly zero, and the
+/// kinetic one Σ m c ⊗ c / V. (The interval accumulator once started from glam's
+/// `DMat3::default()`, the identity, adding I/(V Δt) to every sample's diagonal.)
+#[test]
+fn collisional_pressure_is_zero_without_collisions() {
+    let d = Domain::new(DVec3::ZERO, DVec3::splat(10.0), [true; 3], 0);
+    let mut p = Particles::default();
+    p.push(
+        DVec3::new(2.0, 2.0, 2.0),
+        DVec3::new(0.1, 0.0, 0.0),
+        0.5,
+        1.0,
+        0,
+    );
+    p.push(
+        DVec3::new(2.0, 7.0, 7.0),
+        DVec3::new(-0.1, 0.0, 0.0),
+        0.5,
+        1.0,
+        0,
+    );
+    let cfg = HardConfig {
+        sample_interval: 0.05,
+        ..elastic()
+    };
+    let mut e = HardEngine::new(p, d, cfg).unwrap();
+    e.advance_to(1.0);
+    assert_eq!(e.counters().collisions, 0);
+    assert!(e.samples().len() >= 19);
+    let m = std::f64::consts::PI / 6.0;
+    let kinetic_xx = 2.0 * m * 0.01 / 1000.0;
+    for s in e.samples() {
+        assert_eq!(s.collisional, glam::DMat3::ZERO, "at t = {}", s.time);
+        assert!((s.kinetic.x_axis.x - kinetic_xx).abs() < 1e-12 * kinetic_xx);
+        assert_eq!(s.kinetic.y_axis.y, 0.0);
+    }
+}
+
 /// Constructor refusals: overlapping start, a box too small for the cell grid.
 #[test]
 fn refuses_bad_starts() {

@@ -84,12 +84,25 @@ struct Flight {
 }
 
 /// What accumulates between two samples.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 struct Interval {
     start: f64,
     virial: DMat3,
     collisions: u64,
     wall_collisions: u64,
+}
+
+// Not derived: glam's `DMat3::default()` is the identity, which would put a spurious
+// I/(V Δt) on the diagonal of every sample's collisional pressure.
+impl Default for Interval {
+    fn default() -> Self {
+        Interval {
+            start: 0.0,
+            virial: DMat3::ZERO,
+            collisions: 0,
+            wall_collisions: 0,
+        }
+    }
 }
 
 /// The event-driven hard-sphere engine. Serialises completely (calendar included), so a
