@@ -226,6 +226,12 @@ impl Run {
     }
 }
 
+/// Whether step `n` is a multiple of `k` (not `u64::is_multiple_of`, which is newer than
+/// the workspace's rust-version 1.80).
+fn on_stride(n: u64, k: u64) -> bool {
+    n.checked_rem(k) == Some(0)
+}
+
 /// Binary contact time of the Walton–Braun law with constant K2 = K1/e²: a quarter
 /// period on K1 and one on K2, (π/2) √(m*/K1) (1 + e).
 fn walton_braun_contact_time(k1: f64) -> f64 {
@@ -312,7 +318,7 @@ fn soft_run(k1: f64, offset0: f64) -> Run {
         let next = k as f64 * SAMPLE / RATE;
         while eng.time() < next - 0.5 * dt {
             eng.step();
-            if eng.step_count().is_multiple_of(every) {
+            if on_stride(eng.step_count(), every) {
                 let (p, d) = (eng.particles(), eng.domain());
                 let contact = PressureTensor::contact_part(
                     volume,
@@ -676,7 +682,7 @@ velocity = {{ distribution = "gaussian", std = 1.0, zero_momentum = true }}
         let (mut z_sum, mut t_sum, mut n) = (0.0, 0.0, 0.0);
         for _ in 0..steps {
             eng.step();
-            if eng.step_count().is_multiple_of(every) {
+            if on_stride(eng.step_count(), every) {
                 let p = PressureTensor::soft(&eng).total();
                 let pressure = (0..3).map(|i| entry(&p, i, i)).sum::<f64>() / 3.0;
                 let t = Temperature::measure(eng.particles(), eng.domain()).translational;
