@@ -13,7 +13,7 @@ use crate::error::{Error, Result};
 use crate::hard::HardEngine;
 use crate::io::vtk::PvdCollection;
 use crate::io::{checkpoint, dump, numbered_file_name, summary, thermo::ThermoTable, vtk};
-use crate::measure::{MeasurementSeries, Sample};
+use crate::measure::{MeasurementSeries, Sample, SampleSum};
 use crate::scenario::{Built, EngineKind, Interval, SnapshotFormat};
 use crate::soft::{SoftEngine, SoftSettings};
 use crate::Engine;
@@ -128,6 +128,8 @@ pub struct RunState {
     /// Stress and temperature sampled with every thermo row (soft engine; the event
     /// engine keeps its own samples, see [`RunState::measurements`]).
     pub measurements: MeasurementSeries,
+    /// Soft-engine samples since the last thermo row (`[output] sample_every`).
+    pub interval: SampleSum,
     /// Snapshots written so far.
     pub snapshots: PvdCollection,
     /// Wall-clock seconds spent in earlier parts of the run.
@@ -220,6 +222,7 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
             engine,
             thermo: ThermoTable::new(),
             measurements: MeasurementSeries::default(),
+            interval: SampleSum::default(),
             snapshots: PvdCollection::new(),
             wall_seconds: 0.0,
         }
@@ -272,7 +275,7 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
         ]
         .into_iter()
         .fold(f64::INFINITY, f64::min);
-        state.engine.engine_mut().advance_to(target);
+        advance(&mut state, target, built.output.sample_every);
         let now = state.engine.engine().time();
         let hit = |every: Option<f64>| {
             every.is_some_and(|e| {
@@ -317,6 +320,25 @@ pub fn execute(built: &Built, fingerprint: u64, options: RunOptions) -> Result<R
     })
 }
 
+/// Advances the engine to `target`; a soft engine stops at every multiple of `every` steps
+/// (0: none) on the way and adds its state to the interval's samples.
+fn advance(state: &mut RunState, target: f64, every: u64) {
+    match &mut state.engine {
+        AnyEngine::Soft(e) if every > 0 => {
+            let dt = e.settings().dt;
+            let last = (target / dt).round() as u64;
+            while e.step_count() < last {
+                let stop = ((e.step_count() / every + 1) * every).min(last);
+                e.advance_to(stop as f64 * dt);
+                if e.step_count() % every == 0 {
+                    state.interval.add(&Sample::soft(e));
+                }
+            }
+        }
+        engine => engine.engine_mut().advance_to(target),
+    }
+}
+
 /// True when `until_steady` asks for a steady part of `average_time` and the samples so far
 /// hold one: detected, and spanning that long up to the last sample. A function of the
 /// samples alone, so a resumed run stops where a straight one does.
@@ -357,7 +379,8 @@ fn record(
     let e = state.engine.engine();
     if thermo {
         let mut row = e.thermo();
-        if let Some(sample) = state.engine.measure() {
+        if let Some(instant) = state.engine.measure() {
+            let sample = state.interval.take(instant.time).unwrap_or(instant);
             row.extend(sample.thermo_columns());
             state.measurements.push(sample);
         }

@@ -2,7 +2,9 @@
 //! it continues to exactly the state of an uninterrupted run, contact history included.
 
 use grainflow::io::checkpoint::fingerprint;
-use grainflow::run::{execute, RunOptions, RunState, CHECKPOINT_FILE};
+use grainflow::measure::stress::entry;
+use grainflow::measure::PressureTensor;
+use grainflow::run::{execute, AnyEngine, RunOptions, RunState, CHECKPOINT_FILE};
 use grainflow::scenario::Scenario;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -16,6 +18,7 @@ skin = 0.2
 seed = 5
 [output]
 thermo_every = 100
+sample_every = 7
 snapshot_every = 1000
 formats = ["vtk", "dump"]
 [domain]
@@ -206,4 +209,52 @@ fn an_output_interval_that_is_no_whole_number_of_steps_never_stalls_the_run() {
         .map(|k| (k as f64 * 0.01 / 7e-5).round() as u64)
         .collect();
     assert_eq!(steps, want);
+}
+
+#[test]
+fn thermo_rows_average_the_samples_taken_between_them() {
+    // sample_every = 7, thermo every 100 steps: the row at step 100 is the mean of the
+    // states at steps 7, 14, …, 98 (14 samples), measured here on a second engine.
+    let text = SCENARIO.replace("steps = 3000", "steps = 100");
+    let built = Scenario::parse(&text, Path::new("avg.toml"))
+        .unwrap()
+        .build()
+        .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let report = execute(&built, fingerprint(&text), plain(dir.path(), false)).unwrap();
+    let AnyEngine::Soft(mut engine) = AnyEngine::from_built(&built).unwrap() else {
+        panic!("a soft scenario runs the soft engine")
+    };
+    let (mut sum, mut count) = (0.0, 0);
+    for step in 1..=100 {
+        engine.step();
+        if step % 7 == 0 {
+            sum += entry(&PressureTensor::soft(&engine).total(), 1, 1);
+            count += 1;
+        }
+    }
+    assert_eq!(count, 14);
+    let want = sum / count as f64;
+    let instant = entry(&PressureTensor::soft(&engine).total(), 1, 1);
+    let csv = std::fs::read_to_string(dir.path().join("thermo.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let column = header.iter().position(|c| *c == "p_yy").unwrap();
+    let last: f64 = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .nth(column)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (last - want).abs() <= 1e-12 * want.abs(),
+        "{last} vs {want}"
+    );
+    assert!(
+        (last - instant).abs() > 1e-6 * want.abs(),
+        "the row is not the instant"
+    );
+    assert!(!report.interrupted);
 }

@@ -534,3 +534,35 @@ fn an_automatic_timestep_needs_an_impact_speed_for_hertz() {
         );
     assert_invalid(&text, "run.timestep", "\"auto\"", "impact speed");
 }
+
+#[test]
+fn sample_every_is_for_the_soft_engine_only() {
+    let hard = r#"
+[run]
+engine = "hard"
+time = 1.0
+[output]
+sample_every = 10
+[domain]
+lo = [0, 0, 0]
+hi = [5, 5, 5]
+periodic = [true, true, true]
+[[materials]]
+name = "m"
+density = 1.0
+[[interactions]]
+normal = { model = "linear", stiffness = 1.0, restitution = 1.0 }
+[[particles]]
+kind = "lattice"
+lattice = "sc"
+spacing = 1.25
+diameter = 1.0
+material = "m"
+"#;
+    assert_invalid(
+        hard,
+        "output.sample_every",
+        "10",
+        "only for the soft engine",
+    );
+}

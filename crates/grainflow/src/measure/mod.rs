@@ -12,7 +12,7 @@ pub mod stress;
 pub mod temperature;
 
 pub use average::{block_average, BlockAverage};
-pub use series::{MeasurementSeries, Sample};
+pub use series::{MeasurementSeries, Sample, SampleSum};
 pub use steady::SteadyState;
 pub use stress::PressureTensor;
 pub use temperature::Temperature;

@@ -70,6 +70,68 @@ impl Sample {
     }
 }
 
+/// Samples summed over an interval, for a thermo row that is the mean of the soft-engine
+/// states between rows rather than one instant (`[output] sample_every`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SampleSum {
+    /// Samples added since the last [`SampleSum::take`].
+    pub count: u64,
+    /// Time of the last take (the interval's start).
+    pub start: f64,
+    kinetic: [f64; 9],
+    contact: [f64; 9],
+    translational: f64,
+    rotational: f64,
+    coordination: f64,
+}
+
+impl SampleSum {
+    /// Adds one instantaneous sample.
+    pub fn add(&mut self, s: &Sample) {
+        let add = |sum: &mut [f64; 9], m: &DMat3| {
+            for (x, v) in sum.iter_mut().zip(m.to_cols_array()) {
+                *x += v;
+            }
+        };
+        add(&mut self.kinetic, &s.pressure.kinetic);
+        add(&mut self.contact, &s.pressure.contact);
+        self.translational += s.temperature.translational;
+        self.rotational += s.temperature.rotational;
+        self.coordination += s.coordination.unwrap_or(f64::NAN);
+        self.count += 1;
+    }
+
+    /// The mean of the samples added since the last take, spanning from then to `time`
+    /// (`None` when none were added), and a fresh interval from `time`.
+    pub fn take(&mut self, time: f64) -> Option<Sample> {
+        let taken = std::mem::replace(
+            self,
+            SampleSum {
+                start: time,
+                ..SampleSum::default()
+            },
+        );
+        (taken.count > 0).then(|| {
+            let k = 1.0 / taken.count as f64;
+            let mean = |sum: &[f64; 9]| DMat3::from_cols_array(sum) * k;
+            Sample {
+                time,
+                span: time - taken.start,
+                pressure: PressureTensor {
+                    kinetic: mean(&taken.kinetic),
+                    contact: mean(&taken.contact),
+                },
+                temperature: Temperature {
+                    translational: taken.translational * k,
+                    rotational: taken.rotational * k,
+                },
+                coordination: Some(taken.coordination * k),
+                collision_frequency: None,
+            }
+        })
+    }
+}
+
 /// The samples of a run, in time order.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct MeasurementSeries {
@@ -220,6 +282,22 @@ mod tests {
             coordination: Some(4.0),
             collision_frequency: None,
         }
+    }
+
+    #[test]
+    fn a_sample_sum_takes_the_mean_over_its_interval_and_starts_afresh() {
+        let mut sum = SampleSum::default();
+        assert!(sum.take(1.0).is_none());
+        sum.add(&sample(1.5, -1.0));
+        sum.add(&sample(2.0, -3.0));
+        let mean = sum.take(2.0).unwrap();
+        assert_eq!((mean.time, mean.span), (2.0, 1.0));
+        assert_eq!(entry(&mean.pressure.contact, 0, 1), -2.0);
+        assert_eq!(entry(&mean.pressure.contact, 1, 1), 3.0);
+        assert_eq!(entry(&mean.pressure.kinetic, 2, 2), 0.5);
+        assert_eq!(mean.temperature.rotational, 0.125);
+        assert_eq!(mean.coordination, Some(4.0));
+        assert_eq!((sum.count, sum.start), (0, 2.0));
     }
 
     #[test]

@@ -108,6 +108,9 @@ pub struct OutputSpec {
     pub checkpoint_interval: Option<f64>,
     /// Snapshot formats.
     pub formats: Option<Vec<SnapshotFormat>>,
+    /// Soft engine: measure the stress every so many steps and give each thermo row (and
+    /// the summary) the mean since the last row (0 = the row's instant only).
+    pub sample_every: Option<u64>,
 }
 
 /// A snapshot file format.

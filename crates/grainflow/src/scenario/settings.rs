@@ -72,6 +72,9 @@ pub struct OutputSettings {
     pub checkpoint_every: Interval,
     /// Snapshot formats; default VTK and dump.
     pub formats: Vec<SnapshotFormat>,
+    /// Steps between the soft engine's stress samples averaged into each thermo row
+    /// (0: the row's instant only).
+    pub sample_every: u64,
 }
 
 /// Thermo interval when `[output]` gives none.
@@ -243,8 +246,17 @@ impl OutputSpec {
                 "must be on with `run.until_steady`: the soft engine samples the stress with each thermo row",
             ));
         }
+        let sample_every = match (run.engine, self.sample_every) {
+            (EngineKind::Hard, Some(n)) if n > 0 => return Err(InvalidParameter::new(
+                "sample_every",
+                n,
+                "only for the soft engine; the event engine samples every `hard.sample_interval`",
+            )),
+            (_, n) => n.unwrap_or(0),
+        };
         Ok(OutputSettings {
             thermo_every,
+            sample_every,
             snapshot_every: interval(
                 "snapshot",
                 self.snapshot_every,
