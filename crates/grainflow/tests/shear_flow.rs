@@ -156,3 +156,55 @@ fn dilute_flow_is_kinetic_and_dense_flow_collisional() {
     );
     assert!(con > 2.0 * kin);
 }
+
+/// Two spheres in a sheared box, far from any contact, moving with the streaming
+/// profile plus the same peculiar velocity `c`.
+fn free_pair(a: DVec3, b: DVec3, c: DVec3) -> SoftEngine {
+    let mut d = grainflow::Domain::new(DVec3::ZERO, DVec3::new(9.0, 8.0, 7.0), [true; 3], 0);
+    d.lees_edwards = Some(LeesEdwards {
+        shear_rate: RATE,
+        offset: 2.5,
+    });
+    let mut p = grainflow::Particles::default();
+    for x in [a, b] {
+        p.push(
+            x,
+            d.streaming_velocity(x) + c,
+            0.25,
+            common::UNIT_DENSITY,
+            0,
+        );
+    }
+    engine(p, d, linear_law(2e4, 0.7, 0.5), 1e-3, 0.2)
+}
+
+#[test]
+fn a_sphere_crossing_the_sheared_face_moves_on_continuously() {
+    // b crosses the top face at t ≈ 0.1 (and re-enters at the bottom); a stays inside. With
+    // equal peculiar velocities the separation follows the affine map exactly:
+    // r(t) = r(0) + γ̇ r_y t x̂, through the wrap, with no jump of one step's offset change.
+    let mut eng = free_pair(
+        DVec3::new(4.0, 5.6, 3.0),
+        DVec3::new(1.0, 7.9, 3.5),
+        DVec3::new(0.1, 1.0, -0.2),
+    );
+    let r0 = eng
+        .domain()
+        .separation(eng.particles().pos[0], eng.particles().pos[1])
+        .delta;
+    let mut crossed = false;
+    for _ in 0..400 {
+        let y = eng.particles().pos[1].y;
+        eng.step();
+        crossed |= eng.particles().pos[1].y < y;
+        let p = eng.particles();
+        let r = eng.domain().separation(p.pos[0], p.pos[1]).delta;
+        let expected = r0 + DVec3::new(RATE * r0.y * eng.time(), 0.0, 0.0);
+        assert!(
+            (r - expected).length() < 1e-9,
+            "t = {}: separation {r} instead of {expected}",
+            eng.time()
+        );
+    }
+    assert!(crossed, "b must cross the sheared face");
+}

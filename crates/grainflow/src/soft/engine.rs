@@ -143,8 +143,10 @@ impl SoftEngine {
             self.compute_forces(0.0);
             self.forces_stale = false;
         }
-        let max_displacement2 = self.kick_and_drift(dt);
+        // The Lees–Edwards offset moves on first: a sphere wrapped through a sheared face
+        // must land on the image at the new time, or it jumps by γ̇ L_y Δt in x.
         self.domain.advance(dt);
+        let max_displacement2 = self.kick_and_drift(dt);
         self.time_since_build += dt;
         if self.rebuild_requested || self.needs_rebuild(max_displacement2) {
             self.rebuild();
