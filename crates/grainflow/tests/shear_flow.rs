@@ -208,3 +208,128 @@ fn a_sphere_crossing_the_sheared_face_moves_on_continuously() {
     }
     assert!(crossed, "b must cross the sheared face");
 }
+
+/// What [`step_against_rebuild_every_step`] saw.
+struct Compared {
+    /// Spheres that crossed a sheared face.
+    crossings: usize,
+    /// Most contacts at once.
+    most_contacts: usize,
+    /// Every pair seen touching.
+    touched: std::collections::BTreeSet<(usize, usize)>,
+}
+
+/// Steps `plain` (list rebuilt when the criterion asks) and `rebuilt` (rebuilt every step)
+/// side by side, asserting identical contacts and states after every step.
+fn step_against_rebuild_every_step(
+    plain: &mut SoftEngine,
+    rebuilt: &mut SoftEngine,
+    steps: usize,
+) -> Compared {
+    let half = 0.5 * plain.domain().lengths().y;
+    let mut seen = Compared {
+        crossings: 0,
+        most_contacts: 0,
+        touched: Default::default(),
+    };
+    for s in 0..steps {
+        let before: Vec<f64> = plain.particles().pos.iter().map(|x| x.y).collect();
+        plain.step();
+        rebuilt.force_rebuild();
+        rebuilt.step();
+        let contacts = plain.pair_contacts();
+        assert_eq!(contacts, rebuilt.pair_contacts(), "contacts after step {s}");
+        assert_eq!(
+            plain.particles(),
+            rebuilt.particles(),
+            "state after step {s}"
+        );
+        seen.most_contacts = seen.most_contacts.max(contacts.len());
+        seen.touched.extend(contacts.iter().map(|c| (c.a, c.b)));
+        seen.crossings += (plain.particles().pos.iter().zip(&before))
+            .filter(|(x, y)| (x.y - *y).abs() > half)
+            .count();
+    }
+    seen
+}
+
+#[test]
+fn streaming_cannot_bring_an_unlisted_pair_into_contact() {
+    // Two pairs at Δy = 0.8 < R_a + R_b and Δx = −2.1, outside the list's range 2R + skin
+    // = 1.2, moving exactly with the streaming profile (no peculiar motion, so only the
+    // streaming term can trigger a rebuild): one inside the box, one through the sheared
+    // face. Each closes at γ̇ Δy, is within 1.2 from t = 1.51 and touches at t = 1.875,
+    // at 42° to the flow, where shear brings spheres together almost as fast as it can
+    // (γ̇|r|/2). The bound rebuilds every skin / (γ̇ (2R + skin)/2) = 1/3 (t = 1.33, 1.67),
+    // so the pairs are listed in time; a criterion with half that streaming term (builds
+    // at 1.33 and 2.0) or none would miss both contacts.
+    let make = || {
+        let mut d = grainflow::Domain::new(DVec3::ZERO, DVec3::new(9.0, 8.0, 7.0), [true; 3], 0);
+        d.lees_edwards = Some(LeesEdwards {
+            shear_rate: RATE,
+            offset: 2.5,
+        });
+        let mut p = grainflow::Particles::default();
+        // b2's image above the top face is at x + offset: put it 2.1 behind a2.
+        let b2_x = (6.0 - 2.1 - 2.5f64).rem_euclid(9.0);
+        for x in [
+            DVec3::new(6.0, 3.6, 1.5),
+            DVec3::new(3.9, 4.4, 1.5),
+            DVec3::new(6.0, 7.6, 5.0),
+            DVec3::new(b2_x, 0.4, 5.0),
+        ] {
+            p.push(x, d.streaming_velocity(x), 0.5, common::UNIT_DENSITY, 0);
+        }
+        engine(p, d, linear_law(2e4, 0.7, 0.5), 5e-4, 0.2)
+    };
+    let (mut plain, mut rebuilt) = (make(), make());
+    let p = plain.particles();
+    for (a, b) in [(0, 1), (2, 3)] {
+        let r = plain.domain().separation(p.pos[a], p.pos[b]).delta;
+        assert!((r - DVec3::new(-2.1, 0.8, 0.0)).length() < 1e-12, "{r}");
+    }
+    let steps = 6_000;
+    let seen = step_against_rebuild_every_step(&mut plain, &mut rebuilt, steps);
+    let rebuilds = plain.rebuild_count();
+    println!(
+        "pairs touched {:?}, {rebuilds} rebuilds in {steps} steps",
+        seen.touched
+    );
+    assert_eq!(
+        seen.touched,
+        [(0, 1), (2, 3)].into(),
+        "both pairs must be sheared into contact"
+    );
+    // Five builds before the contacts; the lab-frame criterion built every ~0.0125.
+    assert!((5..=40).contains(&rebuilds), "{rebuilds} rebuilds");
+}
+
+#[test]
+fn sheared_dense_gas_is_bit_identical_to_rebuilding_every_step() {
+    // 343 spheres at ν = 0.45 with random velocities of scale 2 γ̇ d on the streaming
+    // profile, run for t = 0.5 to melt the lattice, then compared over another 2: many
+    // contacts at any time, spheres crossing the sheared faces, the list rebuilt on demand
+    // against every step.
+    let a = (std::f64::consts::PI / (6.0 * 0.45)).cbrt();
+    let (mut p, mut d) = lattice_gas(7, a, 2.0 * RATE, 13);
+    d.lees_edwards = Some(LeesEdwards {
+        shear_rate: RATE,
+        offset: 0.0,
+    });
+    for i in 0..p.len() {
+        p.vel[i] += d.streaming_velocity(p.pos[i]);
+    }
+    let mut plain = engine(p, d, linear_law(2e4, 0.7, 0.5), 4e-4, 0.2);
+    plain.advance_to(0.5);
+    let mut rebuilt = plain.clone();
+    let (steps, rebuilds) = (5_000, plain.rebuild_count());
+    let seen = step_against_rebuild_every_step(&mut plain, &mut rebuilt, steps);
+    let rebuilds = plain.rebuild_count() - rebuilds;
+    println!(
+        "{} face crossings, up to {} contacts, {rebuilds} rebuilds in {steps} steps",
+        seen.crossings, seen.most_contacts
+    );
+    assert!(seen.crossings >= 10, "{} crossings", seen.crossings);
+    assert!(seen.most_contacts >= 50, "{} contacts", seen.most_contacts);
+    assert!(rebuilds < steps as u64 / 20, "{rebuilds} rebuilds");
+}

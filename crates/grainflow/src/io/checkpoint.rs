@@ -28,7 +28,7 @@ use crate::io::atomic::write_atomic_durable;
 /// First bytes of every checkpoint.
 pub const MAGIC: &[u8; 14] = b"GRAINFLOW-CKPT";
 /// Version of the layout above; bump it when the layout or the encoding changes.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 const HEADER_LEN: usize = MAGIC.len() + 4 + 8 + 8 + 8;
 

@@ -52,10 +52,13 @@ pub struct SoftEngine {
     list: VerletList,
     history: Vec<ContactHistory>,
     wall_history: Vec<ContactHistory>,
-    /// Displacement of each sphere since the list was built.
-    displacement: Vec<DVec3>,
-    /// Simulated time since the list was built (Lees–Edwards images drift with it).
-    time_since_build: f64,
+    /// Peculiar displacement of each sphere since the list was built: ∫ (v − u(x)) dt, u
+    /// the streaming velocity (the plain displacement without shear). See
+    /// [`SoftEngine::needs_rebuild`].
+    peculiar_displacement: Vec<DVec3>,
+    /// How much closer the streaming motion can have brought any pair since the list was
+    /// built (zero without shear). See [`SoftEngine::needs_rebuild`].
+    streaming_approach: f64,
     rebuilds: u64,
     rebuild_requested: bool,
     #[serde(skip)]
@@ -84,14 +87,14 @@ impl SoftEngine {
         let mut engine = SoftEngine {
             history: vec![ContactHistory::default(); list.len()],
             wall_history: vec![ContactHistory::default(); n * domain.walls.len()],
-            displacement: vec![DVec3::ZERO; n],
+            peculiar_displacement: vec![DVec3::ZERO; n],
             particles,
             domain,
             laws,
             settings,
             step: 0,
             list,
-            time_since_build: 0.0,
+            streaming_approach: 0.0,
             rebuilds: 0,
             rebuild_requested: false,
             pair_slots: Vec::new(),
@@ -146,9 +149,10 @@ impl SoftEngine {
         // The Lees–Edwards offset moves on first: a sphere wrapped through a sheared face
         // must land on the image at the new time, or it jumps by γ̇ L_y Δt in x.
         self.domain.advance(dt);
-        let max_displacement2 = self.kick_and_drift(dt);
-        self.time_since_build += dt;
-        if self.rebuild_requested || self.needs_rebuild(max_displacement2) {
+        let (max_peculiar2, max_peculiar_y) = self.kick_and_drift(dt);
+        self.streaming_approach +=
+            self.domain.shear_rate().abs() * dt * (0.5 * self.list.range + 2.0 * max_peculiar_y);
+        if self.rebuild_requested || self.needs_rebuild(max_peculiar2) {
             self.rebuild();
         }
         self.compute_forces(dt);
@@ -167,36 +171,63 @@ impl SoftEngine {
         );
     }
 
-    /// First half kick and drift, fused into one pass over the spheres; returns the
-    /// largest squared displacement since the list was built.
-    fn kick_and_drift(&mut self, dt: f64) -> f64 {
+    /// First half kick and drift, fused into one pass over the spheres, with the peculiar
+    /// displacements P advanced by (v − u(x)) Δt at the positions before the drift. Returns
+    /// the largest |P|² after the drift and the largest |P_y| before it.
+    fn kick_and_drift(&mut self, dt: f64) -> (f64, f64) {
         let h = 0.5 * dt;
         let domain = &self.domain;
+        let (rate, y_c) = (domain.shear_rate(), domain.centre().y);
         let p = &mut self.particles;
         let (force, torque, mass, inertia) = (&p.force, &p.torque, &p.mass, &p.inertia);
         p.pos
             .par_iter_mut()
             .zip(p.vel.par_iter_mut())
             .zip(p.omega.par_iter_mut())
-            .zip(self.displacement.par_iter_mut())
+            .zip(self.peculiar_displacement.par_iter_mut())
             .enumerate()
             .with_min_len(PARTICLES_PER_TASK)
-            .map(|(i, (((x, v), w), disp))| {
+            .map(|(i, (((x, v), w), pec))| {
                 *v += force[i] * (h / mass[i]);
                 *w += torque[i] * (h / inertia[i]);
-                let dx = *v * dt;
-                *x += dx;
-                *disp += dx;
+                let before_y = pec.y.abs();
+                // v − u(x) is the same in every Lees–Edwards image, so P needs no
+                // correction when the wrap below moves the sphere to another one.
+                *pec += (*v - DVec3::new(rate * (x.y - y_c), 0.0, 0.0)) * dt;
+                *x += *v * dt;
                 domain.wrap(x, v);
-                disp.length_squared()
+                (pec.length_squared(), before_y)
             })
-            .reduce(|| 0.0, f64::max)
+            .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)))
     }
 
-    fn needs_rebuild(&self, max_displacement2: f64) -> bool {
-        let l_y = self.domain.lengths().y;
-        let image_drift = self.domain.shear_rate().abs() * l_y * self.time_since_build;
-        2.0 * max_displacement2.sqrt() + image_drift > self.settings.skin
+    /// Whether the neighbour list could be missing a contact, given the largest |P|² now.
+    ///
+    /// Take any pair (a, b) and any one of b's images, r = x_b − x_a (Lees–Edwards shift
+    /// included), r⁰ its value when the list was built τ = KΔt ago, P_i the peculiar
+    /// displacements (P_i advances by (v_i − u(x_i)) Δt each step, u = γ̇ (y − y_c) x̂, with
+    /// x_i before the drift) and ΔP = P_b − P_a. The image's x shift grows by γ̇ L_y Δt per
+    /// step, exactly the streaming velocity difference across the face, so with r_y^k the
+    /// y separation before step k
+    ///
+    ///   r − r⁰ = ΔP + γ̇ Δt Σ_k r_y^k x̂,   r_y^k = r⁰_y + ΔP_y^k,
+    ///
+    /// that is r = S r⁰ + E with S the simple shear by g = γ̇ τ (x += g y) and
+    /// E = ΔP + γ̇ Δt Σ_k ΔP_y^k x̂, |E| ≤ 2 max|P| + 2 γ̇ Δt Σ_k max_i |P_{i,y}^k|.
+    /// The smallest singular value of S is √(1 + g²/4) − g/2 ≥ 1 − g/2 (shear shortens no
+    /// vector faster than at γ̇|r|/2, at 45° to the flow), so |r| ≥ (1 − g/2)|r⁰| − |E|.
+    /// A pair missing from the list had |r⁰| ≥ R_a + R_b + skin for every image, and so
+    /// cannot touch (|r| < R_a + R_b) while
+    ///
+    ///   2 max|P| + γ̇ τ (2 R_max + skin)/2 + 2 γ̇ Δt Σ_k max_i |P_{i,y}^k| ≤ skin;
+    ///
+    /// `streaming_approach` accumulates the last two terms. Large x separations do not
+    /// escape the bound: streaming moves a pair together only at γ̇|r_y|, and r_y changes
+    /// only by ΔP_y. Without shear this is the usual 2 max|displacement| ≤ skin. The
+    /// identity is exact in real arithmetic; in floating point the positions and P differ
+    /// by round-off, about 10⁻¹² of the box per build.
+    fn needs_rebuild(&self, max_peculiar2: f64) -> bool {
+        2.0 * max_peculiar2.sqrt() + self.streaming_approach > self.settings.skin
     }
 
     fn rebuild(&mut self) {
@@ -204,8 +235,10 @@ impl SoftEngine {
         self.history = list.carry_history(&self.list, &self.history);
         self.list = list;
         self.pair_active = vec![true; self.list.len()];
-        self.displacement.iter_mut().for_each(|d| *d = DVec3::ZERO);
-        self.time_since_build = 0.0;
+        self.peculiar_displacement
+            .iter_mut()
+            .for_each(|d| *d = DVec3::ZERO);
+        self.streaming_approach = 0.0;
         self.rebuilds += 1;
         self.rebuild_requested = false;
     }

@@ -2,8 +2,10 @@
 //!
 //! The list holds every pair (i, j), i < j, closer than R_i + R_j + skin when it was built;
 //! it stays valid until some pair could have closed the skin, which the engine detects from
-//! the largest displacement since the build. Pairs are stored in canonical order (by i, then
-//! j), so the list, and every sum over it, is the same whatever the thread count.
+//! the largest peculiar displacement since the build and a bound on what the streaming
+//! motion of simple shear can have added (`SoftEngine::needs_rebuild`). Pairs are stored
+//! in canonical order (by i, then j), so the list, and every sum over it, is the same
+//! whatever the thread count.
 
 use super::cells::CellGrid;
 use crate::contact::ContactHistory;
@@ -27,6 +29,8 @@ pub struct VerletList {
     pub rev_row: Vec<u32>,
     /// Pair numbers grouped by second particle, ascending.
     pub rev_pair: Vec<u32>,
+    /// The largest listing distance, 2 R_max + skin.
+    pub range: f64,
 }
 
 impl VerletList {
@@ -71,6 +75,7 @@ impl VerletList {
             .collect();
         let mut list = VerletList {
             row: Vec::with_capacity(n + 1),
+            range,
             ..Default::default()
         };
         list.row.push(0);
