@@ -271,6 +271,7 @@ impl SoftEngine {
             &self.domain,
             &self.list,
             &self.pair_slots,
+            &self.pair_active,
             &self.wall_slots,
             0.5 * dt,
         );

@@ -199,12 +199,15 @@ pub fn wall_forces(
 
 /// Pass 2: total force (contacts plus gravity) and torque on every sphere, gathered from
 /// the slots in a fixed order, followed by the half kick v += F h/m, ω += τ h/I (h = Δt/2,
-/// 0 when the forces are only being evaluated) in the same pass.
+/// 0 when the forces are only being evaluated) in the same pass. Only pairs marked in
+/// `active` by [`pair_forces`] are read: the slots of the others are zero, and most listed
+/// pairs are apart.
 pub fn gather_and_kick(
     p: &mut Particles,
     domain: &Domain,
     list: &VerletList,
     pair_slots: &[ContactSlot],
+    active: &[bool],
     wall_slots: &[ContactSlot],
     h: f64,
 ) {
@@ -220,13 +223,21 @@ pub fn gather_and_kick(
         .for_each(|(i, ((f, t), (v, w)))| {
             let mut fi = mass[i] * g;
             let mut ti = DVec3::ZERO;
-            for k in list.row_of(i) {
-                fi -= pair_slots[k].force;
-                ti += pair_slots[k].torque_a;
+            let row = list.row_of(i);
+            for (s, _) in pair_slots[row.clone()]
+                .iter()
+                .zip(&active[row])
+                .filter(|(_, &on)| on)
+            {
+                fi -= s.force;
+                ti += s.torque_a;
             }
             for &k in list.reverse_of(i) {
-                fi += pair_slots[k as usize].force;
-                ti += pair_slots[k as usize].torque_b;
+                let k = k as usize;
+                if active[k] {
+                    fi += pair_slots[k].force;
+                    ti += pair_slots[k].torque_b;
+                }
             }
             for s in &wall_slots[i * nw..(i + 1) * nw] {
                 fi -= s.force;
