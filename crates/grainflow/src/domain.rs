@@ -108,6 +108,41 @@ impl Images {
     }
 }
 
+/// The wrap rule of a [`Domain`] as a value a hot loop keeps in registers (see
+/// [`Domain::wrap`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Wrapping {
+    lo: DVec3,
+    hi: DVec3,
+    length: DVec3,
+    periodic: [bool; 3],
+    lees_edwards: Option<LeesEdwards>,
+}
+
+impl Wrapping {
+    /// See [`Domain::wrap`].
+    #[inline(always)]
+    pub fn wrap(&self, x: &mut DVec3, v: &mut DVec3) {
+        let (lo, hi, l) = (self.lo, self.hi, self.length);
+        if self.periodic[1] {
+            let k = into_interval(&mut x.y, lo.y, hi.y, l.y);
+            if k != 0.0 {
+                if let Some(le) = self.lees_edwards {
+                    x.x -= k * le.offset;
+                    v.x -= k * le.shear_rate * l.y;
+                    into_interval(&mut x.x, lo.x, hi.x, l.x);
+                }
+            }
+        }
+        if self.periodic[0] {
+            into_interval(&mut x.x, lo.x, hi.x, l.x);
+        }
+        if self.periodic[2] {
+            into_interval(&mut x.z, lo.z, hi.z, l.z);
+        }
+    }
+}
+
 /// The box, its boundaries and the body force.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Domain {
@@ -211,25 +246,22 @@ impl Domain {
 
     /// Brings a position back into the box along periodic axes, applying the Lees–Edwards
     /// shift and velocity jump when it crosses a sheared face. The sphere must have moved
-    /// less than a box length since it was last inside (far more than a step allows).
-    #[inline(always)]
+    /// less than a box length since it was last inside (far more than a step allows). Hot
+    /// loops take [`Domain::wrapping`] once and call [`Wrapping::wrap`] instead.
+    #[inline]
     pub fn wrap(&self, x: &mut DVec3, v: &mut DVec3) {
-        let l = self.lengths();
-        if self.periodic[1] {
-            let k = into_interval(&mut x.y, self.lo.y, self.hi.y, l.y);
-            if k != 0.0 {
-                if let Some(le) = self.lees_edwards {
-                    x.x -= k * le.offset;
-                    v.x -= k * le.shear_rate * l.y;
-                    into_interval(&mut x.x, self.lo.x, self.hi.x, l.x);
-                }
-            }
-        }
-        if self.periodic[0] {
-            into_interval(&mut x.x, self.lo.x, self.hi.x, l.x);
-        }
-        if self.periodic[2] {
-            into_interval(&mut x.z, self.lo.z, self.hi.z, l.z);
+        self.wrapping().wrap(x, v);
+    }
+
+    /// The wrap rule with the box lengths precomputed, for a hot loop.
+    #[inline]
+    pub fn wrapping(&self) -> Wrapping {
+        Wrapping {
+            lo: self.lo,
+            hi: self.hi,
+            length: self.lengths(),
+            periodic: self.periodic,
+            lees_edwards: self.lees_edwards,
         }
     }
 
@@ -270,7 +302,7 @@ fn into_interval(x: &mut f64, lo: f64, hi: f64, l: f64) -> f64 {
         *x += l;
         -1.0
     } else {
-        0.0
+        return 0.0;
     };
     // Round-off can leave lo − tiny + l == hi; keep the half-open interval.
     if *x >= hi {

@@ -173,31 +173,55 @@ impl SoftEngine {
 
     /// First half kick and drift, fused into one pass over the spheres, with the peculiar
     /// displacements P advanced by (v − u(x)) Δt at the positions before the drift. Returns
-    /// the largest |P|² after the drift and the largest |P_y| before it.
+    /// the largest |P|² after the drift and the largest |P_y| before it. Runs over chunks
+    /// of [`PARTICLES_PER_TASK`] spheres with a plain loop inside, which the compiler keeps
+    /// free of bounds checks and closure calls.
     fn kick_and_drift(&mut self, dt: f64) -> (f64, f64) {
         let h = 0.5 * dt;
-        let domain = &self.domain;
-        let (rate, y_c) = (domain.shear_rate(), domain.centre().y);
+        let wrapping = self.domain.wrapping();
+        let (rate, y_c) = (self.domain.shear_rate(), self.domain.centre().y);
         let p = &mut self.particles;
-        let (force, torque, mass, inertia) = (&p.force, &p.torque, &p.mass, &p.inertia);
-        p.pos
-            .par_iter_mut()
-            .zip(p.vel.par_iter_mut())
-            .zip(p.omega.par_iter_mut())
-            .zip(self.peculiar_displacement.par_iter_mut())
-            .enumerate()
-            .with_min_len(PARTICLES_PER_TASK)
-            .map(|(i, (((x, v), w), pec))| {
-                *v += force[i] * (h / mass[i]);
-                *w += torque[i] * (h / inertia[i]);
-                let before_y = pec.y.abs();
-                // v − u(x) is the same in every Lees–Edwards image, so P needs no
-                // correction when the wrap below moves the sphere to another one.
-                *pec += (*v - DVec3::new(rate * (x.y - y_c), 0.0, 0.0)) * dt;
-                *x += *v * dt;
-                domain.wrap(x, v);
-                (pec.length_squared(), before_y)
-            })
+        let c = PARTICLES_PER_TASK;
+        (
+            p.pos.par_chunks_mut(c),
+            p.vel.par_chunks_mut(c),
+            p.omega.par_chunks_mut(c),
+            self.peculiar_displacement.par_chunks_mut(c),
+            p.force.par_chunks(c),
+            p.torque.par_chunks(c),
+            p.mass.par_chunks(c),
+            p.inertia.par_chunks(c),
+        )
+            .into_par_iter()
+            .map(
+                move |(pos, vel, omega, pec, force, torque, mass, inertia)| {
+                    let n = pos.len();
+                    let (vel, omega, pec) = (&mut vel[..n], &mut omega[..n], &mut pec[..n]);
+                    let (force, torque) = (&force[..n], &torque[..n]);
+                    let (mass, inertia) = (&mass[..n], &inertia[..n]);
+                    let (mut most, mut most_y) = (0.0f64, 0.0f64);
+                    for k in 0..n {
+                        let (x, v) = (&mut pos[k], &mut vel[k]);
+                        *v += force[k] * (h / mass[k]);
+                        omega[k] += torque[k] * (h / inertia[k]);
+                        // (Comparisons rather than f64::max, which also handles NaN.)
+                        let before_y = pec[k].y.abs();
+                        if before_y > most_y {
+                            most_y = before_y;
+                        }
+                        // v − u(x) is the same in every Lees–Edwards image, so P needs no
+                        // correction when the wrap below moves the sphere to another one.
+                        pec[k] += (*v - DVec3::new(rate * (x.y - y_c), 0.0, 0.0)) * dt;
+                        *x += *v * dt;
+                        wrapping.wrap(x, v);
+                        let after = pec[k].length_squared();
+                        if after > most {
+                            most = after;
+                        }
+                    }
+                    (most, most_y)
+                },
+            )
             .reduce(|| (0.0, 0.0), |a, b| (a.0.max(b.0), a.1.max(b.1)))
     }
 

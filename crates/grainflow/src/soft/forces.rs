@@ -201,7 +201,8 @@ pub fn wall_forces(
 /// the slots in a fixed order, followed by the half kick v += F h/m, ω += τ h/I (h = Δt/2,
 /// 0 when the forces are only being evaluated) in the same pass. Only pairs marked in
 /// `active` by [`pair_forces`] are read: the slots of the others are zero, and most listed
-/// pairs are apart.
+/// pairs are apart. Runs over chunks of [`PARTICLES_PER_TASK`] spheres with a plain loop
+/// inside.
 pub fn gather_and_kick(
     p: &mut Particles,
     domain: &Domain,
@@ -213,41 +214,55 @@ pub fn gather_and_kick(
 ) {
     let nw = domain.walls.len();
     let g = domain.gravity;
-    let (mass, inertia) = (&p.mass, &p.inertia);
-    p.force
-        .par_iter_mut()
-        .zip(p.torque.par_iter_mut())
-        .zip(p.vel.par_iter_mut().zip(p.omega.par_iter_mut()))
+    let c = PARTICLES_PER_TASK;
+    (
+        p.force.par_chunks_mut(c),
+        p.torque.par_chunks_mut(c),
+        p.vel.par_chunks_mut(c),
+        p.omega.par_chunks_mut(c),
+        p.mass.par_chunks(c),
+        p.inertia.par_chunks(c),
+    )
+        .into_par_iter()
         .enumerate()
-        .with_min_len(PARTICLES_PER_TASK)
-        .for_each(|(i, ((f, t), (v, w)))| {
-            let mut fi = mass[i] * g;
-            let mut ti = DVec3::ZERO;
-            let row = list.row_of(i);
-            for (s, _) in pair_slots[row.clone()]
-                .iter()
-                .zip(&active[row])
-                .filter(|(_, &on)| on)
-            {
-                fi -= s.force;
-                ti += s.torque_a;
-            }
-            for &k in list.reverse_of(i) {
-                let k = k as usize;
-                if active[k] {
-                    fi += pair_slots[k].force;
-                    ti += pair_slots[k].torque_b;
+        .for_each(|(chunk, (force, torque, vel, omega, mass, inertia))| {
+            let (base, n) = (chunk * c, force.len());
+            let (torque, vel, omega) = (&mut torque[..n], &mut vel[..n], &mut omega[..n]);
+            let (mass, inertia) = (&mass[..n], &inertia[..n]);
+            let rows = list.row[base..=base + n].windows(2);
+            let reverse = list.rev_row[base..=base + n].windows(2);
+            for (k, (row, rev)) in rows.zip(reverse).enumerate() {
+                let mut fi = mass[k] * g;
+                let mut ti = DVec3::ZERO;
+                let row = row[0] as usize..row[1] as usize;
+                for (s, _) in pair_slots[row.clone()]
+                    .iter()
+                    .zip(&active[row])
+                    .filter(|(_, &on)| on)
+                {
+                    fi -= s.force;
+                    ti += s.torque_a;
                 }
-            }
-            for s in &wall_slots[i * nw..(i + 1) * nw] {
-                fi -= s.force;
-                ti += s.torque_a;
-            }
-            *f = fi;
-            *t = ti;
-            if h != 0.0 {
-                *v += fi * (h / mass[i]);
-                *w += ti * (h / inertia[i]);
+                for &j in &list.rev_pair[rev[0] as usize..rev[1] as usize] {
+                    let j = j as usize;
+                    if active[j] {
+                        fi += pair_slots[j].force;
+                        ti += pair_slots[j].torque_b;
+                    }
+                }
+                if nw != 0 {
+                    let i = base + k;
+                    for s in &wall_slots[i * nw..(i + 1) * nw] {
+                        fi -= s.force;
+                        ti += s.torque_a;
+                    }
+                }
+                force[k] = fi;
+                torque[k] = ti;
+                if h != 0.0 {
+                    vel[k] += fi * (h / mass[k]);
+                    omega[k] += ti * (h / inertia[k]);
+                }
             }
         });
 }
