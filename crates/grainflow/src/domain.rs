@@ -277,17 +277,18 @@ impl Domain {
 
 /// Replaces `d` by its nearest periodic image for a period `l`, given |d| < 1.5 l (true
 /// for two positions inside the box), and returns how many periods were removed (+1 when
-/// `d` was above +l/2). One compare-and-branch per side keeps the force loop cheap.
+/// `d` was above +l/2). One compare-and-branch on |d| for the common case (no image) keeps
+/// the force loop cheap.
 #[inline(always)]
 fn nearest_image(d: &mut f64, l: f64, half: f64) -> f64 {
-    if *d > half {
+    if d.abs() <= half {
+        0.0
+    } else if *d > 0.0 {
         *d -= l;
         1.0
-    } else if *d < -half {
+    } else {
         *d += l;
         -1.0
-    } else {
-        0.0
     }
 }
 

@@ -93,6 +93,8 @@ pub fn pair_forces(
         .zip(active.par_chunks_mut(CHUNK))
         .enumerate()
         .for_each(|(chunk, ((slots, history), active))| {
+            // A local copy, so that the box periods stay in registers through the loop.
+            let images = images;
             let base = chunk * CHUNK;
             let pairs = list.first[base..].iter().zip(&list.second[base..]);
             for ((slot, hist), (act, (&a, &b))) in slots
