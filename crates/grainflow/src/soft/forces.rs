@@ -93,6 +93,8 @@ pub fn pair_forces(
         .zip(active.par_chunks_mut(CHUNK))
         .enumerate()
         .for_each(|(chunk, ((slots, history), active))| {
+            // A local copy, so that the box periods stay in registers through the loop.
+            let images = images;
             let base = chunk * CHUNK;
             let pairs = list.first[base..].iter().zip(&list.second[base..]);
             for ((slot, hist), (act, (&a, &b))) in slots
@@ -199,44 +201,70 @@ pub fn wall_forces(
 
 /// Pass 2: total force (contacts plus gravity) and torque on every sphere, gathered from
 /// the slots in a fixed order, followed by the half kick v += F h/m, ω += τ h/I (h = Δt/2,
-/// 0 when the forces are only being evaluated) in the same pass.
+/// 0 when the forces are only being evaluated) in the same pass. Only pairs marked in
+/// `active` by [`pair_forces`] are read: the slots of the others are zero, and most listed
+/// pairs are apart. Runs over chunks of [`PARTICLES_PER_TASK`] spheres with a plain loop
+/// inside.
 pub fn gather_and_kick(
     p: &mut Particles,
     domain: &Domain,
     list: &VerletList,
     pair_slots: &[ContactSlot],
+    active: &[bool],
     wall_slots: &[ContactSlot],
     h: f64,
 ) {
     let nw = domain.walls.len();
     let g = domain.gravity;
-    let (mass, inertia) = (&p.mass, &p.inertia);
-    p.force
-        .par_iter_mut()
-        .zip(p.torque.par_iter_mut())
-        .zip(p.vel.par_iter_mut().zip(p.omega.par_iter_mut()))
+    let c = PARTICLES_PER_TASK;
+    (
+        p.force.par_chunks_mut(c),
+        p.torque.par_chunks_mut(c),
+        p.vel.par_chunks_mut(c),
+        p.omega.par_chunks_mut(c),
+        p.mass.par_chunks(c),
+        p.inertia.par_chunks(c),
+    )
+        .into_par_iter()
         .enumerate()
-        .with_min_len(PARTICLES_PER_TASK)
-        .for_each(|(i, ((f, t), (v, w)))| {
-            let mut fi = mass[i] * g;
-            let mut ti = DVec3::ZERO;
-            for k in list.row_of(i) {
-                fi -= pair_slots[k].force;
-                ti += pair_slots[k].torque_a;
-            }
-            for &k in list.reverse_of(i) {
-                fi += pair_slots[k as usize].force;
-                ti += pair_slots[k as usize].torque_b;
-            }
-            for s in &wall_slots[i * nw..(i + 1) * nw] {
-                fi -= s.force;
-                ti += s.torque_a;
-            }
-            *f = fi;
-            *t = ti;
-            if h != 0.0 {
-                *v += fi * (h / mass[i]);
-                *w += ti * (h / inertia[i]);
+        .for_each(|(chunk, (force, torque, vel, omega, mass, inertia))| {
+            let (base, n) = (chunk * c, force.len());
+            let (torque, vel, omega) = (&mut torque[..n], &mut vel[..n], &mut omega[..n]);
+            let (mass, inertia) = (&mass[..n], &inertia[..n]);
+            let rows = list.row[base..=base + n].windows(2);
+            let reverse = list.rev_row[base..=base + n].windows(2);
+            for (k, (row, rev)) in rows.zip(reverse).enumerate() {
+                let mut fi = mass[k] * g;
+                let mut ti = DVec3::ZERO;
+                let row = row[0] as usize..row[1] as usize;
+                for (s, _) in pair_slots[row.clone()]
+                    .iter()
+                    .zip(&active[row])
+                    .filter(|(_, &on)| on)
+                {
+                    fi -= s.force;
+                    ti += s.torque_a;
+                }
+                for &j in &list.rev_pair[rev[0] as usize..rev[1] as usize] {
+                    let j = j as usize;
+                    if active[j] {
+                        fi += pair_slots[j].force;
+                        ti += pair_slots[j].torque_b;
+                    }
+                }
+                if nw != 0 {
+                    let i = base + k;
+                    for s in &wall_slots[i * nw..(i + 1) * nw] {
+                        fi -= s.force;
+                        ti += s.torque_a;
+                    }
+                }
+                force[k] = fi;
+                torque[k] = ti;
+                if h != 0.0 {
+                    vel[k] += fi * (h / mass[k]);
+                    omega[k] += ti * (h / inertia[k]);
+                }
             }
         });
 }
