@@ -86,15 +86,14 @@ pub fn pair_forces(
     slots: &mut [ContactSlot],
     active: &mut [bool],
 ) {
-    let images = domain.images();
     slots
         .par_chunks_mut(CHUNK)
         .zip(history.par_chunks_mut(CHUNK))
         .zip(active.par_chunks_mut(CHUNK))
         .enumerate()
         .for_each(|(chunk, ((slots, history), active))| {
-            // A local copy, so that the box periods stay in registers through the loop.
-            let images = images;
+            // Per task, so that the box periods stay in registers through the loop.
+            let images = domain.images();
             let base = chunk * CHUNK;
             let pairs = list.first[base..].iter().zip(&list.second[base..]);
             for ((slot, hist), (act, (&a, &b))) in slots
