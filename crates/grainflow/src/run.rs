@@ -13,7 +13,7 @@ use crate::error::{Error, Result};
 use crate::hard::HardEngine;
 use crate::io::vtk::PvdCollection;
 use crate::io::{checkpoint, dump, numbered_file_name, summary, thermo::ThermoTable, vtk};
-use crate::measure::{MeasurementSeries, Sample, SampleSum};
+use crate::measure::{series, MeasurementSeries, Sample, SampleSum};
 use crate::scenario::{Built, EngineKind, Interval, SnapshotFormat};
 use crate::soft::{SoftEngine, SoftSettings};
 use crate::Engine;
@@ -138,12 +138,10 @@ pub struct RunState {
 
 impl RunState {
     /// The run's measurement samples, whichever engine took them.
-    pub fn measurements(&self) -> MeasurementSeries {
+    pub fn measurements(&self) -> &[Sample] {
         match &self.engine {
-            AnyEngine::Soft(_) => self.measurements.clone(),
-            AnyEngine::Hard(h) => MeasurementSeries {
-                samples: h.samples().to_vec(),
-            },
+            AnyEngine::Soft(_) => &self.measurements.samples,
+            AnyEngine::Hard(h) => h.samples(),
         }
     }
 }
@@ -346,10 +344,9 @@ fn steady_long_enough(state: &RunState, average_time: Option<f64>) -> bool {
     let Some(average_time) = average_time else {
         return false;
     };
-    let series = state.measurements();
-    let steady = series.steady_state();
-    let (Some(first), Some(last)) = (series.samples.get(steady.start), series.samples.last())
-    else {
+    let samples = state.measurements();
+    let steady = series::steady_state(samples);
+    let (Some(first), Some(last)) = (samples.get(steady.start), samples.last()) else {
         return false;
     };
     steady.detected && last.time - (first.time - first.span) >= average_time * (1.0 - 1e-12)
@@ -379,8 +376,10 @@ fn record(
     let e = state.engine.engine();
     if thermo {
         let mut row = e.thermo();
-        if let Some(instant) = state.engine.measure() {
-            let sample = state.interval.take(instant.time).unwrap_or(instant);
+        // The interval's mean when states were sampled since the last row, else this
+        // instant (soft engine; the event engine keeps its own samples).
+        let averaged = state.interval.take(e.time());
+        if let Some(sample) = averaged.or_else(|| state.engine.measure()) {
             row.extend(sample.thermo_columns());
             state.measurements.push(sample);
         }
@@ -458,7 +457,11 @@ fn summarise(
             map.insert("collapse_alarms".into(), c.collapse_alarms.into());
         }
     }
-    map.extend(state.measurements().summary(p, e.domain().shear_rate()));
+    map.extend(series::summary(
+        state.measurements(),
+        p,
+        e.domain().shear_rate(),
+    ));
     if let Some(average_time) = built.run.until_steady {
         map.insert(
             "until_steady".into(),

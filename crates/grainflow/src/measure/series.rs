@@ -52,7 +52,7 @@ impl Sample {
             span: 0.0,
             pressure: PressureTensor::soft(engine),
             temperature: Temperature::measure(engine.particles(), engine.domain()),
-            coordination: Some(2.0 * engine.pair_contacts().len() as f64 / n),
+            coordination: Some(2.0 * engine.touching_pair_count() as f64 / n),
             collision_frequency: None,
         }
     }
@@ -153,12 +153,19 @@ fn rows(m: impl Fn(usize, usize) -> Value) -> Value {
         .collect::<Vec<_>>())
 }
 
-/// Mean tensor of `part` over `window` with the standard error of every entry.
+/// Mean tensor of `part` over `window` with the standard error of every entry (each
+/// entry's block average computed once).
 fn tensor(window: &[Sample], part: impl Fn(&Sample) -> DMat3) -> (Value, Value) {
-    let cell = |i, j| estimate(window, |s| entry(&part(s), i, j));
+    let cells: Vec<Vec<Value>> = (0..3)
+        .map(|i| {
+            (0..3)
+                .map(|j| estimate(window, |s| entry(&part(s), i, j)))
+                .collect()
+        })
+        .collect();
     (
-        rows(|i, j| cell(i, j)["value"].clone()),
-        rows(|i, j| cell(i, j)["error"].clone()),
+        rows(|i, j| cells[i][j]["value"].clone()),
+        rows(|i, j| cells[i][j]["error"].clone()),
     )
 }
 
@@ -167,96 +174,97 @@ impl MeasurementSeries {
     pub fn push(&mut self, sample: Sample) {
         self.samples.push(sample);
     }
+}
 
-    /// The steady part of the series: the stress components and the temperature searched
-    /// together ([`detect`]); for a sheared flow P_xy is among them.
-    pub fn steady_state(&self) -> SteadyState {
-        let total = |i, j| -> Vec<f64> {
-            self.samples
-                .iter()
-                .map(|s| entry(&s.pressure.total(), i, j))
-                .collect()
-        };
-        let temperature = self.samples.iter().map(|s| s.temperature.translational);
-        detect(&[
-            ("P_xx", total(0, 0)),
-            ("P_yy", total(1, 1)),
-            ("P_zz", total(2, 2)),
-            ("P_xy", total(0, 1)),
-            ("T", temperature.collect()),
-        ])
-    }
+/// The steady part of `samples` (in time order): the stress components and the
+/// temperature searched together ([`detect`]); for a sheared flow P_xy is among them.
+pub fn steady_state(samples: &[Sample]) -> SteadyState {
+    let total = |i, j| -> Vec<f64> {
+        samples
+            .iter()
+            .map(|s| entry(&s.pressure.total(), i, j))
+            .collect()
+    };
+    let temperature = samples.iter().map(|s| s.temperature.translational);
+    detect(&[
+        ("P_xx", total(0, 0)),
+        ("P_yy", total(1, 1)),
+        ("P_zz", total(2, 2)),
+        ("P_xy", total(0, 1)),
+        ("T", temperature.collect()),
+    ])
+}
 
-    /// Summary entries (see the module documentation) over the steady part, ρ_s being the
-    /// spheres' mass over their volume and σ their mean diameter. Empty without samples.
-    pub fn summary(
-        &self,
-        particles: &Particles,
-        shear_rate: f64,
-    ) -> serde_json::Map<String, Value> {
-        let mut out = serde_json::Map::new();
-        if self.samples.is_empty() {
-            return out;
-        }
-        let steady = self.steady_state();
-        let window = &self.samples[steady.start..];
-        let first = window[0];
-        out.insert(
-            "steady_state".into(),
-            json!({
-                "detected": steady.detected,
-                "reason": steady.reason,
-                "method": "MSER-5 on P_xx, P_yy, P_zz, P_xy, T; halves agree within 3 standard errors",
-                "from_time": first.time - first.span,
-                "samples": window.len(),
-            }),
-        );
-        let (kinetic, kinetic_error) = tensor(window, |s| s.pressure.kinetic);
-        let (contact, contact_error) = tensor(window, |s| s.pressure.contact);
-        let (total, total_error) = tensor(window, |s| s.pressure.total());
-        out.insert(
-            "pressure_tensor".into(),
-            json!({
-                "kinetic": kinetic, "kinetic_std_error": kinetic_error,
-                "contact": contact, "contact_std_error": contact_error,
-                "total": total, "total_std_error": total_error,
-            }),
-        );
-        out.insert(
-            "temperature".into(),
-            json!({
-                "translational": estimate(window, |s| s.temperature.translational),
-                "rotational": estimate(window, |s| s.temperature.rotational),
-            }),
-        );
-        if window.iter().all(|s| s.coordination.is_some()) {
-            let z = estimate(window, |s| s.coordination.unwrap_or(f64::NAN));
-            out.insert("coordination_number".into(), z);
-        }
-        if window.iter().all(|s| s.collision_frequency.is_some()) {
-            let f = estimate(window, |s| s.collision_frequency.unwrap_or(f64::NAN));
-            out.insert("collision_frequency".into(), f);
-        }
-        if shear_rate != 0.0 && !particles.is_empty() {
-            let scale = shear_stress_scale(particles, shear_rate);
-            // (name, entry, sign): the shear stress is reported as −P_xy.
-            let parts = [
-                ("xx", (0, 0), 1.0),
-                ("yy", (1, 1), 1.0),
-                ("zz", (2, 2), 1.0),
-                ("xy", (0, 1), -1.0),
-            ];
-            let star: serde_json::Map<String, Value> = parts
-                .iter()
-                .map(|&(k, (i, j), sign)| {
-                    let e = estimate(window, |s| sign * entry(&s.pressure.total(), i, j) / scale);
-                    (k.to_string(), e)
-                })
-                .collect();
-            out.insert("stress_star".into(), star.into());
-        }
-        out
+/// Summary entries (see the module documentation) over the steady part of `samples`, ρ_s
+/// being the spheres' mass over their volume and σ their mean diameter. Empty without
+/// samples.
+pub fn summary(
+    samples: &[Sample],
+    particles: &Particles,
+    shear_rate: f64,
+) -> serde_json::Map<String, Value> {
+    let mut out = serde_json::Map::new();
+    if samples.is_empty() {
+        return out;
     }
+    let steady = steady_state(samples);
+    let window = &samples[steady.start..];
+    let first = window[0];
+    out.insert(
+        "steady_state".into(),
+        json!({
+            "detected": steady.detected,
+            "reason": steady.reason,
+            "method": "MSER-5 on P_xx, P_yy, P_zz, P_xy, T; halves agree within 3 standard errors",
+            "from_time": first.time - first.span,
+            "samples": window.len(),
+        }),
+    );
+    let (kinetic, kinetic_error) = tensor(window, |s| s.pressure.kinetic);
+    let (contact, contact_error) = tensor(window, |s| s.pressure.contact);
+    let (total, total_error) = tensor(window, |s| s.pressure.total());
+    out.insert(
+        "pressure_tensor".into(),
+        json!({
+            "kinetic": kinetic, "kinetic_std_error": kinetic_error,
+            "contact": contact, "contact_std_error": contact_error,
+            "total": total, "total_std_error": total_error,
+        }),
+    );
+    out.insert(
+        "temperature".into(),
+        json!({
+            "translational": estimate(window, |s| s.temperature.translational),
+            "rotational": estimate(window, |s| s.temperature.rotational),
+        }),
+    );
+    if window.iter().all(|s| s.coordination.is_some()) {
+        let z = estimate(window, |s| s.coordination.unwrap_or(f64::NAN));
+        out.insert("coordination_number".into(), z);
+    }
+    if window.iter().all(|s| s.collision_frequency.is_some()) {
+        let f = estimate(window, |s| s.collision_frequency.unwrap_or(f64::NAN));
+        out.insert("collision_frequency".into(), f);
+    }
+    if shear_rate != 0.0 && !particles.is_empty() {
+        let scale = shear_stress_scale(particles, shear_rate);
+        // (name, entry, sign): the shear stress is reported as −P_xy.
+        let parts = [
+            ("xx", (0, 0), 1.0),
+            ("yy", (1, 1), 1.0),
+            ("zz", (2, 2), 1.0),
+            ("xy", (0, 1), -1.0),
+        ];
+        let star: serde_json::Map<String, Value> = parts
+            .iter()
+            .map(|&(k, (i, j), sign)| {
+                let e = estimate(window, |s| sign * entry(&s.pressure.total(), i, j) / scale);
+                (k.to_string(), e)
+            })
+            .collect();
+        out.insert("stress_star".into(), star.into());
+    }
+    out
 }
 
 #[cfg(test)]
@@ -316,14 +324,14 @@ mod tests {
                 })
                 .collect(),
         };
-        let steady = series.steady_state();
+        let steady = steady_state(&series.samples);
         assert_eq!(steady.start, 40);
         assert!(steady.detected, "{:?}", steady.reason);
         // Two spheres of diameters 1 and 3, density 2: σ = 2, ρ_s = 2.
         let mut p = Particles::default();
         p.push(DVec3::ZERO, DVec3::ZERO, 0.5, 2.0, 0);
         p.push(DVec3::ONE, DVec3::ZERO, 1.5, 2.0, 0);
-        let s = series.summary(&p, 0.5);
+        let s = summary(&series.samples, &p, 0.5);
         let scale = 2.0 * 4.0 * 0.25;
         let star = &s["stress_star"];
         let value = |k: &str| star[k]["value"].as_f64().unwrap();
@@ -341,6 +349,6 @@ mod tests {
         assert_eq!(s["coordination_number"]["value"].as_f64(), Some(4.0));
         assert!(!s.contains_key("collision_frequency"));
         // Unsheared: no stress_star.
-        assert!(!series.summary(&p, 0.0).contains_key("stress_star"));
+        assert!(!summary(&series.samples, &p, 0.0).contains_key("stress_star"));
     }
 }

@@ -301,6 +301,18 @@ impl SoftEngine {
         );
     }
 
+    /// Number of sphere–sphere pairs now touching (those [`SoftEngine::pair_contacts`]
+    /// lists), counted without collecting them.
+    pub fn touching_pair_count(&self) -> usize {
+        let images = self.domain.images();
+        (0..self.list.len())
+            .filter(|&k| {
+                let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
+                forces::pair_kinematics(&self.particles, &images, a, b, 0.0).is_some()
+            })
+            .count()
+    }
+
     /// Sphere–sphere contacts now touching, in canonical order.
     pub fn pair_contacts(&self) -> Vec<PairContact> {
         let images = self.domain.images();
