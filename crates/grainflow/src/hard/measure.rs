@@ -14,28 +14,8 @@
 use glam::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 
-use crate::measure::{block_average, Sample};
+use crate::measure::{Estimate, Sample};
 use crate::{Domain, Particles};
-
-/// A mean with its standard error.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Estimate {
-    /// Mean over all samples.
-    pub mean: f64,
-    /// Standard error of the mean from block averages (NaN with fewer than 2 samples).
-    pub stderr: f64,
-}
-
-impl Estimate {
-    /// Mean and block-averaged standard error of `values` (NaN for an empty series).
-    pub fn of(values: &[f64]) -> Self {
-        let mean = values.iter().sum::<f64>() / values.len() as f64;
-        Estimate {
-            mean,
-            stderr: block_average(values).map_or(f64::NAN, |b| b.std_error),
-        }
-    }
-}
 
 /// Time averages of the samples.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

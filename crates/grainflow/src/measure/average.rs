@@ -73,6 +73,26 @@ pub fn block_average(series: &[f64]) -> Option<BlockAverage> {
     })
 }
 
+/// A mean with its standard error.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Estimate {
+    /// Mean over all samples.
+    pub mean: f64,
+    /// Standard error of the mean from block averages (NaN with fewer than 2 samples).
+    pub stderr: f64,
+}
+
+impl Estimate {
+    /// Mean and block-averaged standard error of `values` (NaN for an empty series).
+    pub fn of(values: &[f64]) -> Self {
+        let mean = values.iter().sum::<f64>() / values.len() as f64;
+        Estimate {
+            mean,
+            stderr: block_average(values).map_or(f64::NAN, |b| b.std_error),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -11,7 +11,7 @@ pub mod steady;
 pub mod stress;
 pub mod temperature;
 
-pub use average::{block_average, BlockAverage};
+pub use average::{block_average, BlockAverage, Estimate};
 pub use series::{MeasurementSeries, Sample, SampleSum};
 pub use steady::SteadyState;
 pub use stress::PressureTensor;

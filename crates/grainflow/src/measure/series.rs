@@ -19,7 +19,7 @@
 
 use super::steady::{detect, SteadyState};
 use super::stress::{entry, shear_stress_scale};
-use super::{block_average, PressureTensor, Temperature};
+use super::{Estimate, PressureTensor, Temperature};
 use crate::soft::SoftEngine;
 use crate::{Engine, Particles};
 use glam::DMat3;
@@ -141,9 +141,9 @@ pub struct MeasurementSeries {
 
 /// Mean and standard error of `f` over `window`, as `{ "value", "error" }`.
 fn estimate(window: &[Sample], f: impl Fn(&Sample) -> f64) -> Value {
-    let series: Vec<f64> = window.iter().map(f).collect();
-    let mean = series.iter().sum::<f64>() / series.len().max(1) as f64;
-    json!({ "value": mean, "error": block_average(&series).map(|b| b.std_error) })
+    let e = Estimate::of(&window.iter().map(f).collect::<Vec<_>>());
+    // A NaN error (too few samples) is written as null.
+    json!({ "value": e.mean, "error": e.stderr })
 }
 
 /// Rows of a 3×3 matrix, for JSON.
