@@ -1,4 +1,4 @@
-//! `grainflow bench NAME`: the standard cases of BENCHMARKS.md, embedded in the binary.
+//! `grainflow bench NAME`: the standard cases of docs/benchmarks.md §3, embedded in the binary.
 
 use clap::Args;
 use grainflow::io::checkpoint::fingerprint;

@@ -1,4 +1,4 @@
-//! Criterion benchmark of the soft-sphere step on the gas-32k law (BENCHMARKS.md), at
+//! Criterion benchmark of the soft-sphere step on the gas-32k law (docs/benchmarks.md §2), at
 //! 4,096 and 32,768 spheres. Reports particle-steps/s as element throughput.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};

@@ -1,4 +1,4 @@
-//! Hard-sphere benchmarks (BENCHMARKS.md): `cargo run --release -p grainflow --example
+//! Hard-sphere benchmarks (docs/benchmarks.md §3–4): `cargo run --release -p grainflow --example
 //! hard_bench -- NAME [SIDE [COLLISIONS]]`, NAME = hard-gas-1m | hard-shear-110k. SIDE
 //! replaces the lattice side (100 and 48) for scaling studies; prints one JSON line.
 

@@ -4,7 +4,7 @@
 //! `displacement`/`wrap` pair): both engines ask the [`Domain`] for the nearest-image
 //! separation of two spheres and for the wrapped position of a sphere that left the box.
 //!
-//! Shear convention (DESIGN.md §2): flow along x, gradient along y, u_x = γ̇ (y − y_c).
+//! Shear convention (docs/conventions.md §2): flow along x, gradient along y, u_x = γ̇ (y − y_c).
 //! The image box above (+y) is shifted by +[`LeesEdwards::offset`] in x and moves with
 //! +γ̇ L_y; a sphere leaving through the top face re-enters at the bottom with x reduced by
 //! the offset and v_x reduced by γ̇ L_y.

@@ -34,7 +34,7 @@ impl Material {
     }
 }
 
-/// Effective modulus of a pair, 1/E* = (1−ν_a²)/E_a + (1−ν_b²)/E_b (DESIGN.md §3).
+/// Effective modulus of a pair, 1/E* = (1−ν_a²)/E_a + (1−ν_b²)/E_b (docs/conventions.md §1).
 pub fn effective_modulus(a: &Material, b: &Material) -> Option<f64> {
     Some(1.0 / (1.0 / a.plane_strain_modulus()? + 1.0 / b.plane_strain_modulus()?))
 }

@@ -7,7 +7,7 @@
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-/// Moment-of-inertia factor K of a solid sphere, I = K m σ²/4 = m d²/10 (DESIGN.md §3).
+/// Moment-of-inertia factor K of a solid sphere, I = K m σ²/4 = m d²/10 (docs/conventions.md §4).
 pub const SPHERE_INERTIA_FACTOR: f64 = 0.4;
 
 /// The state of all spheres.

@@ -56,7 +56,7 @@ fn dense_elastic_gas_never_overlaps_and_conserves() {
 
 /// Rough inelastic spheres (Walton e = 0.8, μ = 0.5, β0 = 0.3) at ν = 0.4 in Lees–Edwards
 /// shear (γ̇ = 1): no overlaps, P_y and P_z conserved, the peculiar x momentum Σ m (v_x −
-/// γ̇ (y − y_c)) conserved (DESIGN.md §2), and the shear stress −P_xy positive.
+/// γ̇ (y − y_c)) conserved (docs/conventions.md §2), and the shear stress −P_xy positive.
 #[test]
 fn sheared_walton_spheres_never_overlap_and_keep_peculiar_momentum() {
     let (p, d) = simple_cubic(6, 0.4, 0.5f64.sqrt(), 1.0, 3);
@@ -306,7 +306,7 @@ fn huge_box_caps_the_cell_grid() {
     assert!((e.particles().kinetic_energy() - e0).abs() < 1e-12 * e0);
 }
 
-/// DESIGN.md §4's collapse trap: 108 frictional spheres (e = 0.8, μ = 0.5, β0 = 0.3)
+/// The collapse trap of docs/conventions.md §6: 108 frictional spheres (e = 0.8, μ = 0.5, β0 = 0.3)
 /// started on an fcc lattice at ν = 0.5 in Lees–Edwards shear can lock into an endless
 /// sequence of collisions at one instant. With the TC guard (t_c = 10⁻⁵/γ̇) the run reaches
 /// strain 3 with no overlap; the guard fires in the first 0.5 of strain (about 500 of

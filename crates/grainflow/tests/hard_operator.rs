@@ -1,4 +1,4 @@
-//! Collision operators (chapter §25.5, DESIGN.md §4): conservation laws, the defining
+//! Collision operators (chapter §25.5, docs/conventions.md §5): conservation laws, the defining
 //! restitutions, energy, the two branches of Fig. 25-7 and the equal-sphere special case.
 
 use glam::DVec3;

@@ -1,4 +1,4 @@
-//! Every shipped scenario parses and builds; gas-32k is BENCHMARKS.md's case exactly.
+//! Every shipped scenario parses and builds; gas-32k is the case of docs/benchmarks.md §3 exactly.
 
 use grainflow::scenario::{
     EngineKind, Interval, RunLength, Scenario, DEFAULT_SCENARIO, DEFAULT_SCENARIO_NAME,

@@ -1,4 +1,4 @@
-//! The shipped shear benchmarks are BENCHMARKS.md's shear-32k and shear-1m exactly.
+//! The shipped shear benchmarks are shear-32k and shear-1m of docs/benchmarks.md §3 exactly.
 
 use grainflow::measure::peculiar_velocity;
 use grainflow::scenario::{Interval, RunLength, Scenario};

@@ -1,4 +1,4 @@
-//! Lees–Edwards simple shear of soft, inelastic, frictional spheres (DESIGN.md §2):
+//! Lees–Edwards simple shear of soft, inelastic, frictional spheres (docs/conventions.md §2):
 //! conserved peculiar momentum, a linear mean velocity profile of slope γ̇, the sign of
 //! the shear stress, and which part of eq. 25.6 dominates in dilute and dense flow.
 
@@ -116,7 +116,7 @@ fn mean_velocity_profile_is_linear_with_slope_of_the_shear_rate() {
         mu.abs() < 0.02 * RATE * l,
         "mean velocity at the centre {mu}"
     );
-    // Forward shear: P_xy < 0 (DESIGN.md §2).
+    // Forward shear: P_xy < 0 (docs/conventions.md §3).
     assert!(pxy < 0.0, "P_xy = {pxy}");
 }
 

@@ -1,6 +1,6 @@
 //! A sheared run through the driver: thermo.csv carries the stress columns and
 //! summary.json the averaged pressure tensor (eq. 25.6), temperature and stress_star with
-//! block-average errors, non-dimensionalised by ρ_s σ² γ̇² (DESIGN.md §2).
+//! block-average errors, non-dimensionalised by ρ_s σ² γ̇² (docs/conventions.md §3).
 
 use grainflow::io::checkpoint::fingerprint;
 use grainflow::run::{execute, Progress, RunOptions};

@@ -337,7 +337,7 @@ impl ContactSpec {
 
 impl ContactLaw {
     /// Shortest binary contact time over the given effective masses and radii at impact
-    /// speed `speed` (the time-step check, DESIGN.md §3).
+    /// speed `speed` (the time-step check, docs/conventions.md §4).
     pub fn shortest_contact_time(&self, pairs: &[(f64, f64)], speed: f64) -> f64 {
         pairs
             .iter()

@@ -1,4 +1,4 @@
-//! Standard hard-sphere benchmarks (BENCHMARKS.md `hard-gas-1m`, `hard-shear-110k`) and the
+//! Standard hard-sphere benchmarks (`hard-gas-1m`, `hard-shear-110k` of docs/benchmarks.md §3) and the
 //! simple-cubic start they share.
 
 use std::time::Instant;

@@ -23,7 +23,7 @@
 //! L_x/(γ̇ L_y) ahead: before it, no other repeat can come into contact, so no collision is
 //! missed however long a sphere stays in its cell.
 //!
-//! **Inelastic collapse** (§25.2, DESIGN.md §4). With `collapse = "tc"` (default, Luding &
+//! **Inelastic collapse** (§25.2, docs/conventions.md §6). With `collapse = "tc"` (default, Luding &
 //! McNamara's TC model) a collision in which either partner collided less than
 //! `collapse_time` before is elastic and smooth; with `"low_speed"` a collision with normal
 //! impact speed below `collapse_speed` is elastic. Either bounds the collision rate, so the
@@ -531,7 +531,7 @@ impl HardEngine {
             f.x[axis] += sign * l[axis];
             if let (1, Some(le)) = (axis, self.domain.lees_edwards) {
                 // Leaving through the top re-enters at the bottom shifted back by the offset,
-                // with v_x reduced by γ̇ L_y (DESIGN.md §2); the reverse through the bottom.
+                // with v_x reduced by γ̇ L_y (docs/conventions.md §2); the reverse through the bottom.
                 let x = &mut f.x.x;
                 *x += sign * le.offset;
                 *x -= ((*x - self.domain.lo.x) / l.x).floor() * l.x;

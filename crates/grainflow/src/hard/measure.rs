@@ -1,7 +1,7 @@
 //! Measurements of the event engine, sampled by time (the engine has no steps).
 //!
 //! The engine takes one [`Sample`] (the common type of [`crate::measure`]) every
-//! `sample_interval`. Pressure tensor (DESIGN.md §2, eq. 25.6 for hard spheres), compressive
+//! `sample_interval`. Pressure tensor (docs/conventions.md §3, eq. 25.6 for hard spheres), compressive
 //! positive: P = (1/V) Σ_i m_i c_i ⊗ c_i + (1/(V Δt)) Σ_collisions r_ab ⊗ J_b, with c = v − u(y)
 //! the peculiar velocity about the streaming profile through the box centre, r_ab = x_b − x_a
 //! the nearest-image separation at contact and J_b the impulse on b. The kinetic part is

@@ -12,8 +12,8 @@
 //! * J_n = −(1 + e) m_n v_n r̂ with the reduced mass 1/m_n = 1/m_a + 1/m_b — this is
 //!   25.18–25.19;
 //! * J_t = −(1 + β) m_t v_s with 1/m_t = 1/m_a + 1/m_b + R_a²/I_a + R_b²/I_b — this solves
-//!   25.20–25.22 for general masses and sizes. The chapter's 25.21 has a sign slip (DESIGN.md
-//!   §4): the torque of −J at −R_b r̂ equals that of J at +R_a r̂, so
+//!   25.20–25.22 for general masses and sizes. The chapter's 25.21 has a sign slip (docs/conventions.md
+//!   §5): the torque of −J at −R_b r̂ equals that of J at +R_a r̂, so
 //!   Δω_b = (2/(K σ_b)) (m_a/m_b) r̂ × Δv_ta, which is what [`apply`] does.
 //!
 //! For spheres with I = K m σ²/4, m_n/m_t = 1 + 1/K, and equal spheres reduce to 25.25–25.27
@@ -27,7 +27,7 @@
 //!
 //! In Walton's operator β* is the sliding solution (tangential impulse = μ × normal impulse);
 //! when it exceeds β0 the contact ends rolling with β = β0. The printed 25.23 lacks the
-//! absolute value on v_n (DESIGN.md §4). v_s = 0 gives β = −1. A wall is a [`Body`] of
+//! absolute value on v_n (docs/conventions.md §5). v_s = 0 gives β = −1. A wall is a [`Body`] of
 //! infinite mass and inertia ([`Body::wall`]).
 //!
 //! Energy: the normal and tangential parts decouple, ΔE = (m_n/2)(e² − 1) v_n² +

@@ -11,7 +11,7 @@
 //! | 8 | FNV-1a 64 checksum of the payload |
 //! | … | payload: the state in postcard encoding |
 //!
-//! postcard (DESIGN.md §7) stores every `f64` as its 8 raw bytes, so a continued run starts
+//! postcard (docs/conventions.md §7) stores every `f64` as its 8 raw bytes, so a continued run starts
 //! from bit-for-bit the same state. The fingerprint ties the file to the scenario that
 //! wrote it: continuing with an edited scenario would silently mix two runs. The length
 //! and checksum catch a file cut short or damaged on disk (the write itself is atomic, so

@@ -1,7 +1,7 @@
 //! Outputs: atomic files, time series, snapshots for ParaView and OVITO, checkpoints, plots.
 //!
 //! Every file a run writes goes through [`atomic::write_atomic`] or
-//! [`atomic::write_atomic_with`] (DESIGN.md §6): the bytes land in a temporary file next to
+//! [`atomic::write_atomic_with`] (docs/conventions.md §7): the bytes land in a temporary file next to
 //! the target, are flushed to disk, and the temporary is renamed over the target, so a run
 //! killed at any moment leaves either the old file or the new one, never a torn one.
 //!

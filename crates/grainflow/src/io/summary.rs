@@ -1,4 +1,4 @@
-//! `summary.json`: the machine-readable result of a run (DESIGN.md §6).
+//! `summary.json`: the machine-readable result of a run (docs/conventions.md §7).
 
 use std::path::Path;
 

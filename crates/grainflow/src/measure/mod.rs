@@ -1,7 +1,7 @@
 //! Measurement: pressure tensor (eq. 25.6), granular temperature, block averages,
 //! steady-state detection.
 //!
-//! Everything here is measured against the streaming profile of DESIGN.md §2,
+//! Everything here is measured against the streaming profile of docs/conventions.md §2,
 //! u_x = γ̇ (y − y_c) about the box centre (see [`crate::Domain::streaming_velocity`]):
 //! a profile with another origin would add a constant to c_x and inflate P_xx and T.
 
@@ -20,7 +20,7 @@ pub use temperature::Temperature;
 use crate::Domain;
 use glam::DVec3;
 
-/// Peculiar velocity c = v − u(x) of a sphere at `x` moving with `v` (DESIGN.md §2).
+/// Peculiar velocity c = v − u(x) of a sphere at `x` moving with `v` (docs/conventions.md §2).
 #[inline]
 pub fn peculiar_velocity(domain: &Domain, x: DVec3, v: DVec3) -> DVec3 {
     v - domain.streaming_velocity(x)

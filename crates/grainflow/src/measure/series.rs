@@ -9,7 +9,7 @@
 //!    detected to end, not at a fixed fraction of the run;
 //! 2. averages what is kept, with Flyvbjerg–Petersen block-average standard errors
 //!    ([`super::block_average`]);
-//! 3. when sheared, scales the total tensor by ρ_s σ² γ̇² (§25.6, DESIGN.md §2).
+//! 3. when sheared, scales the total tensor by ρ_s σ² γ̇² (§25.6, docs/conventions.md §3).
 //!
 //! Layout (one for both engines): `steady_state`, `pressure_tensor` {kinetic, contact,
 //! total, and their `*_std_error`, 3×3 rows}, `temperature` {translational, rotational},

@@ -1,6 +1,6 @@
 //! The pressure tensor of eq. 25.6, split into its kinetic and contact parts.
 //!
-//! P = (1/V) [ Σ_i m_i c_i ⊗ c_i + Σ_contacts r_ab ⊗ F_b←a ]   (eq. 25.6, DESIGN.md §2)
+//! P = (1/V) [ Σ_i m_i c_i ⊗ c_i + Σ_contacts r_ab ⊗ F_b←a ]   (eq. 25.6, docs/conventions.md §3)
 //!
 //! compressive positive, with c the peculiar velocity about the streaming profile
 //! u_x = γ̇ (y − y_c), r_ab = x_b − x_a the nearest-image branch vector and F_b←a the
@@ -47,7 +47,7 @@ impl PressureTensor {
         (p.x_axis.x + p.y_axis.y + p.z_axis.z) / 3.0
     }
 
-    /// Shear stress −P_xy of the total tensor (positive in forward shear, DESIGN.md §2).
+    /// Shear stress −P_xy of the total tensor (positive in forward shear, docs/conventions.md §3).
     pub fn shear_stress(&self) -> f64 {
         -entry(&self.total(), 0, 1)
     }

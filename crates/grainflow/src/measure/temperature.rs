@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 /// Granular temperatures of a set of spheres.
 ///
-/// Translational: T = ⟨m c²⟩ / (3 ⟨m⟩), with c the peculiar velocity (DESIGN.md §2).
+/// Translational: T = ⟨m c²⟩ / (3 ⟨m⟩), with c the peculiar velocity (docs/conventions.md §2).
 /// Rotational: T_rot = ⟨I ω²⟩ / (3 ⟨m⟩), so that both are energy per degree of freedom
 /// divided by the mean mass and agree under equipartition.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]

@@ -1,4 +1,4 @@
-//! The time-step check of the soft engine (DESIGN.md §3): dt ≤ t_c / 10, and the
+//! The time-step check of the soft engine (docs/conventions.md §4): dt ≤ t_c / 10, and the
 //! automatic step of `timestep = "auto"`: dt = t_c / 50.
 //!
 //! t_c is the shortest binary contact time over every pair of materials in use, each

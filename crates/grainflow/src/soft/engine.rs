@@ -336,7 +336,7 @@ impl SoftEngine {
     }
 
     /// Branch vector r_ab and force F_b←a on b of every contact carrying a force, for the
-    /// contact sum of eq. 25.6 (DESIGN.md §2) without collecting them: sphere pairs with
+    /// contact sum of eq. 25.6 (docs/conventions.md §3) without collecting them: sphere pairs with
     /// r_ab = x_b − x_a (nearest image), then sphere–wall contacts with the wall as a and
     /// r_ab running from the wall plane to the sphere's centre along the wall normal.
     pub fn branch_forces(&self) -> impl Iterator<Item = (DVec3, DVec3)> + '_ {

@@ -1,6 +1,6 @@
 //! Hertz contact, eq. 25.9 in its general form: N = (4/3) E* √R* α^{3/2}.
 //!
-//! E* combines both materials' Young's moduli and Poisson ratios (DESIGN.md §3), R* the radii.
+//! E* combines both materials' Young's moduli and Poisson ratios (docs/conventions.md §1), R* the radii.
 //! An elastic head-on impact at speed v lasts (25.10)
 //! τ = 2.943 (15 m* / (16 E* √R*))^{2/5} v^{−1/5}.
 //!

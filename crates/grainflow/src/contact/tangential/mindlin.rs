@@ -10,7 +10,7 @@
 //! ([`crate::material::effective_shear_modulus`]); the chapter's form with
 //! 16 G a / (3 (2 − ν)) is the sphere-on-rigid-flat case G* = G/(2 − ν). The contact radius
 //! is Johnson's a = √(R* α) from the normal part ([`crate::contact::NormalForce`]), not the
-//! chapter's misprinted (E* N R)^{1/3} (DESIGN.md §3).
+//! chapter's misprinted (E* N R)^{1/3} (docs/conventions.md §4).
 //!
 //! History: the contact stores the tangential force T (rotated into the current tangent
 //! plane each step, keeping |T|). A step first finds where T lies on the curve of the

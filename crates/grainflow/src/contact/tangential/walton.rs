@@ -1,4 +1,4 @@
-//! Walton's incrementally-slipping friction (Walton & Braun 1986; Walton 1993; DESIGN.md §3).
+//! Walton's incrementally-slipping friction (Walton & Braun 1986; Walton 1993; docs/conventions.md §4).
 //!
 //! The contact stores the tangential force T itself. Each step the stored T is rotated into
 //! the current tangent plane (keeping |T|), and the surface displacement of the step,
