@@ -1,6 +1,7 @@
 //! `grainflow bench NAME`: the standard cases of docs/benchmarks.md §3, embedded in the binary.
 
 use clap::Args;
+use grainflow::engine::EngineReport;
 use grainflow::io::checkpoint::fingerprint;
 use grainflow::run::{execute, RunOptions};
 use grainflow::scenario::Scenario;
@@ -69,7 +70,7 @@ pub fn run(args: &BenchArgs) -> grainflow::Result<ExitCode> {
         let started = std::time::Instant::now();
         let built = scenario.build()?;
         let report = execute(
-            &built,
+            built,
             fingerprint(text),
             RunOptions {
                 out_dir: out.clone(),
@@ -79,8 +80,10 @@ pub fn run(args: &BenchArgs) -> grainflow::Result<ExitCode> {
             },
         )?;
         let wall = started.elapsed().as_secs_f64();
-        let work = report.summary["particles"].as_f64().unwrap_or(0.0)
-            * report.summary["steps"].as_f64().unwrap_or(0.0);
+        let work = match report.summary.counters {
+            EngineReport::Soft { steps, .. } => report.summary.particles as f64 * steps as f64,
+            EngineReport::Hard { .. } => 0.0,
+        };
         let rate = work / wall;
         println!(
             "{name} run {}: {:.3e} particle-steps/s ({wall:.2} s, {} threads)",

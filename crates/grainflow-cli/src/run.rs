@@ -53,7 +53,7 @@ pub fn run(args: &RunArgs) -> grainflow::Result<ExitCode> {
     let mut reporter = Reporter::new(args.quiet);
     let mut report = |p: &grainflow::run::Progress| reporter.report(p);
     let outcome = execute(
-        &built,
+        built,
         fingerprint,
         RunOptions {
             out_dir: args.out.clone(),
@@ -65,35 +65,28 @@ pub fn run(args: &RunArgs) -> grainflow::Result<ExitCode> {
     reporter.finish();
     if !args.quiet {
         let s = &outcome.summary;
-        let (rate, unit) = match s["collisions_per_second"].as_f64() {
-            Some(r) => (r, "collisions/s"),
-            None => (
-                s["particle_steps_per_second"].as_f64().unwrap_or(0.0),
-                "particle-steps/s",
-            ),
-        };
         eprintln!(
-            "{} {} spheres, t = {:.4e}, {:.1} s wall, {:.3e} {unit} → {}",
+            "{} {} spheres, t = {:.4e}, {:.1} s wall, {:.3e} {}/s → {}",
             if outcome.interrupted {
                 "interrupted:"
             } else {
                 "done:"
             },
-            s["particles"],
-            s["simulated_time"].as_f64().unwrap_or(0.0),
-            s["wall_seconds"].as_f64().unwrap_or(0.0),
-            rate,
+            s.particles,
+            s.simulated_time,
+            s.wall_seconds,
+            s.throughput.per_second,
+            s.throughput.unit,
             args.out.display()
         );
-        let steady = &s["steady_state"];
-        if s["shear_rate"].as_f64().is_some_and(|r| r != 0.0)
-            && steady["detected"].as_bool() == Some(false)
-        {
-            eprintln!(
-                "note: no steady state detected ({}); the averages in summary.json may include \
-                 the start-up transient: run longer",
-                steady["reason"].as_str().unwrap_or("unknown")
-            );
+        if let Some(steady) = s.measured.as_ref().map(|m| &m.steady_state) {
+            if s.shear_rate != 0.0 && !steady.detected {
+                eprintln!(
+                    "note: no steady state detected ({}); the averages in summary.json may \
+                     include the start-up transient: run longer",
+                    steady.reason.as_deref().unwrap_or("unknown")
+                );
+            }
         }
         if outcome.interrupted {
             eprintln!(

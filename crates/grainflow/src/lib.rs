@@ -17,6 +17,7 @@ pub mod measure;
 pub mod particles;
 pub mod run;
 pub mod scenario;
+pub mod simulation;
 pub mod soft;
 pub mod sweep;
 
@@ -24,3 +25,4 @@ pub use domain::Domain;
 pub use engine::Engine;
 pub use error::{Error, Result};
 pub use particles::Particles;
+pub use simulation::Simulation;

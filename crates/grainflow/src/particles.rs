@@ -2,7 +2,8 @@
 //!
 //! Every per-sphere quantity lives in its own `Vec`, indexed by particle number. The hot
 //! loops (force evaluation, integration) stream through the few arrays they need, and the
-//! whole state serialises as-is into a checkpoint.
+//! whole state serialises as-is into a checkpoint. A sphere's index may change (spheres
+//! removed before it); its [`Particles::id`] never does, and contact histories follow ids.
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -31,6 +32,10 @@ pub struct Particles {
     pub inertia: Vec<f64>,
     /// Index of the material of each sphere in the scenario's material table.
     pub material: Vec<u16>,
+    /// Identity of each sphere: unique, never reused, kept through removals and sorting.
+    pub id: Vec<u64>,
+    /// The id the next sphere pushed gets.
+    pub next_id: u64,
 }
 
 impl Particles {
@@ -57,6 +62,54 @@ impl Particles {
         self.inertia
             .push(SPHERE_INERTIA_FACTOR * mass * radius * radius);
         self.material.push(material);
+        self.id.push(self.next_id);
+        self.next_id += 1;
+    }
+
+    /// Keeps the spheres for which `keep(index)` is true, in order (ids travel with them).
+    pub fn retain(&mut self, mut keep: impl FnMut(usize) -> bool) {
+        let kept: Vec<bool> = (0..self.len()).map(&mut keep).collect();
+        fn filter<T>(v: &mut Vec<T>, kept: &[bool]) {
+            let mut k = kept.iter();
+            v.retain(|_| *k.next().expect("one flag per sphere"));
+        }
+        filter(&mut self.pos, &kept);
+        filter(&mut self.vel, &kept);
+        filter(&mut self.omega, &kept);
+        filter(&mut self.force, &kept);
+        filter(&mut self.torque, &kept);
+        filter(&mut self.radius, &kept);
+        filter(&mut self.mass, &kept);
+        filter(&mut self.inertia, &kept);
+        filter(&mut self.material, &kept);
+        filter(&mut self.id, &kept);
+    }
+
+    /// Index of the sphere with identity `id`, if it is present.
+    pub fn index_of(&self, id: u64) -> Option<usize> {
+        self.id.iter().position(|&i| i == id)
+    }
+
+    /// Whether every per-sphere array has one entry per sphere and the ids are unique and
+    /// below [`Particles::next_id`].
+    pub fn is_consistent(&self) -> bool {
+        let n = self.len();
+        let lengths = [
+            self.vel.len(),
+            self.omega.len(),
+            self.force.len(),
+            self.torque.len(),
+            self.radius.len(),
+            self.mass.len(),
+            self.inertia.len(),
+            self.material.len(),
+            self.id.len(),
+        ];
+        let mut ids = self.id.clone();
+        ids.sort_unstable();
+        lengths.iter().all(|&l| l == n)
+            && ids.windows(2).all(|w| w[0] < w[1])
+            && ids.last().map_or(true, |&last| last < self.next_id)
     }
 
     /// Translational kinetic energy Σ m v²/2.

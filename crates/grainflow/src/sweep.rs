@@ -435,7 +435,7 @@ impl Study {
         }
         let built = Scenario::parse(&self.texts[point], &self.point_label(point))?.build()?;
         execute(
-            &built,
+            built,
             fp,
             RunOptions {
                 out_dir: dir.to_path_buf(),

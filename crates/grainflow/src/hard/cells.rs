@@ -27,7 +27,7 @@ pub struct Image {
 }
 
 /// The grid and the per-cell doubly linked lists of spheres.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Cells {
     /// Number of cells per axis.
     pub n: [usize; 3],

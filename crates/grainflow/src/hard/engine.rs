@@ -37,13 +37,16 @@ use serde::{Deserialize, Serialize};
 use super::calendar::{Calendar, Event, EventKind};
 use super::cells::{Cells, Image};
 use super::config::{CollapseKind, HardConfig};
-use super::measure::{averages, Averages};
 use super::operator::{apply, Body, Contact, Operator};
 use super::predict::{fly, gap_closing_time, pair_time};
+use crate::engine::{ContactVirial, EngineReport, Work};
 use crate::error::InvalidParameter;
 use crate::measure::stress::outer;
-use crate::measure::{PressureTensor, Sample, Temperature};
+use crate::measure::Temperature;
 use crate::{Domain, Engine, Particles};
+
+/// Progress reports over a run of the event engine (it has no steps to count).
+const PROGRESS_REPORTS: f64 = 200.0;
 
 /// Running totals of what the engine did.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -85,7 +88,7 @@ struct Flight {
     r: f64,
 }
 
-/// What accumulates between two samples.
+/// What accumulates between two measurements ([`Engine::contact_virial`] calls).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 struct Interval {
     start: f64,
@@ -129,8 +132,6 @@ pub struct HardEngine {
     best_pair: Vec<Event>,
     counters: Counters,
     interval: Interval,
-    next_sample: f64,
-    samples: Vec<Sample>,
 }
 
 impl HardEngine {
@@ -149,6 +150,41 @@ impl HardEngine {
                 "Lees–Edwards shear needs periodic x and y",
             ));
         }
+        let gamma = domain.shear_rate();
+        let l = domain.lengths();
+        let horizon = if gamma != 0.0 {
+            0.25 * l.x / (gamma.abs() * l.y)
+        } else {
+            f64::INFINITY
+        };
+        let mut engine = HardEngine {
+            operator: config.operator(),
+            time: 0.0,
+            start_time: 0.0,
+            offset0: domain.lees_edwards.map_or(0.0, |le| le.offset),
+            horizon,
+            flight: Vec::new(),
+            count: Vec::new(),
+            last_collision: Vec::new(),
+            cells: Cells::default(),
+            calendar: Calendar::new(0),
+            best_pair: Vec::new(),
+            counters: Counters::default(),
+            interval: Interval::default(),
+            particles,
+            domain,
+            config,
+        };
+        engine.start_flights()?;
+        Ok(engine)
+    }
+
+    /// Checks the spheres and starts every sphere's flight from its state in
+    /// `self.particles` at the current time: cells, collision counters and the calendar
+    /// built afresh, every sphere predicted. The inelastic-collapse guard forgets earlier
+    /// collisions.
+    fn start_flights(&mut self) -> Result<(), InvalidParameter> {
+        let particles = &self.particles;
         let n = particles.len();
         if n == 0
             || particles
@@ -164,54 +200,33 @@ impl HardEngine {
         }
         let diameter = 2.0 * particles.max_radius();
         // A hair wider than a diameter, so round-off at a face never hides a contact.
-        let cells = Cells::new(&domain, diameter * (1.0 + 1e-9), &particles.pos)
-            .map_err(|m| InvalidParameter::new("domain.lengths", domain.lengths(), m))?;
-        let l = domain.lengths();
-        let gamma = domain.shear_rate();
-        let horizon = if gamma != 0.0 {
-            0.25 * l.x / (gamma.abs() * l.y)
-        } else {
-            f64::INFINITY
-        };
-        let mut engine = HardEngine {
-            operator: config.operator(),
-            time: 0.0,
-            start_time: 0.0,
-            offset0: domain.lees_edwards.map_or(0.0, |le| le.offset),
-            horizon,
-            flight: (0..n)
-                .map(|i| Flight {
-                    x: particles.pos[i],
-                    v: particles.vel[i],
-                    t: 0.0,
-                    r: particles.radius[i],
-                })
-                .collect(),
-            count: vec![0; n],
-            last_collision: vec![f64::NEG_INFINITY; n],
-            cells,
-            calendar: Calendar::new(n),
-            best_pair: vec![Event::NEVER; n],
-            counters: Counters::default(),
-            interval: Interval::default(),
-            next_sample: config.sample_interval,
-            samples: Vec::new(),
-            particles,
-            domain,
-            config,
-        };
-        let overlap = engine.max_overlap();
+        self.cells = Cells::new(&self.domain, diameter * (1.0 + 1e-9), &particles.pos)
+            .map_err(|m| InvalidParameter::new("domain.lengths", self.domain.lengths(), m))?;
+        let t = self.time;
+        self.flight = (0..n)
+            .map(|i| Flight {
+                x: particles.pos[i],
+                v: particles.vel[i],
+                t,
+                r: particles.radius[i],
+            })
+            .collect();
+        self.count = vec![0; n];
+        self.last_collision = vec![f64::NEG_INFINITY; n];
+        self.calendar = Calendar::new(n);
+        self.best_pair = vec![Event::NEVER; n];
+        let overlap = self.max_overlap();
         if overlap > 1e-9 {
             return Err(InvalidParameter::new(
                 "particles",
                 format!("overlap {overlap:.3e} of a contact distance"),
-                "spheres must not overlap at the start",
+                "spheres must not overlap",
             ));
         }
         for i in 0..n {
-            engine.predict(i);
+            self.predict(i);
         }
-        Ok(engine)
+        Ok(())
     }
 
     /// The settings.
@@ -224,33 +239,16 @@ impl HardEngine {
         &self.counters
     }
 
-    /// Samples taken so far, one every `sample_interval`.
-    pub fn samples(&self) -> &[Sample] {
-        &self.samples
-    }
-
-    /// Block averages of the samples whose intervals start at or after time `from`.
-    pub fn averages_since(&self, from: f64) -> Averages {
-        let k = self.samples.partition_point(|s| s.time - s.span < from);
-        averages(&self.samples[k..])
-    }
-
-    /// Block averages of all samples.
-    pub fn averages(&self) -> Averages {
-        averages(&self.samples)
-    }
-
-    /// Drops the samples taken so far (after equilibration), zeroes the counters and starts
-    /// a fresh interval; the state and the calendar are untouched.
-    pub fn reset_measurements(&mut self) {
-        self.samples.clear();
+    /// Zeroes the counters (after equilibration) and starts a fresh measurement interval;
+    /// the state and the calendar are untouched. The collapse alarm then compares rates
+    /// with those since now.
+    pub fn reset_counters(&mut self) {
         self.interval = Interval {
             start: self.time,
             ..Default::default()
         };
         self.start_time = self.time;
         self.counters = Counters::default();
-        self.next_sample = self.time + self.config.sample_interval;
     }
 
     /// Translational and rotational granular temperature of the current state.
@@ -278,12 +276,6 @@ impl HardEngine {
                 });
         }
         worst
-    }
-
-    #[inline]
-    fn peculiar(&self, i: usize) -> DVec3 {
-        let p = &self.particles;
-        p.vel[i] - self.domain.streaming_velocity(p.pos[i])
     }
 
     /// Position and velocity of sphere `i` at the engine's current time.
@@ -546,18 +538,11 @@ impl HardEngine {
         self.predict_scan(i, layer);
     }
 
-    fn take_sample(&mut self) {
-        self.sync_all();
-        let v = self.domain.volume();
-        let p = &self.particles;
-        let n = p.len().max(1) as f64;
+    /// Closes the measurement interval at the current time: counts a collapse alarm if
+    /// its collision rate rose above `alarm_ratio` × the mean rate before it, and returns
+    /// its impulse sum.
+    fn close_interval(&mut self) -> ContactVirial {
         let dt = self.time - self.interval.start;
-        let kinetic: DMat3 = (0..p.len())
-            .map(|i| p.mass[i] * outer(self.peculiar(i), self.peculiar(i)))
-            .fold(DMat3::ZERO, |a, b| a + b)
-            * (1.0 / v);
-        let temperature = Temperature::measure(p, &self.domain);
-        let frequency = 2.0 * self.interval.collisions as f64 / (n * dt);
         // The alarm compares all collisions (walls included) per unit time with the mean so far.
         let now = self.interval.collisions + self.interval.wall_collisions;
         let before = self.counters.collisions + self.counters.wall_collisions - now;
@@ -565,22 +550,18 @@ impl HardEngine {
         if before > 0 && now as f64 / dt > self.config.alarm_ratio * before as f64 / elapsed {
             self.counters.collapse_alarms += 1;
         }
-        self.samples.push(Sample {
-            time: self.time,
-            span: dt,
-            pressure: PressureTensor {
-                kinetic,
-                contact: self.interval.virial * (1.0 / (v * dt)),
+        let closed = std::mem::replace(
+            &mut self.interval,
+            Interval {
+                start: self.time,
+                ..Default::default()
             },
-            temperature,
-            coordination: None,
-            collision_frequency: Some(frequency),
-        });
-        self.interval = Interval {
-            start: self.time,
-            ..Default::default()
-        };
-        self.next_sample = self.time + self.config.sample_interval;
+        );
+        ContactVirial::Impulses {
+            sum: closed.virial,
+            span: dt,
+            collisions: closed.collisions,
+        }
     }
 
     /// Runs until `collisions` more pair collisions have happened (to the event that makes
@@ -594,11 +575,6 @@ impl HardEngine {
     fn run(&mut self, t_end: f64, stop: impl Fn(&Self) -> bool) {
         while !stop(self) {
             let (i, ev) = self.calendar.first().unwrap_or((0, Event::NEVER));
-            if self.next_sample <= t_end && self.next_sample < ev.time {
-                self.set_time(self.next_sample);
-                self.take_sample();
-                continue;
-            }
             if ev.time > t_end {
                 self.set_time(t_end);
                 break;
@@ -649,26 +625,64 @@ impl Engine for HardEngine {
         }
     }
 
+    fn advance_steps(&mut self, count: u64, t_max: f64) {
+        self.run_collisions(count, t_max);
+    }
+
+    fn step_count(&self) -> u64 {
+        self.counters.collisions
+    }
+
+    fn work(&self) -> Work {
+        Work {
+            amount: self.counters.collisions as f64,
+            unit: "collisions",
+        }
+    }
+
+    fn progress_interval(&self, end: f64) -> f64 {
+        end / PROGRESS_REPORTS
+    }
+
+    fn contact_virial(&mut self) -> ContactVirial {
+        self.close_interval()
+    }
+
     fn thermo(&self) -> Vec<(&'static str, f64)> {
-        let (t, t_rot) = self.temperatures();
-        let last = self.samples.last();
         let c = &self.counters;
         vec![
             ("time", self.time),
             ("collisions", c.collisions as f64),
             ("events", c.events() as f64),
-            ("temperature", t),
-            ("rotational_temperature", t_rot),
-            ("pressure", last.map_or(f64::NAN, |s| s.pressure.mean())),
-            (
-                "collision_frequency",
-                last.and_then(|s| s.collision_frequency).unwrap_or(f64::NAN),
-            ),
             (
                 "guarded_fraction",
                 c.guarded as f64 / (c.collisions + c.wall_collisions).max(1) as f64,
             ),
             ("collapse_alarms", c.collapse_alarms as f64),
         ]
+    }
+
+    fn report(&self) -> EngineReport {
+        let c = &self.counters;
+        EngineReport::Hard {
+            collisions: c.collisions,
+            events: c.events(),
+            guarded_collisions: c.guarded,
+            collapse_alarms: c.collapse_alarms,
+        }
+    }
+
+    fn edit_particles(
+        &mut self,
+        edit: &mut dyn FnMut(&mut Particles),
+    ) -> Result<(), InvalidParameter> {
+        self.sync_all();
+        let before = self.particles.clone();
+        edit(&mut self.particles);
+        self.start_flights().inspect_err(|_| {
+            self.particles = before;
+            self.start_flights()
+                .expect("the state before the edit was valid");
+        })
     }
 }

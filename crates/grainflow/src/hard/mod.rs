@@ -4,14 +4,14 @@
 //! collisions, which a collision operator ([`operator`]) resolves. The engine
 //! ([`engine::HardEngine`]) jumps from event to event: pair collisions, wall collisions and
 //! cell crossings, predicted exactly ([`predict`]) over cell lists ([`cells`]) and kept in
-//! a calendar ([`calendar`]); [`measure`] samples stresses and temperatures by time.
+//! a calendar ([`calendar`]). Measurement sees it through [`crate::Engine`], like the soft engine: the collision
+//! impulses since the last sample are its contact part of the stress.
 
 pub mod bench;
 pub mod calendar;
 pub mod cells;
 pub mod config;
 pub mod engine;
-pub mod measure;
 pub mod operator;
 pub mod predict;
 

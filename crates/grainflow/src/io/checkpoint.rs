@@ -103,6 +103,22 @@ pub fn save<T: Serialize + ?Sized>(path: &Path, state: &T, fingerprint: u64) -> 
     })
 }
 
+/// The checkpoint of `state` in memory: the same header and payload as [`save`] writes.
+pub fn encode<T: Serialize + ?Sized>(state: &T, fingerprint: u64) -> Result<Vec<u8>> {
+    let payload = postcard::to_stdvec(state).map_err(|e| Error::Checkpoint {
+        path: "(memory)".into(),
+        message: format!("cannot encode the state: {e}"),
+    })?;
+    let mut bytes = Vec::with_capacity(HEADER_LEN + payload.len());
+    bytes.extend_from_slice(MAGIC);
+    bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    bytes.extend_from_slice(&fingerprint.to_le_bytes());
+    bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    bytes.extend_from_slice(&fnv1a(&payload).to_le_bytes());
+    bytes.extend_from_slice(&payload);
+    Ok(bytes)
+}
+
 /// Reads the state saved at `path`, checking that it is a grainflow checkpoint of this
 /// format version, written for the scenario with `fingerprint`, complete and undamaged.
 ///
@@ -110,6 +126,13 @@ pub fn save<T: Serialize + ?Sized>(path: &Path, state: &T, fingerprint: u64) -> 
 /// check failed.
 pub fn load<T: DeserializeOwned>(path: &Path, fingerprint: u64) -> Result<T> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    decode(&bytes, fingerprint, path)
+}
+
+/// The state in the checkpoint `bytes` (as [`load`] checks it; `origin` names them in
+/// errors).
+pub fn decode<T: DeserializeOwned>(bytes: &[u8], fingerprint: u64, origin: &Path) -> Result<T> {
+    let path = origin;
     let fail = |message: String| Error::Checkpoint {
         path: path.into(),
         message,

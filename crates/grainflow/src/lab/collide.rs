@@ -146,7 +146,8 @@ impl Collider {
         let dt = self.time_step(normal_speed);
         let settings = SoftSettings { dt, skin: 0.2 * r };
         let mut engine =
-            SoftEngine::new(particles, domain, PairTable::uniform(1, self.law), settings);
+            SoftEngine::new(particles, domain, PairTable::uniform(1, self.law), settings)
+                .expect("the laboratory's closed box of one material holds its two spheres");
 
         let max_steps = (50.0 * self.steps_per_contact) as usize;
         let mut trace = Vec::new();

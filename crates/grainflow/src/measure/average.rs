@@ -73,12 +73,15 @@ pub fn block_average(series: &[f64]) -> Option<BlockAverage> {
     })
 }
 
-/// A mean with its standard error.
+/// A mean with its standard error, written as `{ "value": …, "error": … }` (a NaN error
+/// — too few samples — as `null`), the form of every measured scalar in summary.json.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {
     /// Mean over all samples.
+    #[serde(rename = "value")]
     pub mean: f64,
     /// Standard error of the mean from block averages (NaN with fewer than 2 samples).
+    #[serde(rename = "error")]
     pub stderr: f64,
 }
 

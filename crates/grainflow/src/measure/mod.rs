@@ -9,10 +9,11 @@ pub mod average;
 pub mod series;
 pub mod steady;
 pub mod stress;
+pub mod structure;
 pub mod temperature;
 
 pub use average::{block_average, BlockAverage, Estimate};
-pub use series::{MeasurementSeries, Sample, SampleSum};
+pub use series::{Averages, MeasurementSeries, Sample, SampleSum};
 pub use steady::SteadyState;
 pub use stress::PressureTensor;
 pub use temperature::Temperature;

@@ -20,11 +20,10 @@
 use super::steady::{detect, SteadyState};
 use super::stress::{entry, shear_stress_scale};
 use super::{Estimate, PressureTensor, Temperature};
-use crate::soft::SoftEngine;
+use crate::engine::ContactVirial;
 use crate::{Engine, Particles};
 use glam::DMat3;
 use serde::{Deserialize, Serialize};
-use serde_json::{json, Value};
 
 /// What is measured at one instant, or over one sampling interval.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -44,15 +43,60 @@ pub struct Sample {
 }
 
 impl Sample {
-    /// Measures a soft-sphere state.
-    pub fn soft(engine: &SoftEngine) -> Self {
-        let n = engine.particles().len().max(1) as f64;
+    /// Measures the engine's state now: the kinetic part and the temperatures at this
+    /// instant, the contact part as the engine gives it ([`Engine::contact_virial`]: this
+    /// instant's forces, or the collision impulses since the previous measurement, which
+    /// then starts a new interval).
+    pub fn measure(engine: &mut dyn Engine) -> Self {
+        let virial = engine.contact_virial();
+        let (p, domain) = (engine.particles(), engine.domain());
+        let n = p.len().max(1) as f64;
+        let volume = domain.volume();
+        let kinetic = PressureTensor::kinetic_part(p, domain);
+        let temperature = Temperature::measure(p, domain);
+        let (contact, span, coordination, collision_frequency) = match virial {
+            ContactVirial::Instant {
+                sum,
+                touching_pairs,
+            } => (
+                sum * (1.0 / volume),
+                0.0,
+                Some(2.0 * touching_pairs as f64 / n),
+                None,
+            ),
+            ContactVirial::Impulses {
+                sum,
+                span,
+                collisions,
+            } => (
+                sum * (1.0 / (volume * span)),
+                span,
+                None,
+                Some(2.0 * collisions as f64 / (n * span)),
+            ),
+        };
         Sample {
             time: engine.time(),
+            span,
+            pressure: PressureTensor { kinetic, contact },
+            temperature,
+            coordination,
+            collision_frequency,
+        }
+    }
+
+    /// The kinetic part and temperatures of a state with no contact part (span 0): what
+    /// the event engine can say at an instant before its first sampling interval closes.
+    pub fn kinetic_only(particles: &Particles, domain: &crate::Domain, time: f64) -> Self {
+        Sample {
+            time,
             span: 0.0,
-            pressure: PressureTensor::soft(engine),
-            temperature: Temperature::measure(engine.particles(), engine.domain()),
-            coordination: Some(2.0 * engine.touching_pair_count() as f64 / n),
+            pressure: PressureTensor {
+                kinetic: PressureTensor::kinetic_part(particles, domain),
+                contact: DMat3::ZERO,
+            },
+            temperature: Temperature::measure(particles, domain),
+            coordination: None,
             collision_frequency: None,
         }
     }
@@ -67,6 +111,52 @@ impl Sample {
             ("p_xy", entry(&p, 0, 1)),
             ("temperature", self.temperature.translational),
         ]
+    }
+}
+
+/// Means of a run of samples with block-averaged (Flyvbjerg–Petersen) standard errors:
+/// the typed counterpart of the summary's measured entries, for scripts and tests.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Averages {
+    /// Pressure tensor components [row][column].
+    pub pressure: [[Estimate; 3]; 3],
+    /// Kinetic part of the pressure tensor.
+    pub kinetic: [[Estimate; 3]; 3],
+    /// Collisional part of the pressure tensor.
+    pub collisional: [[Estimate; 3]; 3],
+    /// Translational granular temperature.
+    pub temperature: Estimate,
+    /// Rotational granular temperature.
+    pub rotational_temperature: Estimate,
+    /// Collisions per sphere per unit time.
+    pub collision_frequency: Estimate,
+    /// Scalar pressure tr(P)/3.
+    pub mean_pressure: Estimate,
+}
+
+impl Averages {
+    /// Block averages of `samples` (every field NaN when there are none).
+    pub fn of(samples: &[Sample]) -> Averages {
+        let est =
+            |f: &dyn Fn(&Sample) -> f64| Estimate::of(&samples.iter().map(f).collect::<Vec<_>>());
+        let tensor = |f: &dyn Fn(&Sample) -> DMat3| {
+            let mut out = [[Estimate::default(); 3]; 3];
+            for (r, row) in out.iter_mut().enumerate() {
+                for (c, x) in row.iter_mut().enumerate() {
+                    *x = est(&|s| f(s).col(c)[r]);
+                }
+            }
+            out
+        };
+        Averages {
+            pressure: tensor(&|s| s.pressure.total()),
+            kinetic: tensor(&|s| s.pressure.kinetic),
+            collisional: tensor(&|s| s.pressure.contact),
+            temperature: est(&|s| s.temperature.translational),
+            rotational_temperature: est(&|s| s.temperature.rotational),
+            collision_frequency: est(&|s| s.collision_frequency.unwrap_or(f64::NAN)),
+            mean_pressure: est(&|s| s.pressure.mean()),
+        }
     }
 }
 
@@ -86,6 +176,14 @@ pub struct SampleSum {
 }
 
 impl SampleSum {
+    /// An empty interval starting at `time`.
+    pub fn starting_at(time: f64) -> Self {
+        SampleSum {
+            start: time,
+            ..SampleSum::default()
+        }
+    }
+
     /// Adds one instantaneous sample.
     pub fn add(&mut self, s: &Sample) {
         let add = |sum: &mut [f64; 9], m: &DMat3| {
@@ -104,13 +202,7 @@ impl SampleSum {
     /// The mean of the samples added since the last take, spanning from then to `time`
     /// (`None` when none were added), and a fresh interval from `time`.
     pub fn take(&mut self, time: f64) -> Option<Sample> {
-        let taken = std::mem::replace(
-            self,
-            SampleSum {
-                start: time,
-                ..SampleSum::default()
-            },
-        );
+        let taken = std::mem::replace(self, SampleSum::starting_at(time));
         (taken.count > 0).then(|| {
             let k = 1.0 / taken.count as f64;
             let mean = |sum: &[f64; 9]| DMat3::from_cols_array(sum) * k;
@@ -139,34 +231,27 @@ pub struct MeasurementSeries {
     pub samples: Vec<Sample>,
 }
 
-/// Mean and standard error of `f` over `window`, as `{ "value", "error" }`.
-fn estimate(window: &[Sample], f: impl Fn(&Sample) -> f64) -> Value {
-    let e = Estimate::of(&window.iter().map(f).collect::<Vec<_>>());
-    // A NaN error (too few samples) is written as null.
-    json!({ "value": e.mean, "error": e.stderr })
+/// Mean and standard error of `f` over `window`.
+fn estimate(window: &[Sample], f: impl Fn(&Sample) -> f64) -> Estimate {
+    Estimate::of(&window.iter().map(f).collect::<Vec<_>>())
 }
 
-/// Rows of a 3×3 matrix, for JSON.
-fn rows(m: impl Fn(usize, usize) -> Value) -> Value {
-    json!((0..3)
-        .map(|i| (0..3).map(|j| m(i, j)).collect::<Vec<_>>())
-        .collect::<Vec<_>>())
-}
+/// A 3×3 tensor as rows, [row][column].
+pub type Rows = [[f64; 3]; 3];
 
-/// Mean tensor of `part` over `window` with the standard error of every entry (each
+/// Mean tensor of `part` over `window` and the standard error of every entry (each
 /// entry's block average computed once).
-fn tensor(window: &[Sample], part: impl Fn(&Sample) -> DMat3) -> (Value, Value) {
-    let cells: Vec<Vec<Value>> = (0..3)
-        .map(|i| {
-            (0..3)
-                .map(|j| estimate(window, |s| entry(&part(s), i, j)))
-                .collect()
-        })
-        .collect();
-    (
-        rows(|i, j| cells[i][j]["value"].clone()),
-        rows(|i, j| cells[i][j]["error"].clone()),
-    )
+fn tensor(window: &[Sample], part: impl Fn(&Sample) -> DMat3) -> (Rows, Rows) {
+    let mut mean = [[0.0; 3]; 3];
+    let mut error = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            let e = estimate(window, |s| entry(&part(s), i, j));
+            mean[i][j] = e.mean;
+            error[i][j] = e.stderr;
+        }
+    }
+    (mean, error)
 }
 
 impl MeasurementSeries {
@@ -195,76 +280,139 @@ pub fn steady_state(samples: &[Sample]) -> SteadyState {
     ])
 }
 
-/// Summary entries (see the module documentation) over the steady part of `samples`, ρ_s
-/// being the spheres' mass over their volume and σ their mean diameter. Empty without
-/// samples.
-pub fn summary(
-    samples: &[Sample],
-    particles: &Particles,
-    shear_rate: f64,
-) -> serde_json::Map<String, Value> {
-    let mut out = serde_json::Map::new();
-    if samples.is_empty() {
-        return out;
+/// Where the steady part of a run starts, and whether it was found.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SteadyReport {
+    /// True when MSER-5 accepted a truncation (see [`super::steady::detect`]).
+    pub detected: bool,
+    /// Why none was accepted (`null` when detected).
+    pub reason: Option<String>,
+    /// The method, in words.
+    pub method: &'static str,
+    /// Start of the first kept sample's span.
+    pub from_time: f64,
+    /// Samples kept.
+    pub samples: usize,
+}
+
+/// The pressure tensor of eq. 25.6 averaged over the steady part, with the standard
+/// error of every entry.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TensorReport {
+    /// Kinetic part.
+    pub kinetic: Rows,
+    /// Its standard errors.
+    pub kinetic_std_error: Rows,
+    /// Contact (collisional) part.
+    pub contact: Rows,
+    /// Its standard errors.
+    pub contact_std_error: Rows,
+    /// Kinetic + contact.
+    pub total: Rows,
+    /// Its standard errors.
+    pub total_std_error: Rows,
+}
+
+/// Granular temperatures averaged over the steady part.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TemperatureReport {
+    /// Translational T.
+    pub translational: Estimate,
+    /// Rotational T_rot.
+    pub rotational: Estimate,
+}
+
+/// The total stress over ρ_s σ² γ̇² (§25.6), shear stress as xy = −P_xy*.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StressStar {
+    /// P_xx*.
+    pub xx: Estimate,
+    /// P_yy*.
+    pub yy: Estimate,
+    /// P_zz*.
+    pub zz: Estimate,
+    /// −P_xy*, positive in forward shear.
+    pub xy: Estimate,
+}
+
+/// What the summary reports of a run's samples: the steady part and its averages (see
+/// the module documentation).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Measured {
+    /// The steady part.
+    pub steady_state: SteadyReport,
+    /// Pressure tensor.
+    pub pressure_tensor: TensorReport,
+    /// Temperatures.
+    pub temperature: TemperatureReport,
+    /// Mean sphere–sphere contacts per sphere (soft engine).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coordination_number: Option<Estimate>,
+    /// Collisions per sphere per unit time (event engine).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub collision_frequency: Option<Estimate>,
+    /// Non-dimensional stresses, when sheared.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stress_star: Option<StressStar>,
+}
+
+impl Measured {
+    /// The summary of `samples` (in time order) over their steady part, ρ_s being the
+    /// spheres' mass over their volume and σ their mean diameter; `None` without samples.
+    pub fn of(samples: &[Sample], particles: &Particles, shear_rate: f64) -> Option<Self> {
+        if samples.is_empty() {
+            return None;
+        }
+        let steady = steady_state(samples);
+        let window = &samples[steady.start..];
+        let first = window[0];
+        let (kinetic, kinetic_std_error) = tensor(window, |s| s.pressure.kinetic);
+        let (contact, contact_std_error) = tensor(window, |s| s.pressure.contact);
+        let (total, total_std_error) = tensor(window, |s| s.pressure.total());
+        let optional = |f: fn(&Sample) -> Option<f64>| {
+            window
+                .iter()
+                .all(|s| f(s).is_some())
+                .then(|| estimate(window, |s| f(s).unwrap_or(f64::NAN)))
+        };
+        let stress_star = (shear_rate != 0.0 && !particles.is_empty()).then(|| {
+            let scale = shear_stress_scale(particles, shear_rate);
+            let star = |i, j, sign: f64| {
+                estimate(window, |s| sign * entry(&s.pressure.total(), i, j) / scale)
+            };
+            StressStar {
+                xx: star(0, 0, 1.0),
+                yy: star(1, 1, 1.0),
+                zz: star(2, 2, 1.0),
+                xy: star(0, 1, -1.0),
+            }
+        });
+        Some(Measured {
+            steady_state: SteadyReport {
+                detected: steady.detected,
+                reason: steady.reason,
+                method:
+                    "MSER-5 on P_xx, P_yy, P_zz, P_xy, T; halves agree within 3 standard errors",
+                from_time: first.time - first.span,
+                samples: window.len(),
+            },
+            pressure_tensor: TensorReport {
+                kinetic,
+                kinetic_std_error,
+                contact,
+                contact_std_error,
+                total,
+                total_std_error,
+            },
+            temperature: TemperatureReport {
+                translational: estimate(window, |s| s.temperature.translational),
+                rotational: estimate(window, |s| s.temperature.rotational),
+            },
+            coordination_number: optional(|s| s.coordination),
+            collision_frequency: optional(|s| s.collision_frequency),
+            stress_star,
+        })
     }
-    let steady = steady_state(samples);
-    let window = &samples[steady.start..];
-    let first = window[0];
-    out.insert(
-        "steady_state".into(),
-        json!({
-            "detected": steady.detected,
-            "reason": steady.reason,
-            "method": "MSER-5 on P_xx, P_yy, P_zz, P_xy, T; halves agree within 3 standard errors",
-            "from_time": first.time - first.span,
-            "samples": window.len(),
-        }),
-    );
-    let (kinetic, kinetic_error) = tensor(window, |s| s.pressure.kinetic);
-    let (contact, contact_error) = tensor(window, |s| s.pressure.contact);
-    let (total, total_error) = tensor(window, |s| s.pressure.total());
-    out.insert(
-        "pressure_tensor".into(),
-        json!({
-            "kinetic": kinetic, "kinetic_std_error": kinetic_error,
-            "contact": contact, "contact_std_error": contact_error,
-            "total": total, "total_std_error": total_error,
-        }),
-    );
-    out.insert(
-        "temperature".into(),
-        json!({
-            "translational": estimate(window, |s| s.temperature.translational),
-            "rotational": estimate(window, |s| s.temperature.rotational),
-        }),
-    );
-    if window.iter().all(|s| s.coordination.is_some()) {
-        let z = estimate(window, |s| s.coordination.unwrap_or(f64::NAN));
-        out.insert("coordination_number".into(), z);
-    }
-    if window.iter().all(|s| s.collision_frequency.is_some()) {
-        let f = estimate(window, |s| s.collision_frequency.unwrap_or(f64::NAN));
-        out.insert("collision_frequency".into(), f);
-    }
-    if shear_rate != 0.0 && !particles.is_empty() {
-        let scale = shear_stress_scale(particles, shear_rate);
-        // (name, entry, sign): the shear stress is reported as −P_xy.
-        let parts = [
-            ("xx", (0, 0), 1.0),
-            ("yy", (1, 1), 1.0),
-            ("zz", (2, 2), 1.0),
-            ("xy", (0, 1), -1.0),
-        ];
-        let star: serde_json::Map<String, Value> = parts
-            .iter()
-            .map(|&(k, (i, j), sign)| {
-                let e = estimate(window, |s| sign * entry(&s.pressure.total(), i, j) / scale);
-                (k.to_string(), e)
-            })
-            .collect();
-        out.insert("stress_star".into(), star.into());
-    }
-    out
 }
 
 #[cfg(test)]
@@ -331,24 +479,23 @@ mod tests {
         let mut p = Particles::default();
         p.push(DVec3::ZERO, DVec3::ZERO, 0.5, 2.0, 0);
         p.push(DVec3::ONE, DVec3::ZERO, 1.5, 2.0, 0);
-        let s = summary(&series.samples, &p, 0.5);
+        let s = Measured::of(&series.samples, &p, 0.5).unwrap();
         let scale = 2.0 * 4.0 * 0.25;
-        let star = &s["stress_star"];
-        let value = |k: &str| star[k]["value"].as_f64().unwrap();
-        assert!((value("xx") - 2.5 / scale).abs() < 1e-12);
-        assert!((value("zz") - 4.5 / scale).abs() < 1e-12);
-        assert!((value("xy") - 0.95 / scale).abs() < 1e-12);
-        assert_eq!(star["xx"]["error"].as_f64(), Some(0.0));
-        assert!(star["xy"]["error"].as_f64().unwrap() > 0.0);
-        assert_eq!(s["pressure_tensor"]["total"][1][1].as_f64(), Some(3.5));
-        assert_eq!(s["steady_state"]["from_time"].as_f64(), Some(40.0));
-        assert_eq!(
-            s["temperature"]["rotational"]["value"].as_f64(),
-            Some(0.125)
-        );
-        assert_eq!(s["coordination_number"]["value"].as_f64(), Some(4.0));
-        assert!(!s.contains_key("collision_frequency"));
+        let star = s.stress_star.as_ref().unwrap();
+        assert!((star.xx.mean - 2.5 / scale).abs() < 1e-12);
+        assert!((star.zz.mean - 4.5 / scale).abs() < 1e-12);
+        assert!((star.xy.mean - 0.95 / scale).abs() < 1e-12);
+        assert_eq!(star.xx.stderr, 0.0);
+        assert!(star.xy.stderr > 0.0);
+        assert_eq!(s.pressure_tensor.total[1][1], 3.5);
+        assert_eq!(s.steady_state.from_time, 40.0);
+        assert_eq!(s.temperature.rotational.mean, 0.125);
+        assert_eq!(s.coordination_number.map(|z| z.mean), Some(4.0));
+        assert!(s.collision_frequency.is_none());
         // Unsheared: no stress_star.
-        assert!(!summary(&series.samples, &p, 0.0).contains_key("stress_star"));
+        assert!(Measured::of(&series.samples, &p, 0.0)
+            .unwrap()
+            .stress_star
+            .is_none());
     }
 }

@@ -9,7 +9,6 @@
 //! −P_xy ([`PressureTensor::shear_stress`]).
 
 use super::peculiar_velocity;
-use crate::soft::SoftEngine;
 use crate::{Domain, Engine, Particles};
 use glam::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
@@ -64,21 +63,20 @@ impl PressureTensor {
 
     /// Contact part (1/V) Σ r_ab ⊗ F_b←a over `(r_ab, F_b←a)` pairs.
     pub fn contact_part(volume: f64, contacts: impl IntoIterator<Item = (DVec3, DVec3)>) -> DMat3 {
-        let sum = contacts
-            .into_iter()
-            .fold(DMat3::ZERO, |acc, (r, f)| acc + outer(r, f));
-        sum * (1.0 / volume)
+        contact_sum(contacts) * (1.0 / volume)
     }
 
-    /// The tensor of a soft-sphere state, its contact sum over
-    /// [`SoftEngine::branch_forces`] (sphere pairs and sphere–wall contacts).
-    pub fn soft(engine: &SoftEngine) -> Self {
-        let domain = engine.domain();
-        PressureTensor {
-            kinetic: Self::kinetic_part(engine.particles(), domain),
-            contact: Self::contact_part(domain.volume(), engine.branch_forces()),
-        }
+    /// The tensor of the engine's state now, as [`super::Sample::measure`] takes it.
+    pub fn of(engine: &mut dyn Engine) -> Self {
+        super::Sample::measure(engine).pressure
     }
+}
+
+/// Σ r_ab ⊗ F_b←a over `(r_ab, F_b←a)` pairs (the contact sum before division by V).
+pub fn contact_sum(contacts: impl IntoIterator<Item = (DVec3, DVec3)>) -> DMat3 {
+    contacts
+        .into_iter()
+        .fold(DMat3::ZERO, |acc, (r, f)| acc + outer(r, f))
 }
 
 /// The chapter's stress unit for simple shear (§25.6), ρ_s σ² γ̇²: ρ_s the spheres' mass

@@ -4,10 +4,15 @@ use super::forces::{self, ContactSlot};
 use super::verlet::VerletList;
 use super::PARTICLES_PER_TASK;
 use crate::contact::{ContactHistory, PairTable};
+use crate::engine::{ContactVirial, EngineReport, Work};
+use crate::error::{check_range, InvalidParameter, Range};
+use crate::measure::stress::contact_sum;
+use crate::scenario::PERIODIC_CELLS;
 use crate::{Domain, Engine, Particles};
 use glam::DVec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
 
 /// Fixed settings of a soft-sphere run.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -49,6 +54,8 @@ pub struct SoftEngine {
     laws: PairTable,
     settings: SoftSettings,
     step: u64,
+    /// Σ over steps of the spheres present: the work done, for throughput.
+    particle_steps: u64,
     list: VerletList,
     history: Vec<ContactHistory>,
     wall_history: Vec<ContactHistory>,
@@ -69,19 +76,27 @@ pub struct SoftEngine {
     /// after a rebuild or a checkpoint load, when the slots are not yet trustworthy.
     #[serde(skip)]
     pair_active: Vec<bool>,
-    /// Set when the spheres were edited from outside; forces are re-derived before stepping.
-    #[serde(skip)]
-    forces_stale: bool,
 }
+
+/// Work between progress reports, in particle-steps.
+const PROGRESS_WORK: f64 = 2.0e5;
 
 impl SoftEngine {
     /// A new engine at time 0; evaluates the initial forces (without advancing any history).
+    ///
+    /// Refuses what would give wrong physics or a panic later: Δt or skin out of range,
+    /// spheres whose arrays disagree in length, a radius or mass that is not finite and
+    /// positive, a material (of a sphere or a wall) outside the law table, a periodic length
+    /// shorter than [`PERIODIC_CELLS`] interaction ranges.
     pub fn new(
         particles: Particles,
         domain: Domain,
         laws: PairTable,
         settings: SoftSettings,
-    ) -> Self {
+    ) -> Result<Self, InvalidParameter> {
+        check_range("run.timestep", settings.dt, Range::Positive)?;
+        check_range("run.skin", settings.skin, Range::NonNegative)?;
+        check_spheres(&particles, &domain, &laws, settings.skin)?;
         let n = particles.len();
         let list = VerletList::build(&particles, &domain, settings.skin);
         let mut engine = SoftEngine {
@@ -93,6 +108,7 @@ impl SoftEngine {
             laws,
             settings,
             step: 0,
+            particle_steps: 0,
             list,
             streaming_approach: 0.0,
             rebuilds: 0,
@@ -100,15 +116,9 @@ impl SoftEngine {
             pair_slots: Vec::new(),
             wall_slots: Vec::new(),
             pair_active: Vec::new(),
-            forces_stale: false,
         };
         engine.compute_forces(0.0);
-        engine
-    }
-
-    /// Steps taken.
-    pub fn step_count(&self) -> u64 {
-        self.step
+        Ok(engine)
     }
 
     /// The run's settings.
@@ -126,13 +136,6 @@ impl SoftEngine {
         self.rebuilds
     }
 
-    /// Mutable access to the spheres (for the laboratory, which sets up impacts). Forces
-    /// are re-evaluated, without advancing histories, before the next step.
-    pub fn particles_mut(&mut self) -> &mut Particles {
-        self.forces_stale = true;
-        &mut self.particles
-    }
-
     /// Rebuilds the neighbour list at the next step even if no sphere moved far (tests use
     /// it to show rebuilds never change a force).
     pub fn force_rebuild(&mut self) {
@@ -142,10 +145,7 @@ impl SoftEngine {
     /// Advances one time step.
     pub fn step(&mut self) {
         let dt = self.settings.dt;
-        if self.forces_stale {
-            self.compute_forces(0.0);
-            self.forces_stale = false;
-        }
+        self.particle_steps += self.particles.len() as u64;
         // The Lees–Edwards offset moves on first: a sphere wrapped through a sheared face
         // must land on the image at the new time, or it jumps by γ̇ L_y Δt in x.
         self.domain.advance(dt);
@@ -265,6 +265,51 @@ impl SoftEngine {
         self.streaming_approach = 0.0;
         self.rebuilds += 1;
         self.rebuild_requested = false;
+    }
+
+    /// Rebuilds the neighbour list after the spheres were edited (`before` the state
+    /// before the edit), carrying each surviving pair's and sphere–wall contact's history
+    /// by the spheres' ids, and evaluates the forces of the new state without advancing
+    /// any history.
+    fn rebuild_after_edit(&mut self, before: &Particles) {
+        let nw = self.domain.walls.len();
+        let mut pairs = HashMap::new();
+        for k in 0..self.list.len() {
+            if self.history[k] != ContactHistory::default() {
+                let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
+                pairs.insert((before.id[a], before.id[b]), self.history[k]);
+            }
+        }
+        let mut walls = HashMap::new();
+        for (k, h) in self.wall_history.iter().enumerate() {
+            if *h != ContactHistory::default() {
+                walls.insert((before.id[k / nw], k % nw), *h);
+            }
+        }
+        let id = &self.particles.id;
+        self.list = VerletList::build(&self.particles, &self.domain, self.settings.skin);
+        self.history = (0..self.list.len())
+            .map(|k| {
+                let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
+                pairs.get(&(id[a], id[b])).copied().unwrap_or_default()
+            })
+            .collect();
+        self.wall_history = (0..id.len() * nw)
+            .map(|k| {
+                walls
+                    .get(&(id[k / nw], k % nw))
+                    .copied()
+                    .unwrap_or_default()
+            })
+            .collect();
+        self.pair_active = vec![true; self.list.len()];
+        self.pair_slots.clear();
+        self.wall_slots.clear();
+        self.peculiar_displacement = vec![DVec3::ZERO; id.len()];
+        self.streaming_approach = 0.0;
+        self.rebuilds += 1;
+        self.rebuild_requested = false;
+        self.compute_forces(0.0);
     }
 
     /// Evaluates all contact forces; `dt` is the step over which histories advance, and
@@ -447,6 +492,62 @@ impl Engine for SoftEngine {
         }
     }
 
+    fn advance_steps(&mut self, count: u64, t_max: f64) {
+        let last = ((t_max / self.settings.dt).round() as u64).min(self.step + count);
+        while self.step < last {
+            self.step();
+        }
+    }
+
+    fn step_count(&self) -> u64 {
+        self.step
+    }
+
+    fn work(&self) -> Work {
+        Work {
+            amount: self.particle_steps as f64,
+            unit: "particle-steps",
+        }
+    }
+
+    fn progress_interval(&self, _end: f64) -> f64 {
+        (PROGRESS_WORK / self.particles.len().max(1) as f64).ceil() * self.settings.dt
+    }
+
+    fn contact_virial(&mut self) -> ContactVirial {
+        ContactVirial::Instant {
+            sum: contact_sum(self.branch_forces()),
+            touching_pairs: self.touching_pair_count(),
+        }
+    }
+
+    fn report(&self) -> EngineReport {
+        EngineReport::Soft {
+            steps: self.step,
+            timestep: self.settings.dt,
+            neighbour_rebuilds: self.rebuilds,
+        }
+    }
+
+    fn edit_particles(
+        &mut self,
+        edit: &mut dyn FnMut(&mut Particles),
+    ) -> Result<(), InvalidParameter> {
+        let before = self.particles.clone();
+        edit(&mut self.particles);
+        if let Err(e) = check_spheres(
+            &self.particles,
+            &self.domain,
+            &self.laws,
+            self.settings.skin,
+        ) {
+            self.particles = before;
+            return Err(e);
+        }
+        self.rebuild_after_edit(&before);
+        Ok(())
+    }
+
     fn time_reached_by(&self, t: f64) -> f64 {
         (t / self.settings.dt).round() * self.settings.dt
     }
@@ -463,4 +564,81 @@ impl Engine for SoftEngine {
             ("max_overlap_ratio", max_overlap),
         ]
     }
+}
+
+/// The checks of [`SoftEngine::new`] on the spheres (also after every edit).
+fn check_spheres(
+    p: &Particles,
+    domain: &Domain,
+    laws: &PairTable,
+    skin: f64,
+) -> Result<(), InvalidParameter> {
+    if !p.is_consistent() {
+        return Err(InvalidParameter::new(
+            "particles",
+            format!("{} positions", p.len()),
+            "every per-sphere array needs one entry per sphere, and ids must be unique",
+        ));
+    }
+    let bad = |i: usize, what: &str, value: String, allowed: &str| {
+        Err(InvalidParameter::new(
+            format!("particles[{i}].{what}"),
+            value,
+            allowed,
+        ))
+    };
+    for i in 0..p.len() {
+        if !(p.radius[i].is_finite() && p.radius[i] > 0.0) {
+            return bad(
+                i,
+                "radius",
+                p.radius[i].to_string(),
+                "must be finite and > 0",
+            );
+        }
+        if !(p.mass[i].is_finite() && p.mass[i] > 0.0) {
+            return bad(i, "mass", p.mass[i].to_string(), "must be finite and > 0");
+        }
+        if usize::from(p.material[i]) >= laws.materials() {
+            return bad(
+                i,
+                "material",
+                p.material[i].to_string(),
+                &format!(
+                    "must index the {} materials of the law table",
+                    laws.materials()
+                ),
+            );
+        }
+    }
+    if let Some(w) = domain
+        .walls
+        .iter()
+        .find(|w| usize::from(w.material) >= laws.materials())
+    {
+        return Err(InvalidParameter::new(
+            "domain.wall_material",
+            w.material,
+            format!(
+                "must index the {} materials of the law table",
+                laws.materials()
+            ),
+        ));
+    }
+    let range = 2.0 * p.max_radius() + skin;
+    let l = domain.lengths();
+    for axis in 0..3 {
+        if domain.periodic[axis] && l[axis] < PERIODIC_CELLS * range {
+            return Err(InvalidParameter::new(
+                "domain.hi",
+                format!("{:?}", domain.hi.to_array()),
+                format!(
+                    "the periodic length along {} is {}; it must be ≥ {PERIODIC_CELLS} × the interaction range (largest diameter + skin) {range}",
+                    ["x", "y", "z"][axis],
+                    l[axis],
+                ),
+            ));
+        }
+    }
+    Ok(())
 }

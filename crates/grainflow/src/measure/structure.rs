@@ -1,63 +1,10 @@
-//! Measurements of the event engine, sampled by time (the engine has no steps).
-//!
-//! The engine takes one [`Sample`] (the common type of [`crate::measure`]) every
-//! `sample_interval`. Pressure tensor (docs/conventions.md §3, eq. 25.6 for hard spheres), compressive
-//! positive: P = (1/V) Σ_i m_i c_i ⊗ c_i + (1/(V Δt)) Σ_collisions r_ab ⊗ J_b, with c = v − u(y)
-//! the peculiar velocity about the streaming profile through the box centre, r_ab = x_b − x_a
-//! the nearest-image separation at contact and J_b the impulse on b. The kinetic part is
-//! taken at the sample instants, the collisional part accumulated over each interval Δt
-//! between samples (the sample's `span`). Collision frequency = collisions per sphere per
-//! unit time (2 × pair collisions/(N Δt)). [`averages`] gives means with block-averaged
-//! (Flyvbjerg–Petersen) standard errors; this module also holds the clustering measures of
-//! Fig. 25-10.
+//! Structure of a configuration: clustering measures of Fig. 25-10 (the variance of the
+//! coarse-grained solid fraction) and the radial distribution function g(r). Functions of
+//! the spheres and the box alone, for either engine.
 
-use glam::{DMat3, DVec3};
-use serde::{Deserialize, Serialize};
+use glam::DVec3;
 
-use crate::measure::{Estimate, Sample};
 use crate::{Domain, Particles};
-
-/// Time averages of the samples.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Averages {
-    /// Pressure tensor components [row][column].
-    pub pressure: [[Estimate; 3]; 3],
-    /// Kinetic part of the pressure tensor.
-    pub kinetic: [[Estimate; 3]; 3],
-    /// Collisional part of the pressure tensor.
-    pub collisional: [[Estimate; 3]; 3],
-    /// Translational granular temperature.
-    pub temperature: Estimate,
-    /// Rotational granular temperature.
-    pub rotational_temperature: Estimate,
-    /// Collisions per sphere per unit time.
-    pub collision_frequency: Estimate,
-    /// Scalar pressure tr(P)/3.
-    pub mean_pressure: Estimate,
-}
-
-/// Block averages of `samples`.
-pub fn averages(samples: &[Sample]) -> Averages {
-    let est = |f: &dyn Fn(&Sample) -> f64| Estimate::of(&samples.iter().map(f).collect::<Vec<_>>());
-    let tensor = |f: &dyn Fn(&Sample) -> DMat3| {
-        let mut out = [[Estimate::default(); 3]; 3];
-        for (r, row) in out.iter_mut().enumerate() {
-            for (c, x) in row.iter_mut().enumerate() {
-                *x = est(&|s| f(s).col(c)[r]);
-            }
-        }
-        out
-    };
-    Averages {
-        pressure: tensor(&|s| s.pressure.total()),
-        kinetic: tensor(&|s| s.pressure.kinetic),
-        collisional: tensor(&|s| s.pressure.contact),
-        temperature: est(&|s| s.temperature.translational),
-        rotational_temperature: est(&|s| s.temperature.rotational),
-        collision_frequency: est(&|s| s.collision_frequency.unwrap_or(f64::NAN)),
-        mean_pressure: est(&|s| s.pressure.mean()),
-    }
-}
 
 /// Clustering measure (Fig. 25-10): the variance over a coarse `grid`³ of cells of the
 /// local solid fraction, each sphere's volume counted in the cell of its centre. A uniform

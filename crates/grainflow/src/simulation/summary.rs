@@ -1,0 +1,138 @@
+//! The typed summary of a run: what `summary.json` holds.
+//!
+//! Layout: who ran (engine, particles, threads, seed), how far (simulated and wall time,
+//! the engine's counters, throughput in its unit), the state at the end (energies,
+//! solid fraction of the box), the measurements over the steady part
+//! ([`crate::measure::series::Measured`]: steady state, pressure tensor with standard
+//! errors, temperatures, coordination number or collision frequency, `stress_star` when
+//! sheared), the `until_steady` outcome, and the engine's last thermo columns (`final`).
+
+use super::Simulation;
+use crate::engine::EngineReport;
+use crate::measure::series::Measured;
+use serde::ser::SerializeMap;
+use serde::{Serialize, Serializer};
+use std::collections::BTreeMap;
+
+/// Work per wall second, serialised as `"<unit>_per_second": value` (e.g.
+/// `particle_steps_per_second`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Throughput {
+    /// Work per wall second over the present session (0 when it did none).
+    pub per_second: f64,
+    /// The engine's unit of work ("particle-steps" or "collisions").
+    pub unit: &'static str,
+}
+
+impl Throughput {
+    /// The summary key, `<unit>_per_second` with `-` as `_`.
+    pub fn key(&self) -> String {
+        format!("{}_per_second", self.unit.replace('-', "_"))
+    }
+}
+
+impl Serialize for Throughput {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(1))?;
+        map.serialize_entry(&self.key(), &self.per_second)?;
+        map.end()
+    }
+}
+
+/// Whether a run asked to stop once steady got there.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct UntilSteadyReport {
+    /// The steady span asked for.
+    pub average_time: f64,
+    /// Whether the samples hold one that long.
+    pub reached: bool,
+}
+
+/// The result of a run, as `summary.json` writes it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Summary {
+    /// "soft" or "hard".
+    pub engine: &'static str,
+    /// Number of spheres.
+    pub particles: usize,
+    /// Simulated time reached.
+    pub simulated_time: f64,
+    /// Wall-clock seconds spent advancing, over all parts of the run.
+    pub wall_seconds: f64,
+    /// True when the run stopped on an interrupt before its end.
+    pub interrupted: bool,
+    /// Worker threads.
+    pub threads: usize,
+    /// Volume of the spheres over the volume of the box.
+    pub solid_fraction: f64,
+    /// Imposed shear rate γ̇ (0 without Lees–Edwards shear).
+    pub shear_rate: f64,
+    /// Translational kinetic energy Σ m v²/2.
+    pub kinetic_energy: f64,
+    /// Rotational kinetic energy Σ I ω²/2.
+    pub rotational_energy: f64,
+    /// Seed of the initial state's random choices.
+    pub seed: u64,
+    /// The engine's counters.
+    #[serde(flatten)]
+    pub counters: EngineReport,
+    /// Work per wall second.
+    #[serde(flatten)]
+    pub throughput: Throughput,
+    /// Averages over the steady part of the samples (absent without samples).
+    #[serde(flatten)]
+    pub measured: Option<Measured>,
+    /// The `until_steady` outcome, when the run asked for one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub until_steady: Option<UntilSteadyReport>,
+    /// The engine's thermo columns at the end, and the stress and temperature of the last
+    /// sample.
+    #[serde(rename = "final")]
+    pub last: BTreeMap<String, f64>,
+}
+
+impl Summary {
+    /// The summary of `sim` now (`interrupted` false).
+    pub fn of(sim: &Simulation) -> Self {
+        let e = sim.engine();
+        let (p, domain) = (e.particles(), e.domain());
+        let schedule = sim.schedule();
+        Summary {
+            engine: e.name(),
+            particles: p.len(),
+            simulated_time: e.time(),
+            wall_seconds: sim.wall_seconds(),
+            interrupted: false,
+            threads: rayon::current_num_threads(),
+            solid_fraction: p.solid_volume() / domain.volume(),
+            shear_rate: domain.shear_rate(),
+            kinetic_energy: p.kinetic_energy(),
+            rotational_energy: p.rotational_energy(),
+            seed: schedule.seed,
+            counters: e.report(),
+            throughput: sim.throughput(),
+            measured: Measured::of(sim.samples(), p, domain.shear_rate()),
+            until_steady: schedule.until_steady.map(|average_time| UntilSteadyReport {
+                average_time,
+                reached: sim.steady_long_enough(),
+            }),
+            last: e
+                .thermo()
+                .into_iter()
+                .chain(
+                    sim.samples()
+                        .last()
+                        .map(|s| s.thermo_columns())
+                        .into_iter()
+                        .flatten(),
+                )
+                .map(|(k, v)| (k.to_string(), v))
+                .collect(),
+        }
+    }
+
+    /// The summary as a JSON value (the form `summary.json` holds).
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::to_value(self).expect("a summary always serialises")
+    }
+}
