@@ -52,6 +52,7 @@ fn gas(n: usize) -> SoftEngine {
             skin: 0.2,
         },
     )
+    .expect("a valid engine")
 }
 
 fn step(c: &mut Criterion) {

@@ -12,9 +12,9 @@ use std::io::Write;
 
 use grainflow::hard::bench::simple_cubic;
 use grainflow::hard::config::HardConfig;
-use grainflow::hard::measure::{radial_distribution, solid_fraction_variance};
 use grainflow::hard::HardEngine;
 use grainflow::io::plot::{DiskPlot, Figure, Series, SeriesStyle};
+use grainflow::measure::structure::{radial_distribution, solid_fraction_variance};
 use grainflow::{Domain, Engine, Particles};
 
 /// Writes the spheres of the slab 0 ≤ z < L/5 as `<name>.csv` and as the image `<name>.png`

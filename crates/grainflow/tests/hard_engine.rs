@@ -5,7 +5,8 @@ use glam::DVec3;
 use grainflow::hard::bench::simple_cubic;
 use grainflow::hard::config::{CollapseKind, HardConfig};
 use grainflow::hard::HardEngine;
-use grainflow::{Domain, Engine, Particles};
+use grainflow::simulation::Schedule;
+use grainflow::{Domain, Engine, Particles, Simulation};
 
 /// Overlap tolerance (fraction of the contact distance): round-off only.
 const OVERLAP_TOL: f64 = 1e-9;
@@ -17,14 +18,18 @@ fn elastic() -> HardConfig {
     }
 }
 
+fn hard(e: &Simulation) -> &HardEngine {
+    e.hard().expect("an event-engine simulation")
+}
+
 /// Advances in steps of `dt` until `collisions` pair collisions, checking every step that
 /// no pair overlaps; returns the largest overlap seen.
-fn run_checking_overlaps(e: &mut HardEngine, collisions: u64, dt: f64) -> f64 {
+fn run_checking_overlaps(e: &mut Simulation, collisions: u64, dt: f64) -> f64 {
     let mut worst: f64 = 0.0;
-    while e.counters().collisions < collisions {
+    while hard(e).counters().collisions < collisions {
         let t = e.time() + dt;
         e.advance_to(t);
-        worst = worst.max(e.max_overlap());
+        worst = worst.max(hard(e).max_overlap());
         assert!(worst < OVERLAP_TOL, "overlap {worst} at t = {t}");
     }
     worst
@@ -39,7 +44,8 @@ fn dense_elastic_gas_never_overlaps_and_conserves() {
     let (p, d) = simple_cubic(8, 0.45, 1.0, 0.0, 7);
     let e0 = p.kinetic_energy();
     let p0 = p.momentum();
-    let mut e = HardEngine::new(p, d, elastic()).unwrap();
+    let engine = HardEngine::new(p, d, elastic()).unwrap();
+    let mut e = Simulation::from_engine(engine, Schedule::sampled_every(0.1));
     run_checking_overlaps(&mut e, 1_500_000, 0.01);
     let ek = e.particles().kinetic_energy();
     assert!((ek - e0).abs() < 1e-10 * e0, "energy {e0} -> {ek}");
@@ -64,8 +70,9 @@ fn sheared_walton_spheres_never_overlap_and_keep_peculiar_momentum() {
         sample_interval: 0.5,
         ..HardConfig::walton(0.8, 0.5, 0.3)
     };
-    let mut e = HardEngine::new(p, d, cfg).unwrap();
-    let peculiar = |e: &HardEngine| -> DVec3 {
+    let engine = HardEngine::new(p, d, cfg).unwrap();
+    let mut e = Simulation::from_engine(engine, Schedule::sampled_every(0.5));
+    let peculiar = |e: &Simulation| -> DVec3 {
         let p = e.particles();
         (0..p.len())
             .map(|i| p.mass[i] * (p.vel[i] - e.domain().streaming_velocity(p.pos[i])))
@@ -83,7 +90,7 @@ fn sheared_walton_spheres_never_overlap_and_keep_peculiar_momentum() {
         "shear stress {shear} ± {}",
         a.pressure[0][1].stderr
     );
-    assert!(e.counters().horizons > 0);
+    assert!(hard(&e).counters().horizons > 0);
 }
 
 /// One smooth elastic sphere dropped from rest onto a floor under gravity bounces with the
@@ -260,9 +267,10 @@ fn collisional_pressure_is_zero_without_collisions() {
         sample_interval: 0.05,
         ..elastic()
     };
-    let mut e = HardEngine::new(p, d, cfg).unwrap();
+    let engine = HardEngine::new(p, d, cfg).unwrap();
+    let mut e = Simulation::from_engine(engine, Schedule::sampled_every(0.05));
     e.advance_to(1.0);
-    assert_eq!(e.counters().collisions, 0);
+    assert_eq!(e.hard().unwrap().counters().collisions, 0);
     assert!(e.samples().len() >= 19);
     let m = std::f64::consts::PI / 6.0;
     let kinetic_xx = 2.0 * m * 0.01 / 1000.0;

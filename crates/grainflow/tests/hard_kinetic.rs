@@ -5,7 +5,8 @@
 use grainflow::hard::bench::simple_cubic;
 use grainflow::hard::config::{CollapseKind, HardConfig};
 use grainflow::hard::HardEngine;
-use grainflow::Engine;
+use grainflow::simulation::Schedule;
+use grainflow::{Engine, Simulation};
 use std::f64::consts::PI;
 
 fn elastic(cfg: HardConfig, sample_interval: f64) -> HardConfig {
@@ -38,10 +39,11 @@ fn check_equation_of_state(nu: f64) {
     let n = p.len() as f64 / d.volume();
     // Sample about every 2 collisions per sphere.
     let dt = 2.0 / enskog_frequency(nu, 1.0);
-    let mut e = HardEngine::new(p, d, elastic(HardConfig::smooth(1.0), dt)).unwrap();
-    e.run_collisions(30 * 4096, f64::INFINITY);
+    let engine = HardEngine::new(p, d, elastic(HardConfig::smooth(1.0), dt)).unwrap();
+    let mut e = Simulation::from_engine(engine, Schedule::sampled_every(dt));
+    e.advance_steps(30 * 4096);
     e.reset_measurements();
-    e.run_collisions(1_000_000, f64::INFINITY);
+    e.advance_steps(1_000_000);
     let a = e.averages();
     let temperature = a.temperature.mean;
     let z = a.mean_pressure.mean / (n * temperature);
@@ -125,12 +127,13 @@ fn rough_spheres_equipartition() {
     let (p, d) = simple_cubic(8, 0.2, 1.0, 0.0, 8);
     let e0 = p.kinetic_energy();
     let dt = 1.0 / enskog_frequency(0.2, 1.0);
-    let mut e = HardEngine::new(p, d, elastic(HardConfig::lun_savage(1.0, 1.0), dt)).unwrap();
-    e.run_collisions(20 * 512, f64::INFINITY);
-    let (t, tr) = e.temperatures();
+    let engine = HardEngine::new(p, d, elastic(HardConfig::lun_savage(1.0, 1.0), dt)).unwrap();
+    let mut e = Simulation::from_engine(engine, Schedule::sampled_every(dt));
+    e.advance_steps(20 * 512);
+    let (t, tr) = e.hard().unwrap().temperatures();
     assert!(tr > 0.8 * t, "spin not yet excited: {tr} vs {t}");
     e.reset_measurements();
-    e.run_collisions(200_000, f64::INFINITY);
+    e.advance_steps(200_000);
     let a = e.averages();
     let ratio = a.rotational_temperature.mean / a.temperature.mean;
     eprintln!(

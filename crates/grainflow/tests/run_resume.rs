@@ -4,8 +4,9 @@
 use grainflow::io::checkpoint::fingerprint;
 use grainflow::measure::stress::entry;
 use grainflow::measure::PressureTensor;
-use grainflow::run::{execute, AnyEngine, RunOptions, RunState, CHECKPOINT_FILE};
+use grainflow::run::{execute, RunOptions, RunState, CHECKPOINT_FILE};
 use grainflow::scenario::Scenario;
+use grainflow::Simulation;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -60,7 +61,7 @@ fn interrupted_and_resumed_run_matches_a_straight_run_bit_for_bit() {
     let built = scenario.build().unwrap();
     let fp = fingerprint(SCENARIO);
     let straight = tempfile::tempdir().unwrap();
-    let report = execute(&built, fp, plain(straight.path(), false)).unwrap();
+    let report = execute(built.clone(), fp, plain(straight.path(), false)).unwrap();
     assert!(!report.interrupted);
 
     let split = tempfile::tempdir().unwrap();
@@ -71,7 +72,7 @@ fn interrupted_and_resumed_run_matches_a_straight_run_bit_for_bit() {
         }
     };
     let first = execute(
-        &built,
+        built.clone(),
         fp,
         RunOptions {
             interrupt: Some(&flag),
@@ -81,7 +82,7 @@ fn interrupted_and_resumed_run_matches_a_straight_run_bit_for_bit() {
     )
     .unwrap();
     assert!(first.interrupted, "the run must stop early");
-    let stopped_at = first.summary["steps"].as_u64().unwrap();
+    let stopped_at = first.summary.to_json()["steps"].as_u64().unwrap();
     assert!(
         stopped_at > 0 && stopped_at < 3000,
         "stopped at {stopped_at}"
@@ -99,24 +100,22 @@ fn interrupted_and_resumed_run_matches_a_straight_run_bit_for_bit() {
             > 1
     );
 
-    let resumed = execute(&built, fp, plain(split.path(), true)).unwrap();
+    let resumed = execute(built.clone(), fp, plain(split.path(), true)).unwrap();
     assert!(!resumed.interrupted);
     let (a, b) = (load_state(straight.path()), load_state(split.path()));
-    assert_eq!(a.engine.engine().time(), 3000.0 * 1e-4);
-    assert_eq!(a.engine.engine().particles(), b.engine.engine().particles());
-    let contacts = |s: &RunState| {
-        let grainflow::run::AnyEngine::Soft(e) = &s.engine else {
-            panic!("a soft scenario runs the soft engine")
-        };
-        e.pair_contacts()
-    };
+    assert_eq!(a.simulation.engine().time(), 3000.0 * 1e-4);
+    assert_eq!(
+        a.simulation.engine().particles(),
+        b.simulation.engine().particles()
+    );
+    let contacts = |s: &RunState| s.simulation.contacts();
     assert!(contacts(&a)
         .iter()
         .any(|c| c.history.tangential.spring != glam::DVec3::ZERO));
     assert_eq!(contacts(&a), contacts(&b));
     let csv = |d: &Path| std::fs::read_to_string(d.join("thermo.csv")).unwrap();
     assert_eq!(csv(straight.path()), csv(split.path()));
-    assert_eq!(a.measurements, b.measurements);
+    assert_eq!(a.simulation.samples(), b.simulation.samples());
     assert_eq!(
         std::fs::read_to_string(straight.path().join("snapshots.pvd")).unwrap(),
         std::fs::read_to_string(split.path().join("snapshots.pvd")).unwrap()
@@ -128,9 +127,14 @@ fn a_checkpoint_of_another_scenario_is_refused() {
     let scenario = Scenario::parse(SCENARIO, Path::new("resume.toml")).unwrap();
     let built = scenario.build().unwrap();
     let dir = tempfile::tempdir().unwrap();
-    execute(&built, fingerprint(SCENARIO), plain(dir.path(), false)).unwrap();
+    execute(
+        built.clone(),
+        fingerprint(SCENARIO),
+        plain(dir.path(), false),
+    )
+    .unwrap();
     let other = format!("{SCENARIO}\n# edited\n");
-    let err = execute(&built, fingerprint(&other), plain(dir.path(), true)).unwrap_err();
+    let err = execute(built.clone(), fingerprint(&other), plain(dir.path(), true)).unwrap_err();
     assert!(err.to_string().contains("different scenario"), "{err}");
 }
 
@@ -144,7 +148,7 @@ fn interrupted_hard_sphere_run_resumes_bit_for_bit() {
     let built = Scenario::parse(&text, &path).unwrap().build().unwrap();
     let fp = fingerprint(&text);
     let straight = tempfile::tempdir().unwrap();
-    execute(&built, fp, plain(straight.path(), false)).unwrap();
+    execute(built.clone(), fp, plain(straight.path(), false)).unwrap();
     let split = tempfile::tempdir().unwrap();
     let flag = AtomicBool::new(false);
     let mut stop_early = |p: &grainflow::run::Progress| {
@@ -153,7 +157,7 @@ fn interrupted_hard_sphere_run_resumes_bit_for_bit() {
         }
     };
     let first = execute(
-        &built,
+        built.clone(),
         fp,
         RunOptions {
             interrupt: Some(&flag),
@@ -163,13 +167,16 @@ fn interrupted_hard_sphere_run_resumes_bit_for_bit() {
     )
     .unwrap();
     assert!(first.interrupted);
-    execute(&built, fp, plain(split.path(), true)).unwrap();
+    execute(built.clone(), fp, plain(split.path(), true)).unwrap();
     let load = |d: &Path| -> RunState {
         grainflow::io::checkpoint::load(&d.join(CHECKPOINT_FILE), fp).unwrap()
     };
     let (a, b) = (load(straight.path()), load(split.path()));
-    assert_eq!(a.engine.engine().particles(), b.engine.engine().particles());
-    assert_eq!(a.engine.engine().time(), 3.0);
+    assert_eq!(
+        a.simulation.engine().particles(),
+        b.simulation.engine().particles()
+    );
+    assert_eq!(a.simulation.engine().time(), 3.0);
     let csv = |d: &Path| std::fs::read_to_string(d.join("thermo.csv")).unwrap();
     assert_eq!(csv(straight.path()), csv(split.path()));
 }
@@ -190,7 +197,7 @@ fn an_output_interval_that_is_no_whole_number_of_steps_never_stalls_the_run() {
             .build()
             .unwrap();
         let dir = tempfile::tempdir().unwrap();
-        execute(&built, fingerprint(&text), plain(dir.path(), false)).unwrap();
+        execute(built.clone(), fingerprint(&text), plain(dir.path(), false)).unwrap();
         let csv = std::fs::read_to_string(dir.path().join("thermo.csv")).unwrap();
         sender.send(csv).unwrap();
     });
@@ -221,21 +228,20 @@ fn thermo_rows_average_the_samples_taken_between_them() {
         .build()
         .unwrap();
     let dir = tempfile::tempdir().unwrap();
-    let report = execute(&built, fingerprint(&text), plain(dir.path(), false)).unwrap();
-    let AnyEngine::Soft(mut engine) = AnyEngine::from_built(&built).unwrap() else {
-        panic!("a soft scenario runs the soft engine")
-    };
+    let report = execute(built.clone(), fingerprint(&text), plain(dir.path(), false)).unwrap();
+    let mut sim = Simulation::new(built).unwrap();
+    let engine = sim.engine_mut();
     let (mut sum, mut count) = (0.0, 0);
     for step in 1..=100 {
-        engine.step();
+        engine.advance_steps(1, f64::INFINITY);
         if step % 7 == 0 {
-            sum += entry(&PressureTensor::soft(&engine).total(), 1, 1);
+            sum += entry(&PressureTensor::of(engine).total(), 1, 1);
             count += 1;
         }
     }
     assert_eq!(count, 14);
     let want = sum / count as f64;
-    let instant = entry(&PressureTensor::soft(&engine).total(), 1, 1);
+    let instant = entry(&PressureTensor::of(engine).total(), 1, 1);
     let csv = std::fs::read_to_string(dir.path().join("thermo.csv")).unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let column = header.iter().position(|c| *c == "p_yy").unwrap();

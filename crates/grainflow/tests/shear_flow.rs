@@ -85,7 +85,7 @@ fn mean_velocity_profile_is_linear_with_slope_of_the_shear_rate() {
             sum[b] += v.x;
             count[b] += 1.0;
         }
-        pressure += PressureTensor::soft(&eng).total();
+        pressure += PressureTensor::of(&mut eng).total();
         samples += 1.0;
     }
     // Least-squares line through the bin means at the bin centres.
@@ -131,7 +131,7 @@ fn traces(nu: f64) -> (f64, f64) {
     let (mut kin, mut con, mut n) = (0.0, 0.0, 0.0);
     while eng.time() < 3.0 / RATE - 1e-9 {
         eng.advance_to(eng.time() + 0.02 / RATE);
-        let p = PressureTensor::soft(&eng);
+        let p = PressureTensor::of(&mut eng);
         kin += trace(&p.kinetic);
         con += trace(&p.contact);
         n += 1.0;

@@ -96,11 +96,11 @@ fn contact_part_of_an_overlapping_pair_across_the_sheared_face_is_r_times_f() {
         let u = d.streaming_velocity(p.pos[i]);
         p.vel[i] = u;
     }
-    let eng = engine(p, d, linear_law(k, 1.0, 0.0), 1e-4, 0.2);
+    let mut eng = engine(p, d, linear_law(k, 1.0, 0.0), 1e-4, 0.2);
     let alpha = 1.0 - delta.length();
     let force_on_b = k * alpha * delta.normalize();
     let want = outer(delta, force_on_b) * (1.0 / l.powi(3));
-    let got = PressureTensor::soft(&eng);
+    let got = PressureTensor::of(&mut eng);
     assert_close(&got.contact, &want, 1e-12 * entry(&want, 1, 1).abs());
     // Streaming velocities carry no kinetic stress.
     assert_close(&got.kinetic, &DMat3::ZERO, 1e-15);
@@ -118,12 +118,12 @@ fn contact_part_of_a_sphere_pressed_on_a_wall_is_r_times_f() {
     let mut p = Particles::default();
     let gap = 0.47; // centre to the z = 0 wall
     p.push(DVec3::new(2.0, 2.0, gap), DVec3::ZERO, 0.5, UNIT_DENSITY, 0);
-    let eng = engine(p, d, linear_law(k, 1.0, 0.0), 1e-4, 0.2);
+    let mut eng = engine(p, d, linear_law(k, 1.0, 0.0), 1e-4, 0.2);
     // Wall as a, sphere as b: r = gap ẑ, F_b = k α ẑ.
     let alpha = 0.5 - gap;
     let mut want = DMat3::ZERO;
     want.col_mut(2)[2] = gap * k * alpha / l.powi(3);
-    let got = PressureTensor::soft(&eng);
+    let got = PressureTensor::of(&mut eng);
     assert_close(&got.contact, &want, 1e-12 * entry(&want, 2, 2));
 }
 
@@ -156,7 +156,7 @@ fn frictional_contact_keeps_the_asymmetric_part() {
     assert_eq!(contacts.len(), 1);
     let c = contacts[0];
     let want = outer(c.delta, c.force) * (1.0 / l.powi(3));
-    let got = PressureTensor::soft(&eng).contact;
+    let got = PressureTensor::of(&mut eng).contact;
     assert_close(&got, &want, 1e-12 * entry(&want, 1, 1).abs());
     let (xy, yx) = (entry(&got, 0, 1), entry(&got, 1, 0));
     println!("contact P_xy {xy:.4e}, P_yx {yx:.4e}");

@@ -39,7 +39,7 @@ fn run_into(text: &str, dir: &Path, resume: bool, stop_after: Option<usize>) -> 
         }
     };
     execute(
-        &built,
+        built.clone(),
         fingerprint(text),
         RunOptions {
             out_dir: dir.into(),
@@ -50,6 +50,7 @@ fn run_into(text: &str, dir: &Path, resume: bool, stop_after: Option<usize>) -> 
     )
     .unwrap()
     .summary
+    .to_json()
 }
 
 fn number(v: &Value) -> f64 {
@@ -65,7 +66,7 @@ fn sheared_run_reports_averaged_stress_with_errors() {
         .unwrap();
     let out = tempfile::tempdir().unwrap();
     let report = execute(
-        &built,
+        built.clone(),
         fingerprint(&text),
         RunOptions {
             out_dir: out.path().into(),
@@ -75,7 +76,7 @@ fn sheared_run_reports_averaged_stress_with_errors() {
         },
     )
     .unwrap();
-    let s = &report.summary;
+    let s = &report.summary.to_json();
     let csv = std::fs::read_to_string(out.path().join("thermo.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(

@@ -45,8 +45,9 @@ use grainflow::hard::HardEngine;
 use grainflow::measure::stress::entry;
 use grainflow::measure::{block_average, BlockAverage, PressureTensor, Temperature};
 use grainflow::scenario::{Built, Scenario};
+use grainflow::simulation::Schedule;
 use grainflow::soft::{SoftEngine, SoftSettings};
-use grainflow::{Domain, Engine, Particles};
+use grainflow::{Domain, Engine, Particles, Simulation};
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::path::Path;
 use std::sync::OnceLock;
@@ -308,7 +309,8 @@ fn soft_run(k1: f64, offset0: f64) -> Run {
             dt,
             skin: built.run.skin,
         },
-    );
+    )
+    .expect("a valid engine");
     let clock = Instant::now();
     let every = (STEPS_PER_CONTACT / 4.0) as u64;
     let (mut max_overlap, mut checks, mut touching) = (0.0_f64, 0, 0);
@@ -387,7 +389,9 @@ fn hard_run(offset0: f64) -> Run {
     let built = build(&shear_scenario("hard", 1.0, 0.0));
     let domain = with_offset(built.domain, offset0);
     let clock = Instant::now();
-    let mut eng = HardEngine::new(built.particles, domain, built.hard).unwrap();
+    let every = built.hard.sample_interval;
+    let engine = HardEngine::new(built.particles, domain, built.hard).unwrap();
+    let mut eng = Simulation::from_engine(engine, Schedule::sampled_every(every));
     eng.advance_to((TRANSIENT + HARD_STRAIN) / RATE);
     let d = eng.domain().clone();
     let rows = eng
@@ -403,7 +407,7 @@ fn hard_run(offset0: f64) -> Run {
             }
         })
         .collect();
-    let c = eng.counters();
+    let c = eng.hard().unwrap().counters();
     Run {
         label: format!("hard, offset {offset0:.4}"),
         rows,
@@ -413,7 +417,7 @@ fn hard_run(offset0: f64) -> Run {
             "{} collisions, {} guarded (TC), largest overlap {:.1e} of σ",
             c.collisions,
             c.guarded,
-            eng.max_overlap()
+            eng.hard().unwrap().max_overlap()
         ),
     }
 }
@@ -677,7 +681,8 @@ velocity = {{ distribution = "gaussian", std = 1.0, zero_momentum = true }}
             dt,
             skin: built.run.skin,
         },
-    );
+    )
+    .expect("a valid engine");
     let density = n_spheres as f64 / eng.domain().volume();
     let (equilibrate, measure, sample) = (5.0, 50.0, 0.05);
     eng.advance_to(equilibrate);
@@ -690,7 +695,7 @@ velocity = {{ distribution = "gaussian", std = 1.0, zero_momentum = true }}
         for _ in 0..steps {
             eng.step();
             if on_stride(eng.step_count(), every) {
-                let p = PressureTensor::soft(&eng).total();
+                let p = PressureTensor::of(&mut eng).total();
                 let pressure = (0..3).map(|i| entry(&p, i, i)).sum::<f64>() / 3.0;
                 let t = Temperature::measure(eng.particles(), eng.domain()).translational;
                 z_sum += pressure / (density * t);

@@ -147,7 +147,8 @@ fn sphere_wall_impact_sees_the_wall_as_infinite_mass_and_radius() {
             dt: theory / 2000.0,
             skin: 0.1 * d,
         },
-    );
+    )
+    .expect("a valid engine");
     let tc = run_impact(
         &mut eng,
         |e| e.particles().radius[0] - e.particles().pos[0].z,

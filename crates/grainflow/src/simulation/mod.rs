@@ -100,21 +100,26 @@ pub struct Schedule {
     pub seed: u64,
 }
 
-impl Schedule {
-    /// A run to `end_time` with a thermo row every `thermo_every` (`None`: no rows),
-    /// sampling as the engine needs it: with every row (soft), every `thermo_every`
-    /// (event engine).
-    pub fn new(engine: &dyn Engine, end_time: f64, thermo_every: Option<f64>) -> Self {
-        let sampling = match (engine.name(), thermo_every) {
-            ("hard", Some(every)) => Sampling::Interval(every),
-            _ => Sampling::ThermoRows { average_every: 0 },
-        };
+impl Default for Schedule {
+    /// No thermo rows, no samples, no end: a simulation driven step by step.
+    fn default() -> Self {
         Schedule {
-            end_time,
+            end_time: f64::INFINITY,
             until_steady: None,
-            thermo: Trigger::every(thermo_every),
-            sampling,
+            thermo: Trigger::every(None),
+            sampling: Sampling::ThermoRows { average_every: 0 },
             seed: 0,
+        }
+    }
+}
+
+impl Schedule {
+    /// No thermo rows, no end: samples every `interval` of simulated time (for scripts
+    /// and tests that drive the simulation step by step).
+    pub fn sampled_every(interval: f64) -> Self {
+        Schedule {
+            sampling: Sampling::Interval(interval),
+            ..Schedule::default()
         }
     }
 }
@@ -235,9 +240,31 @@ impl Simulation {
         self.engine.get()
     }
 
+    /// The engine behind the common interface, mutably. Advancing it directly bypasses
+    /// the simulation's thermo rows and samples.
+    pub fn engine_mut(&mut self) -> &mut dyn Engine {
+        self.engine.get_mut()
+    }
+
     /// The engine, by kind (for what only one engine offers).
     pub fn engine_state(&self) -> &EngineState {
         &self.engine
+    }
+
+    /// The soft engine, if that is what runs.
+    pub fn soft(&self) -> Option<&SoftEngine> {
+        match &self.engine {
+            EngineState::Soft(e) => Some(e),
+            EngineState::Hard(_) => None,
+        }
+    }
+
+    /// The event engine, if that is what runs.
+    pub fn hard(&self) -> Option<&HardEngine> {
+        match &self.engine {
+            EngineState::Hard(e) => Some(e),
+            EngineState::Soft(_) => None,
+        }
     }
 
     /// The schedule.
@@ -291,6 +318,12 @@ impl Simulation {
     /// Block averages of all samples taken so far.
     pub fn averages(&self) -> Averages {
         Averages::of(&self.samples)
+    }
+
+    /// Block averages of the samples whose spans start at or after time `from`.
+    pub fn averages_since(&self, from: f64) -> Averages {
+        let k = self.samples.partition_point(|s| s.time - s.span < from);
+        Averages::of(&self.samples[k..])
     }
 
     /// The thermo rows so far.

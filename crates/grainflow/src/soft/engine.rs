@@ -68,9 +68,11 @@ pub struct SoftEngine {
     streaming_approach: f64,
     rebuilds: u64,
     rebuild_requested: bool,
-    #[serde(skip)]
+    /// The last evaluation's forces, kept in a checkpoint (sparsely: the touching
+    /// contacts' forces) so a loaded engine measures what the running one did.
+    #[serde(with = "touching_forces")]
     pair_slots: Vec<ContactSlot>,
-    #[serde(skip)]
+    #[serde(with = "touching_forces")]
     wall_slots: Vec<ContactSlot>,
     /// Pairs whose slot or history may be non-zero (see [`forces::pair_forces`]); all set
     /// after a rebuild or a checkpoint load, when the slots are not yet trustworthy.
@@ -309,7 +311,12 @@ impl SoftEngine {
         self.streaming_approach = 0.0;
         self.rebuilds += 1;
         self.rebuild_requested = false;
+        // The forces of the edited state, evaluated on copies: an evaluation without time
+        // passing still rounds a history (a spring re-projected onto its tangent plane),
+        // and the edit must leave every carried history exactly as it was.
+        let (pairs, walls) = (self.history.clone(), self.wall_history.clone());
         self.compute_forces(0.0);
+        (self.history, self.wall_history) = (pairs, walls);
     }
 
     /// Evaluates all contact forces; `dt` is the step over which histories advance, and
@@ -641,4 +648,35 @@ fn check_spheres(
         }
     }
     Ok(())
+}
+
+/// Contact slots in a checkpoint: their count and the (index, force) of those carrying a
+/// force. The torques are not kept: the next step recomputes every slot before reading them.
+mod touching_forces {
+    use super::ContactSlot;
+    use glam::DVec3;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(slots: &[ContactSlot], s: S) -> Result<S::Ok, S::Error> {
+        let touching: Vec<(u32, DVec3)> = slots
+            .iter()
+            .enumerate()
+            .filter(|(_, slot)| slot.force != DVec3::ZERO)
+            .map(|(k, slot)| (k as u32, slot.force))
+            .collect();
+        (slots.len() as u64, touching).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<ContactSlot>, D::Error> {
+        let (len, touching) = <(u64, Vec<(u32, DVec3)>)>::deserialize(d)?;
+        let len = usize::try_from(len).map_err(serde::de::Error::custom)?;
+        let mut slots = vec![ContactSlot::default(); len];
+        for (k, force) in touching {
+            let slot = slots
+                .get_mut(k as usize)
+                .ok_or_else(|| serde::de::Error::custom("contact slot index out of range"))?;
+            slot.force = force;
+        }
+        Ok(slots)
+    }
 }

@@ -65,6 +65,7 @@ pub fn lattice_gas(n: usize, a: f64, v: f64, seed: u64) -> (Particles, Domain) {
 /// A soft engine with one law for every pair.
 pub fn engine(p: Particles, d: Domain, law: ContactLaw, dt: f64, skin: f64) -> SoftEngine {
     SoftEngine::new(p, d, PairTable::uniform(1, law), SoftSettings { dt, skin })
+        .expect("a valid test engine")
 }
 
 /// Steps until the contact between spheres 0 and 1 (or sphere 0 and wall 0) has ended,
