@@ -17,4 +17,4 @@ pub mod study;
 
 pub use collide::{Collider, Outcome, Partner, TracePoint};
 pub use drive::{dissipated_energy, drive_normal, drive_tangential, piecewise_linear, CurvePoint};
-pub use study::{Experiment, Prepared, Study, Sweep};
+pub use study::{Experiment, Prepared, Study};
