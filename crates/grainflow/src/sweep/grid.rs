@@ -6,6 +6,7 @@ use super::schema::{StudySpec, Vary};
 use super::values::set;
 use crate::error::{Error, Result};
 use crate::scenario::Scenario;
+use crate::toml_file;
 use std::path::{Path, PathBuf};
 
 /// A checked `[[vary]]` table: one factor of the grid.
@@ -37,23 +38,14 @@ pub struct Study {
 impl Study {
     /// Reads the study at `path` and its base scenario, expands the grid and checks every key.
     pub fn load(path: &Path) -> Result<Study> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        Study::parse(&text, path)
+        Study::parse(&toml_file::read_text(path)?, path)
     }
 
     /// Like [`Study::load`] with the study's text given.
     pub fn parse(text: &str, path: &Path) -> Result<Study> {
-        let spec: StudySpec = toml::from_str(text).map_err(|e| Error::Parse {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+        let spec: StudySpec = toml_file::parse(text, path)?;
         let base_path = path.parent().unwrap_or(Path::new("")).join(&spec.base);
-        let base_text =
-            std::fs::read_to_string(&base_path).map_err(|e| Error::io(&base_path, e))?;
-        let base: toml::Table = toml::from_str(&base_text).map_err(|e| Error::Parse {
-            path: base_path.clone(),
-            message: e.to_string(),
-        })?;
+        let base: toml::Table = toml_file::read(&base_path)?;
         if spec.vary.is_empty() {
             return Err(invalid(path, "vary", "[]", "at least one [[vary]] table"));
         }

@@ -1,10 +1,11 @@
 //! The laboratory study file as written.
 
 use crate::contact::spec::{NormalSpec, TangentialSpec};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::lab::collide::Partner;
 use crate::material::Material;
 use crate::sweep::Steps;
+use crate::toml_file;
 use serde::Deserialize;
 use std::path::Path;
 
@@ -98,15 +99,11 @@ fn default_loop_steps() -> usize {
 impl Study {
     /// Parses a study from TOML text; `path` names the file in errors.
     pub fn parse(text: &str, path: &Path) -> Result<Study> {
-        toml::from_str(text).map_err(|e| Error::Parse {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })
+        toml_file::parse(text, path)
     }
 
     /// Reads and parses a study file.
     pub fn read(path: &Path) -> Result<Study> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        Study::parse(&text, path)
+        toml_file::read(path)
     }
 }
