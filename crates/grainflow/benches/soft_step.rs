@@ -7,6 +7,7 @@ use grainflow::contact::normal::linear::Damping;
 use grainflow::contact::normal::LinearSpringDashpot;
 use grainflow::contact::tangential::CoulombSpring;
 use grainflow::contact::{ContactLaw, NormalModel, PairTable, TangentialModel};
+use grainflow::scenario::{Lattice, LatticeKind};
 use grainflow::soft::{SoftEngine, SoftSettings};
 use grainflow::{Domain, Particles};
 use rand::SeedableRng;
@@ -19,18 +20,13 @@ fn gas(n: usize) -> SoftEngine {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4321);
     let normal = Normal::new(0.0, 1.0).unwrap();
     let mut p = Particles::default();
-    for k in 0..n {
-        for j in 0..n {
-            for i in 0..n {
-                let x = (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * a;
-                let v = DVec3::new(
-                    normal.sample(&mut rng),
-                    normal.sample(&mut rng),
-                    normal.sample(&mut rng),
-                );
-                p.push(x, v, 0.5, 6.0 / std::f64::consts::PI, 0);
-            }
-        }
+    for x in Lattice::cube(LatticeKind::Sc, n, a).points() {
+        let v = DVec3::new(
+            normal.sample(&mut rng),
+            normal.sample(&mut rng),
+            normal.sample(&mut rng),
+        );
+        p.push(x, v, 0.5, 6.0 / std::f64::consts::PI, 0);
     }
     let law = ContactLaw {
         normal: NormalModel::Linear(LinearSpringDashpot {

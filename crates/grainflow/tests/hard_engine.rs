@@ -5,6 +5,7 @@ use glam::DVec3;
 use grainflow::hard::bench::simple_cubic;
 use grainflow::hard::config::{CollapseKind, HardConfig};
 use grainflow::hard::HardEngine;
+use grainflow::scenario::{Lattice, LatticeKind};
 use grainflow::{Domain, Engine, Particles};
 
 /// Overlap tolerance (fraction of the contact distance): round-off only.
@@ -323,36 +324,23 @@ fn fcc_trap_under_shear_reaches_strain_3() {
         shear_rate: 1.0,
         offset: 0.0,
     });
-    let basis = [
-        DVec3::ZERO,
-        DVec3::new(0.5, 0.5, 0.0),
-        DVec3::new(0.5, 0.0, 0.5),
-        DVec3::new(0.0, 0.5, 0.5),
-    ];
     let mut p = Particles::default();
     let mut k = 0u32;
-    for z in 0..cells {
-        for y in 0..cells {
-            for x in 0..cells {
-                for b in basis {
-                    let pos = a * (DVec3::new(x as f64, y as f64, z as f64) + b + 0.25);
-                    // Small deterministic thermal part on top of the shear profile.
-                    k = k.wrapping_mul(1_103_515_245).wrapping_add(12_345);
-                    let c = DVec3::new(
-                        (k % 1000) as f64 / 1000.0 - 0.5,
-                        ((k / 1000) % 1000) as f64 / 1000.0 - 0.5,
-                        ((k / 1_000_000) % 1000) as f64 / 1000.0 - 0.5,
-                    );
-                    p.push(
-                        pos,
-                        c + d.streaming_velocity(pos),
-                        0.5,
-                        6.0 / std::f64::consts::PI,
-                        0,
-                    );
-                }
-            }
-        }
+    for pos in Lattice::cube(LatticeKind::Fcc, cells, a).points() {
+        // Small deterministic thermal part on top of the shear profile.
+        k = k.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+        let c = DVec3::new(
+            (k % 1000) as f64 / 1000.0 - 0.5,
+            ((k / 1000) % 1000) as f64 / 1000.0 - 0.5,
+            ((k / 1_000_000) % 1000) as f64 / 1000.0 - 0.5,
+        );
+        p.push(
+            pos,
+            c + d.streaming_velocity(pos),
+            0.5,
+            6.0 / std::f64::consts::PI,
+            0,
+        );
     }
     let drift = p.momentum() / p.total_mass();
     for v in &mut p.vel {

@@ -12,6 +12,7 @@ use serde::{Deserialize, Serialize};
 use super::config::{CollapseKind, HardConfig};
 use super::engine::HardEngine;
 use crate::domain::LeesEdwards;
+use crate::scenario::{Lattice, LatticeKind};
 use crate::{Domain, Particles};
 
 /// `side`³ spheres of diameter 1 and mass 1 (ρ_s = 6/π) on a simple cubic lattice at solid
@@ -37,18 +38,13 @@ pub fn simple_cubic(
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let normal = Normal::new(0.0, sd).expect("finite standard deviation");
     let mut p = Particles::default();
-    for k in 0..side {
-        for j in 0..side {
-            for i in 0..side {
-                let x = a * (DVec3::new(i as f64, j as f64, k as f64) + 0.5);
-                let v = DVec3::new(
-                    normal.sample(&mut rng),
-                    normal.sample(&mut rng),
-                    normal.sample(&mut rng),
-                );
-                p.push(x, v, 0.5, 6.0 / std::f64::consts::PI, 0);
-            }
-        }
+    for x in Lattice::cube(LatticeKind::Sc, side, a).points() {
+        let v = DVec3::new(
+            normal.sample(&mut rng),
+            normal.sample(&mut rng),
+            normal.sample(&mut rng),
+        );
+        p.push(x, v, 0.5, 6.0 / std::f64::consts::PI, 0);
     }
     let drift = p.momentum() / p.total_mass();
     for i in 0..p.len() {

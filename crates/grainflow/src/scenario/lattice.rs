@@ -1,6 +1,9 @@
-//! Cubic lattices filling a region: simple cubic (sc) and face-centred cubic (fcc).
+//! Cubic lattices: simple cubic (sc) and face-centred cubic (fcc), the one builder of
+//! lattice starts (scenario `[[particles]] kind = "lattice"`, the hard-sphere benchmarks'
+//! simple-cubic start, the tests' and benchmarks' lattice gases).
 //!
-//! A region of edge L_i holds n_i = max(1, round(L_i / a)) cells along axis i, and the cell
+//! [`Lattice::cube`] lays `n`³ cells of a given edge from the origin. [`Lattice::fit`]
+//! fills a region: a region of edge L_i holds n_i = max(1, round(L_i / a)) cells along axis i, and the cell
 //! edge along that axis becomes L_i / n_i, so that the lattice fills the region exactly
 //! and tiles a periodic box without a seam; the requested edge a is a target that is met
 //! to within half a cell over the region (to round-off when L_i is a multiple of a).
@@ -49,7 +52,7 @@ impl LatticeKind {
     }
 }
 
-/// A lattice laid out in a region.
+/// A lattice laid out in a region: built by [`Lattice::fit`] or [`Lattice::cube`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Lattice {
     /// Lattice type.
@@ -75,6 +78,17 @@ impl Lattice {
             origin: region.lo,
             cells,
             cell,
+        }
+    }
+
+    /// `n`³ cells of edge `edge` from the origin, filling the cube [0, n·edge]³; its points
+    /// are edge·(i + b) exactly, for cell corner i and basis point b.
+    pub fn cube(kind: LatticeKind, n: usize, edge: f64) -> Lattice {
+        Lattice {
+            kind,
+            origin: DVec3::ZERO,
+            cells: [n; 3],
+            cell: DVec3::splat(edge),
         }
     }
 

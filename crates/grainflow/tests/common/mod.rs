@@ -1,11 +1,12 @@
 //! Shared set-ups for the soft-engine tests.
 #![allow(dead_code)]
 
-use glam::DVec3;
+use glam::{DVec3, Vec3Swizzles};
 use grainflow::contact::normal::linear::{damping_ratio_for_restitution, Damping};
 use grainflow::contact::normal::LinearSpringDashpot;
 use grainflow::contact::tangential::CoulombSpring;
 use grainflow::contact::{ContactLaw, NormalModel, PairTable, TangentialModel};
+use grainflow::scenario::{Lattice, LatticeKind};
 use grainflow::soft::{SoftEngine, SoftSettings};
 use grainflow::{Domain, Particles};
 use rand::{Rng, SeedableRng};
@@ -39,23 +40,19 @@ pub fn lattice_gas(n: usize, a: f64, v: f64, seed: u64) -> (Particles, Domain) {
     let l = n as f64 * a;
     let domain = Domain::new(DVec3::ZERO, DVec3::splat(l), [true; 3], 0);
     let mut p = Particles::default();
-    for i in 0..n {
-        for j in 0..n {
-            for k in 0..n {
-                let x = (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * a;
-                let vel = DVec3::new(
-                    rng.gen_range(-1.0..1.0),
-                    rng.gen_range(-1.0..1.0),
-                    rng.gen_range(-1.0..1.0),
-                ) * v;
-                p.push(x, vel, 0.5, UNIT_DENSITY, 0);
-                *p.omega.last_mut().unwrap() = DVec3::new(
-                    rng.gen_range(-1.0..1.0),
-                    rng.gen_range(-1.0..1.0),
-                    rng.gen_range(-1.0..1.0),
-                ) * v;
-            }
-        }
+    // z fastest: the sc points (x fastest) with x and z swapped.
+    for x in Lattice::cube(LatticeKind::Sc, n, a).points() {
+        let vel = DVec3::new(
+            rng.gen_range(-1.0..1.0),
+            rng.gen_range(-1.0..1.0),
+            rng.gen_range(-1.0..1.0),
+        ) * v;
+        p.push(x.zyx(), vel, 0.5, UNIT_DENSITY, 0);
+        *p.omega.last_mut().unwrap() = DVec3::new(
+            rng.gen_range(-1.0..1.0),
+            rng.gen_range(-1.0..1.0),
+            rng.gen_range(-1.0..1.0),
+        ) * v;
     }
     let mean = p.momentum() / p.total_mass();
     p.vel.iter_mut().for_each(|u| *u -= mean);
