@@ -19,7 +19,7 @@ pub mod run;
 pub mod scenario;
 pub mod soft;
 pub mod sweep;
-pub mod toml_file;
+pub(crate) mod toml_file;
 
 pub use domain::Domain;
 pub use engine::Engine;

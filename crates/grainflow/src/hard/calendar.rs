@@ -91,7 +91,7 @@ impl Calendar {
     }
 
     /// The pending event of sphere `i`.
-    #[inline]
+    #[cfg(test)]
     pub fn event(&self, i: usize) -> Event {
         self.events[i]
     }

@@ -3,17 +3,17 @@
 //! Rigid spheres fly on straight lines (parabolas under gravity) between instantaneous
 //! collisions, which a collision operator ([`operator`]) resolves. The engine
 //! ([`engine::HardEngine`]) jumps from event to event: pair collisions, wall collisions and
-//! cell crossings, predicted exactly ([`predict`]) over cell lists ([`cells`]) and kept in
-//! a calendar ([`calendar`]); [`measure`] samples stresses and temperatures by time.
+//! cell crossings, predicted exactly (`predict`) over cell lists (`cells`) and kept in
+//! a calendar (`calendar`); [`measure`] samples stresses and temperatures by time.
 
 pub mod bench;
-pub mod calendar;
-pub mod cells;
+pub(crate) mod calendar;
+pub(crate) mod cells;
 pub mod config;
 pub mod engine;
 pub mod measure;
 pub mod operator;
-pub mod predict;
+pub(crate) mod predict;
 
 pub use config::HardConfig;
 pub use engine::HardEngine;

@@ -137,11 +137,6 @@ impl CellGrid {
     pub fn len(&self) -> usize {
         self.start.len() - 1
     }
-
-    /// True when the grid has no cells (never, once built).
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
 }
 
 fn wrap_index(i: i64, n: usize, periodic: bool) -> Option<usize> {

@@ -114,17 +114,13 @@ impl VerletList {
         self.second.len()
     }
 
-    /// True when no pair is in range.
-    pub fn is_empty(&self) -> bool {
-        self.second.is_empty()
-    }
-
     /// Pairs whose first particle is `i`.
     pub fn row_of(&self, i: usize) -> std::ops::Range<usize> {
         self.row[i] as usize..self.row[i + 1] as usize
     }
 
     /// Pair numbers whose second particle is `j`.
+    #[cfg(test)]
     pub fn reverse_of(&self, j: usize) -> &[u32] {
         &self.rev_pair[self.rev_row[j] as usize..self.rev_row[j + 1] as usize]
     }
