@@ -9,20 +9,18 @@ use grainflow::Error;
 use std::path::Path;
 
 const COLLIDE: &str = include_str!("../../../examples/collide/fig25-3_restitution.toml");
-const BASE: &str = include_str!("../../../examples/studies/head-on-linear.toml");
+const SWEEP: &str = include_str!("../../../examples/studies/restitution.toml");
 
-const SWEEP: &str = r#"base = "head-on-linear.toml"
-[[vary]]
-key = "interactions.0.normal.restitution"
-values = [0.5, 0.9]
-[[results]]
-name = "KE"
-path = "kinetic_energy"
-[[plots]]
-x = "interactions.0.normal.restitution"
-y = ["KE"]
-seires = "KE"
-"#;
+/// `examples/studies/restitution.toml` with `from` replaced by `to` (once).
+fn sweep_with(from: &str, to: &str) -> String {
+    assert!(SWEEP.contains(from), "{from}");
+    SWEEP.replacen(from, to, 1)
+}
+
+/// The 1-based line of the first `needle` in `text`.
+fn line_of(text: &str, needle: &str) -> usize {
+    1 + text[..text.find(needle).unwrap()].matches('\n').count()
+}
 
 /// The message of a parse error, after checking that it is one.
 fn parse_message(result: grainflow::Result<impl std::fmt::Debug>) -> String {
@@ -32,11 +30,10 @@ fn parse_message(result: grainflow::Result<impl std::fmt::Debug>) -> String {
     }
 }
 
-/// Parses `text` as a sweep study in a folder holding its base scenario.
+/// Parses `text` as a sweep study in `examples/studies/`, beside its base scenario.
 fn sweep(text: &str) -> grainflow::Result<SweepStudy> {
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("head-on-linear.toml"), BASE).unwrap();
-    SweepStudy::parse(text, &dir.path().join("study.toml"))
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/studies");
+    SweepStudy::parse(text, &dir.join("study.toml"))
 }
 
 #[test]
@@ -58,18 +55,28 @@ fn a_bad_key_in_a_collide_file_names_its_key_path_line_and_column() {
 }
 
 #[test]
-fn a_bad_key_in_a_sweep_study_names_its_key_path_line_and_column() {
-    let message = parse_message(sweep(SWEEP));
-    assert!(message.starts_with("line 11, column 1,"), "{message}");
-    assert!(message.contains("in `plots[0].seires`"), "{message}");
-    assert!(message.contains("unknown field `seires`"), "{message}");
-}
-
-#[test]
-fn a_wrong_type_in_a_sweep_study_names_its_key_path() {
-    let message = parse_message(sweep(&SWEEP.replace("seires = \"KE\"", "series = 3")));
-    assert!(message.starts_with("line 11, column 10,"), "{message}");
-    assert!(message.contains("in `plots[0].series`"), "{message}");
+fn a_bad_key_or_type_in_a_sweep_study_names_its_key_path_line_and_column() {
+    let cases = [
+        (
+            "seires = 1",
+            "column 1,",
+            "in `plots[0].seires`: unknown field `seires`",
+        ),
+        (
+            "series = 3",
+            "column 10,",
+            "in `plots[0].series`: a name or a list of names",
+        ),
+    ];
+    for (bad, column, what) in cases {
+        let text = sweep_with("y = [", &format!("{bad}\ny = ["));
+        let line = line_of(&text, bad);
+        let message = parse_message(sweep(&text));
+        assert!(
+            message.starts_with(&format!("line {line}, {column} {what}")),
+            "{message}"
+        );
+    }
 }
 
 #[test]
@@ -96,7 +103,7 @@ fn a_megabyte_line_in_a_bad_file_gives_a_short_message() {
         // An unknown key a megabyte long.
         (
             "sweep",
-            parse_message(sweep(&SWEEP.replace("seires", &huge))),
+            parse_message(sweep(&sweep_with("y = [", &format!("{huge} = 1\ny = [")))),
         ),
         (
             "scenario",
