@@ -20,6 +20,7 @@ pub mod scenario;
 pub mod simulation;
 pub mod soft;
 pub mod sweep;
+pub(crate) mod toml_file;
 
 pub use domain::Domain;
 pub use engine::Engine;
