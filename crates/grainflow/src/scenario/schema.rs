@@ -45,6 +45,14 @@ pub enum EngineKind {
     Hard,
 }
 
+impl EngineKind {
+    /// Whether the engine advances in time steps: the soft engine does, the event-driven
+    /// engine has none, so `steps` and the `…_every` keys are for the soft engine only.
+    pub fn has_steps(self) -> bool {
+        self == EngineKind::Soft
+    }
+}
+
 /// `[run]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -88,41 +88,10 @@ impl RunSpec {
         max_diameter: f64,
         automatic_timestep: impl FnOnce() -> Result<f64, InvalidParameter>,
     ) -> Result<RunSettings, InvalidParameter> {
-        let timestep = match (self.engine, &self.timestep) {
-            (_, Some(TimestepSpec::Named(name))) if name != "auto" => {
-                return Err(InvalidParameter::new(
-                    "timestep",
-                    format!("\"{name}\""),
-                    "a number > 0 or \"auto\"",
-                ))
-            }
-            (EngineKind::Soft, Some(TimestepSpec::Fixed(dt))) => {
-                check_range("timestep", *dt, Range::Positive)?
-            }
-            (EngineKind::Soft, Some(TimestepSpec::Named(_))) => automatic_timestep()?,
-            (EngineKind::Soft, None) => {
-                return Err(InvalidParameter::new(
-                    "timestep",
-                    "(missing)",
-                    "the soft engine needs a time step > 0 or \"auto\"",
-                ))
-            }
-            (EngineKind::Hard, Some(TimestepSpec::Fixed(dt))) => {
-                return Err(InvalidParameter::new(
-                    "timestep",
-                    *dt,
-                    "only for the soft engine; the event-driven engine has no time step",
-                ))
-            }
-            (EngineKind::Hard, _) => 0.0,
-        };
+        let timestep = self.timestep(automatic_timestep)?;
         let length = match (self.steps, self.time) {
-            (Some(n), None) if self.engine == EngineKind::Hard => {
-                return Err(InvalidParameter::new(
-                    "steps",
-                    n,
-                    "the event-driven engine has no steps: give `time`",
-                ))
+            (Some(n), None) if !self.engine.has_steps() => {
+                return Err(no_steps("steps", n, "give `time`"))
             }
             (Some(0), None) => return Err(InvalidParameter::new("steps", 0, "must be ≥ 1")),
             (Some(n), None) => RunLength::Steps(n),
@@ -174,6 +143,45 @@ impl RunSpec {
             until_steady,
         })
     }
+
+    /// `timestep`: a number or `"auto"` for the soft engine, which needs one; `"auto"` or
+    /// nothing for the event-driven engine, which has none (0).
+    fn timestep(
+        &self,
+        automatic_timestep: impl FnOnce() -> Result<f64, InvalidParameter>,
+    ) -> Result<f64, InvalidParameter> {
+        match (self.engine, &self.timestep) {
+            (_, Some(TimestepSpec::Named(name))) if name != "auto" => Err(InvalidParameter::new(
+                "timestep",
+                format!("\"{name}\""),
+                "a number > 0 or \"auto\"",
+            )),
+            (EngineKind::Soft, Some(TimestepSpec::Fixed(dt))) => {
+                check_range("timestep", *dt, Range::Positive)
+            }
+            (EngineKind::Soft, Some(TimestepSpec::Named(_))) => automatic_timestep(),
+            (EngineKind::Soft, None) => Err(InvalidParameter::new(
+                "timestep",
+                "(missing)",
+                "the soft engine needs a time step > 0 or \"auto\"",
+            )),
+            (EngineKind::Hard, Some(TimestepSpec::Fixed(dt))) => Err(InvalidParameter::new(
+                "timestep",
+                *dt,
+                "only for the soft engine; the event-driven engine has no time step",
+            )),
+            (EngineKind::Hard, _) => Ok(0.0),
+        }
+    }
+}
+
+/// The error for a count of steps `n` given to `key` of a run without steps.
+fn no_steps(key: &str, n: u64, instead: &str) -> InvalidParameter {
+    InvalidParameter::new(
+        key,
+        n,
+        format!("the event-driven engine has no steps: {instead}"),
+    )
 }
 
 /// One output's `…_every` / `…_interval` pair.
@@ -191,10 +199,10 @@ fn interval(
             format!("give at most one of `{name}_every` and `{name}_interval`"),
         )),
         (Some(0), None) => Ok(Interval::Off),
-        (Some(n), None) if engine == EngineKind::Hard => Err(InvalidParameter::new(
-            format!("{name}_every"),
+        (Some(n), None) if !engine.has_steps() => Err(no_steps(
+            &format!("{name}_every"),
             n,
-            format!("the event-driven engine has no steps: give `{name}_interval`"),
+            &format!("give `{name}_interval`"),
         )),
         (Some(n), None) => Ok(Interval::Steps(n)),
         (None, Some(t)) => {
@@ -246,13 +254,13 @@ impl OutputSpec {
                 "must be on with `run.until_steady`: the soft engine samples the stress with each thermo row",
             ));
         }
-        let sample_every = match (run.engine, self.sample_every) {
-            (EngineKind::Hard, Some(n)) if n > 0 => return Err(InvalidParameter::new(
+        let sample_every = match self.sample_every {
+            Some(n) if n > 0 && !run.engine.has_steps() => return Err(InvalidParameter::new(
                 "sample_every",
                 n,
                 "only for the soft engine; the event engine samples every `hard.sample_interval`",
             )),
-            (_, n) => n.unwrap_or(0),
+            n => n.unwrap_or(0),
         };
         Ok(OutputSettings {
             thermo_every,
