@@ -14,8 +14,8 @@ use crate::hard::HardEngine;
 use crate::io::vtk::PvdCollection;
 use crate::io::{checkpoint, dump, numbered_file_name, summary, thermo::ThermoTable, vtk};
 use crate::measure::{series, MeasurementSeries, Sample, SampleSum};
-use crate::scenario::{Built, EngineKind, Interval, SnapshotFormat};
-use crate::soft::{SoftEngine, SoftSettings};
+use crate::scenario::{Built, EngineSetup, Interval, SnapshotFormat};
+use crate::soft::SoftEngine;
 use crate::Engine;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -34,21 +34,18 @@ pub enum AnyEngine {
 impl AnyEngine {
     /// Builds the engine the scenario asks for.
     pub fn from_built(built: &Built) -> Result<Self> {
-        Ok(match built.run.engine {
-            EngineKind::Soft => AnyEngine::Soft(Box::new(SoftEngine::new(
+        Ok(match &built.engine {
+            EngineSetup::Soft { laws, settings } => AnyEngine::Soft(Box::new(SoftEngine::new(
                 built.particles.clone(),
                 built.domain.clone(),
-                built.laws.clone(),
-                SoftSettings {
-                    dt: built.run.timestep,
-                    skin: built.run.skin,
-                },
+                laws.clone(),
+                *settings,
             ))),
-            EngineKind::Hard => AnyEngine::Hard(Box::new(
+            EngineSetup::Hard(config) => AnyEngine::Hard(Box::new(
                 HardEngine::new(
                     built.particles.clone(),
                     built.domain.clone(),
-                    built.hard.clone(),
+                    config.clone(),
                 )
                 .map_err(|invalid| Error::Invalid {
                     path: built.source.clone(),

@@ -44,7 +44,7 @@
 use grainflow::hard::HardEngine;
 use grainflow::measure::stress::entry;
 use grainflow::measure::{block_average, BlockAverage, PressureTensor, Temperature};
-use grainflow::scenario::{Built, Scenario};
+use grainflow::scenario::{Built, EngineSetup, Scenario};
 use grainflow::soft::{SoftEngine, SoftSettings};
 use grainflow::{Domain, Engine, Particles};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -300,10 +300,13 @@ fn soft_run(k1: f64, offset0: f64) -> Run {
     let domain = with_offset(built.domain, offset0);
     let lx = domain.lengths().x;
     let volume = domain.volume();
+    let EngineSetup::Soft { laws, .. } = built.engine else {
+        panic!("a soft scenario")
+    };
     let mut eng = SoftEngine::new(
         built.particles,
         domain,
-        built.laws,
+        laws,
         SoftSettings {
             dt,
             skin: built.run.skin,
@@ -387,7 +390,10 @@ fn hard_run(offset0: f64) -> Run {
     let built = build(&shear_scenario("hard", 1.0, 0.0));
     let domain = with_offset(built.domain, offset0);
     let clock = Instant::now();
-    let mut eng = HardEngine::new(built.particles, domain, built.hard).unwrap();
+    let EngineSetup::Hard(config) = built.engine else {
+        panic!("a hard scenario")
+    };
+    let mut eng = HardEngine::new(built.particles, domain, config).unwrap();
     eng.advance_to((TRANSIENT + HARD_STRAIN) / RATE);
     let d = eng.domain().clone();
     let rows = eng
@@ -669,10 +675,13 @@ velocity = {{ distribution = "gaussian", std = 1.0, zero_momentum = true }}
     let n_spheres = built.particles.len();
     assert_eq!(n_spheres, 256);
     let clock = Instant::now();
+    let EngineSetup::Soft { laws, .. } = built.engine else {
+        panic!("a soft scenario")
+    };
     let mut eng = SoftEngine::new(
         built.particles,
         built.domain,
-        built.laws,
+        laws,
         SoftSettings {
             dt,
             skin: built.run.skin,

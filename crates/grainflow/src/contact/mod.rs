@@ -125,16 +125,18 @@ impl ContactLaw {
     }
 }
 
-/// The contact law of every pair of materials (symmetric), indexed by material number.
+/// A value for every pair of materials (symmetric), indexed by material number: the
+/// contact law of the soft engine (the default `L`), or the collision operator of the hard
+/// engine.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PairTable {
+pub struct PairTable<L = ContactLaw> {
     materials: usize,
-    laws: Vec<ContactLaw>,
+    laws: Vec<L>,
 }
 
-impl PairTable {
+impl<L: Clone> PairTable<L> {
     /// A table for `materials` materials with `law` for every pair.
-    pub fn uniform(materials: usize, law: ContactLaw) -> Self {
+    pub fn uniform(materials: usize, law: L) -> Self {
         PairTable {
             materials,
             laws: vec![law; materials * materials],
@@ -142,15 +144,15 @@ impl PairTable {
     }
 
     /// Sets the law of the pair (a, b) and (b, a).
-    pub fn set(&mut self, a: u16, b: u16, law: ContactLaw) {
+    pub fn set(&mut self, a: u16, b: u16, law: L) {
         let (a, b) = (a as usize, b as usize);
-        self.laws[a * self.materials + b] = law;
+        self.laws[a * self.materials + b] = law.clone();
         self.laws[b * self.materials + a] = law;
     }
 
     /// The law of the pair (a, b).
     #[inline]
-    pub fn get(&self, a: u16, b: u16) -> &ContactLaw {
+    pub fn get(&self, a: u16, b: u16) -> &L {
         &self.laws[a as usize * self.materials + b as usize]
     }
 

@@ -1,5 +1,9 @@
 //! The `[hard]` table of a scenario: collision operator and engine settings.
 //!
+//! The operator keys of `[hard]` give the default operator of every pair of materials,
+//! sphere–wall pairs included (through the wall's material); a `[[hard.pairs]]` entry
+//! gives one pair its own, its keys left out taking the `[hard]` values.
+//!
 //! ```toml
 //! [hard]
 //! operator = "walton"        # "smooth" | "lun_savage" | "walton"
@@ -13,11 +17,16 @@
 //! # collapse_speed = 1e-6    # v_min below which e = 1 (collapse = "low_speed")
 //! alarm_ratio = 100.0        # diagnostic: collision rate rise that raises an alarm
 //! sample_interval = 0.1      # time between measurement samples
+//!
+//! [[hard.pairs]]
+//! materials = ["glass", "steel"]
+//! restitution = 0.6          # and any other operator key: operator, friction, beta0, …
 //! ```
 
 use serde::{Deserialize, Serialize};
 
 use super::operator::{Beta0, Operator};
+use crate::contact::PairTable;
 use crate::error::{check_range, InvalidParameter, Range};
 
 /// Which collision operator the `[hard]` table selects (chapter §25.5).
@@ -65,6 +74,13 @@ pub struct HardConfig {
     pub beta0_table: Option<Vec<[f64; 2]>>,
     /// Fixed tangential restitution β, −1 ≤ β ≤ 1 (lun_savage).
     pub beta: f64,
+    /// `[[hard.pairs]]`: operators of particular pairs of materials, by name.
+    pub pairs: Vec<PairOperatorSpec>,
+    /// The operator of every pair of materials, by material index: resolved from the keys
+    /// above and `pairs` when a scenario is built (not a key of the file). `None`: the
+    /// default operator for every pair, and then `pairs` must be empty.
+    #[serde(skip)]
+    pub operators: Option<PairTable<Operator>>,
     /// Inelastic-collapse guard.
     pub collapse: CollapseKind,
     /// t_c of the TC model, ≥ 0.
@@ -87,6 +103,8 @@ impl Default for HardConfig {
             beta0: 0.0,
             beta0_table: None,
             beta: -1.0,
+            pairs: Vec::new(),
+            operators: None,
             collapse: CollapseKind::Tc,
             collapse_time: 1e-5,
             collapse_speed: 0.0,
@@ -127,12 +145,15 @@ impl HardConfig {
         }
     }
 
-    /// Checks every range; key names are relative to `[hard]`.
+    /// Checks every range, the operator keys of each `pairs` entry included; key names are
+    /// relative to `[hard]`.
     pub fn validate(&self) -> Result<(), InvalidParameter> {
-        check_range("restitution", self.restitution, Range::OpenClosed(0.0, 1.0))?;
-        check_range("friction", self.friction, Range::NonNegative)?;
-        check_range("beta0", self.beta0, Range::Closed(-1.0, 1.0))?;
-        check_range("beta", self.beta, Range::Closed(-1.0, 1.0))?;
+        self.validate_operator()?;
+        for (i, pair) in self.pairs.iter().enumerate() {
+            pair.over(self)
+                .validate_operator()
+                .map_err(|e| e.within(&format!("pairs[{i}]")))?;
+        }
         check_range("collapse_time", self.collapse_time, Range::NonNegative)?;
         check_range("collapse_speed", self.collapse_speed, Range::NonNegative)?;
         if self.alarm_ratio.is_nan() || self.alarm_ratio <= 1.0 {
@@ -143,13 +164,26 @@ impl HardConfig {
             ));
         }
         check_range("sample_interval", self.sample_interval, Range::Positive)?;
-        if self.collapse == CollapseKind::None && self.restitution < 1.0 {
+        let inelastic = std::iter::once(self.restitution)
+            .chain(self.pairs.iter().filter_map(|p| p.restitution))
+            .any(|e| e < 1.0);
+        if self.collapse == CollapseKind::None && inelastic {
             return Err(InvalidParameter::new(
                 "collapse",
                 "\"none\"",
-                "needs restitution = 1; inelastic spheres need \"tc\" or \"low_speed\"",
+                "needs restitution = 1 (in [hard] and every [[hard.pairs]]); inelastic spheres \
+                 need \"tc\" or \"low_speed\"",
             ));
         }
+        Ok(())
+    }
+
+    /// Checks the operator keys (e, μ, β0 or its table, β).
+    fn validate_operator(&self) -> Result<(), InvalidParameter> {
+        check_range("restitution", self.restitution, Range::OpenClosed(0.0, 1.0))?;
+        check_range("friction", self.friction, Range::NonNegative)?;
+        check_range("beta0", self.beta0, Range::Closed(-1.0, 1.0))?;
+        check_range("beta", self.beta, Range::Closed(-1.0, 1.0))?;
         if let Some(table) = &self.beta0_table {
             if table.is_empty() {
                 return Err(InvalidParameter::new(
@@ -181,7 +215,8 @@ impl HardConfig {
         Ok(())
     }
 
-    /// The collision operator these settings describe.
+    /// The default collision operator these settings describe (§25.5: smooth, Lun–Savage
+    /// 25.15–25.17, or Walton 25.18–25.24).
     pub fn operator(&self) -> Operator {
         let e = self.restitution;
         match self.operator {
@@ -195,6 +230,49 @@ impl HardConfig {
                     None => Beta0::Constant(self.beta0),
                 },
             },
+        }
+    }
+}
+
+/// One `[[hard.pairs]]` entry: the collision operator of one pair of materials. Each key
+/// left out takes the `[hard]` value; `beta0` and `beta0_table` count as one key (giving
+/// either replaces both).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PairOperatorSpec {
+    /// The two material names (a sphere material and a sphere or wall material).
+    pub materials: [String; 2],
+    /// Collision operator.
+    pub operator: Option<OperatorKind>,
+    /// Normal restitution e, 0 < e ≤ 1.
+    pub restitution: Option<f64>,
+    /// Sliding friction μ ≥ 0 (walton).
+    pub friction: Option<f64>,
+    /// Maximum tangential restitution β0, −1 ≤ β0 ≤ 1 (walton).
+    pub beta0: Option<f64>,
+    /// β0 over the incidence angle, as `[hard] beta0_table` (walton).
+    pub beta0_table: Option<Vec<[f64; 2]>>,
+    /// Fixed tangential restitution β, −1 ≤ β ≤ 1 (lun_savage).
+    pub beta: Option<f64>,
+}
+
+impl PairOperatorSpec {
+    /// The `[hard]` operator keys of `default` with this entry's in their place (the other
+    /// settings at their defaults): [`HardConfig::operator`] of the result is the pair's.
+    pub fn over(&self, default: &HardConfig) -> HardConfig {
+        let own_beta0 = self.beta0.is_some() || self.beta0_table.is_some();
+        HardConfig {
+            operator: self.operator.unwrap_or(default.operator),
+            restitution: self.restitution.unwrap_or(default.restitution),
+            friction: self.friction.unwrap_or(default.friction),
+            beta0: self.beta0.unwrap_or(default.beta0),
+            beta0_table: if own_beta0 {
+                self.beta0_table.clone()
+            } else {
+                default.beta0_table.clone()
+            },
+            beta: self.beta.unwrap_or(default.beta),
+            ..HardConfig::default()
         }
     }
 }

@@ -40,6 +40,7 @@ use super::config::{CollapseKind, HardConfig};
 use super::measure::{averages, Averages};
 use super::operator::{apply, Body, Contact, Operator};
 use super::predict::{fly, gap_closing_time, pair_time};
+use crate::contact::PairTable;
 use crate::error::InvalidParameter;
 use crate::measure::stress::outer;
 use crate::measure::{PressureTensor, Sample, Temperature};
@@ -69,6 +70,13 @@ impl Counters {
     pub fn events(&self) -> u64 {
         self.collisions + self.wall_collisions + self.cell_crossings + self.stale + self.horizons
     }
+}
+
+/// The other side of a collision: sphere `j` or wall `w`.
+#[derive(Clone, Copy)]
+enum Partner {
+    Sphere(usize),
+    Wall(usize),
 }
 
 /// A sphere's free flight since its last event: what the prediction loop reads.
@@ -115,7 +123,8 @@ pub struct HardEngine {
     particles: Particles,
     domain: Domain,
     config: HardConfig,
-    operator: Operator,
+    /// The collision operator of every pair of materials (walls through their material).
+    operators: PairTable<Operator>,
     time: f64,
     start_time: f64,
     offset0: f64,
@@ -135,13 +144,40 @@ pub struct HardEngine {
 
 impl HardEngine {
     /// An engine at time 0 for `particles` (positions inside the box, no overlaps) in
-    /// `domain` with the `[hard]` settings `config`.
+    /// `domain` with the `[hard]` settings `config`: its operator table
+    /// ([`HardConfig::operators`], which the engine takes out of the config it keeps), or
+    /// the default operator for every pair when it has none.
     pub fn new(
         particles: Particles,
         domain: Domain,
-        config: HardConfig,
+        mut config: HardConfig,
     ) -> Result<Self, InvalidParameter> {
         config.validate()?;
+        let used = particles
+            .material
+            .iter()
+            .chain(domain.walls.iter().map(|w| &w.material))
+            .max()
+            .map_or(1, |&m| m as usize + 1);
+        let operators = match config.operators.take() {
+            Some(table) if table.materials() >= used => table,
+            Some(table) => {
+                return Err(InvalidParameter::new(
+                    "pairs",
+                    format!("{} materials", table.materials()),
+                    format!("the operator table must cover the {used} materials in use"),
+                ))
+            }
+            None if config.pairs.is_empty() => PairTable::uniform(used, config.operator()),
+            None => {
+                return Err(InvalidParameter::new(
+                    "pairs",
+                    format!("{} entries", config.pairs.len()),
+                    "name their materials, which only building a scenario resolves: build \
+                     one, or set `operators`",
+                ))
+            }
+        };
         if domain.lees_edwards.is_some() && !(domain.periodic[0] && domain.periodic[1]) {
             return Err(InvalidParameter::new(
                 "domain.periodic",
@@ -174,7 +210,7 @@ impl HardEngine {
             f64::INFINITY
         };
         let mut engine = HardEngine {
-            operator: config.operator(),
+            operators,
             time: 0.0,
             start_time: 0.0,
             offset0: domain.lees_edwards.map_or(0.0, |le| le.offset),
@@ -429,8 +465,13 @@ impl HardEngine {
         self.calendar.set(i, ev);
     }
 
-    /// (e, β) for a collision of sphere `i` (and sphere `j`, if any) after the guard.
-    fn coefficients(&mut self, c: &Contact, i: usize, j: Option<usize>) -> (f64, f64) {
+    /// (e, β) for a collision of sphere `i` with `partner`: the operator of their pair of
+    /// materials, after the guard.
+    fn coefficients(&mut self, c: &Contact, i: usize, partner: Partner) -> (f64, f64) {
+        let (j, other) = match partner {
+            Partner::Sphere(j) => (Some(j), self.particles.material[j]),
+            Partner::Wall(w) => (None, self.domain.walls[w].material),
+        };
         let guarded = match self.config.collapse {
             CollapseKind::Tc => {
                 let recent =
@@ -440,7 +481,10 @@ impl HardEngine {
             CollapseKind::LowSpeed => c.v_n.abs() < self.config.collapse_speed,
             CollapseKind::None => false,
         };
-        let (e, beta) = self.operator.coefficients(c);
+        let (e, beta) = self
+            .operators
+            .get(self.particles.material[i], other)
+            .coefficients(c);
         if guarded {
             self.counters.guarded += 1;
             match self.config.collapse {
@@ -479,7 +523,7 @@ impl HardEngine {
         let mut b = self.body(j, s.image_velocity);
         let c = Contact::new(&a, &b, n);
         if c.v_n < 0.0 {
-            let (e, beta) = self.coefficients(&c, i, Some(j));
+            let (e, beta) = self.coefficients(&c, i, Partner::Sphere(j));
             let jb = c.impulse(e, beta);
             apply(&mut a, &mut b, n, jb);
             self.store(i, &a, DVec3::ZERO);
@@ -502,7 +546,7 @@ impl HardEngine {
         let mut wall = Body::wall();
         let c = Contact::new(&a, &wall, n);
         if c.v_n < 0.0 {
-            let (e, beta) = self.coefficients(&c, i, None);
+            let (e, beta) = self.coefficients(&c, i, Partner::Wall(w));
             apply(&mut a, &mut wall, n, c.impulse(e, beta));
             self.store(i, &a, DVec3::ZERO);
             self.counters.wall_collisions += 1;

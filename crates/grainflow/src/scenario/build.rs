@@ -1,5 +1,10 @@
 //! Scenario → initial state: materials, laws, box, particle sets, settings, checks.
 //!
+//! Each engine checks and uses its own section: the soft engine `[[interactions]]`
+//! (required), the hard engine `[hard]` with `[[hard.pairs]]`. The other engine's section is
+//! accepted and ignored, unchecked beyond its keys and types, like `timestep = "auto"` for
+//! the hard engine, so that one scenario can serve both engines.
+//!
 //! The particle sets are built in file order. Every random choice draws from ChaCha8
 //! seeded with `run.seed`, set `i` using stream 2i for positions and diameters and stream
 //! 2i + 1 for velocities, so that a set's spheres do not change when another set's
@@ -20,6 +25,7 @@ use crate::error::{check_range, InvalidParameter, Range};
 use crate::hard::config::HardConfig;
 use crate::material::Material;
 use crate::particles::Particles;
+use crate::soft::SoftSettings;
 use glam::DVec3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -31,18 +37,31 @@ pub struct Built {
     pub particles: Particles,
     /// The box, walls, gravity and Lees–Edwards images.
     pub domain: Domain,
-    /// Contact law of every pair of materials.
-    pub laws: PairTable,
     /// The material table that `Particles::material` and walls index.
     pub materials: Vec<Material>,
     /// `[run]`.
     pub run: RunSettings,
     /// `[output]`.
     pub output: OutputSettings,
-    /// `[hard]`.
-    pub hard: HardConfig,
+    /// What the chosen engine needs besides the state.
+    pub engine: EngineSetup,
     /// The file the scenario came from, for messages about it.
     pub source: std::path::PathBuf,
+}
+
+/// The chosen engine's own settings, checked.
+#[derive(Clone, Debug)]
+pub enum EngineSetup {
+    /// Time-driven soft spheres.
+    Soft {
+        /// Contact law of every pair of materials (`[[interactions]]`).
+        laws: PairTable,
+        /// Time step and Verlet skin (the same as `run.timestep`, `run.skin`).
+        settings: SoftSettings,
+    },
+    /// Event-driven hard spheres: `[hard]`, with the operator of every pair of materials
+    /// resolved ([`HardConfig::operators`]).
+    Hard(HardConfig),
 }
 
 /// A particle set checked and ready to place.
@@ -333,7 +352,10 @@ fn nominal_diameter(set: &Set) -> f64 {
 pub fn build(spec: &ScenarioSpec) -> Result<Built, InvalidParameter> {
     validate::check_materials(&spec.materials)?;
     let materials = spec.materials.clone();
-    let laws = laws::pair_table(&materials, &spec.interactions)?;
+    let laws = match spec.run.engine {
+        EngineKind::Soft => Some(laws::pair_table(&materials, &spec.interactions)?),
+        EngineKind::Hard => None,
+    };
     let domain = validate::domain(&spec.domain, &materials)?;
     if spec.particles.is_empty() {
         return Err(InvalidParameter::new(
@@ -369,26 +391,41 @@ pub fn build(spec: &ScenarioSpec) -> Result<Built, InvalidParameter> {
     let run = spec
         .run
         .settings(max_diameter, || {
-            timestep::automatic(&particles, &domain, &laws, &materials)
+            let laws = laws.as_ref().expect("only the soft engine has a time step");
+            timestep::automatic(&particles, &domain, laws, &materials)
         })
         .map_err(|e| e.within("run"))?;
     let output = spec.output.settings(&run).map_err(|e| e.within("output"))?;
     validate::periodic_lengths(&domain, max_diameter, run.skin)?;
-    if run.engine == EngineKind::Hard {
-        spec.hard.validate().map_err(|e| e.within("hard"))?;
-    }
-    if run.engine == EngineKind::Soft && !run.force_timestep {
-        timestep::check(run.timestep, &particles, &domain, &laws, &materials)
-            .map_err(|e| e.within("run"))?;
-    }
+    let engine = match laws {
+        Some(laws) => {
+            if !run.force_timestep {
+                timestep::check(run.timestep, &particles, &domain, &laws, &materials)
+                    .map_err(|e| e.within("run"))?;
+            }
+            let settings = SoftSettings {
+                dt: run.timestep,
+                skin: run.skin,
+            };
+            EngineSetup::Soft { laws, settings }
+        }
+        None => {
+            let hard = &spec.hard;
+            hard.validate().map_err(|e| e.within("hard"))?;
+            let operators = laws::operator_table(&materials, hard).map_err(|e| e.within("hard"))?;
+            EngineSetup::Hard(HardConfig {
+                operators: Some(operators),
+                ..hard.clone()
+            })
+        }
+    };
     Ok(Built {
         particles,
         domain,
-        laws,
         materials,
         run,
         output,
-        hard: spec.hard.clone(),
+        engine,
         source: std::path::PathBuf::new(),
     })
 }

@@ -50,7 +50,7 @@ mod timestep;
 mod validate;
 mod velocity;
 
-pub use build::Built;
+pub use build::{Built, EngineSetup};
 pub use diameter::{DiameterDistribution, DiameterSpec};
 pub use insert::TRIES_PER_SPHERE;
 pub use lattice::Lattice;
