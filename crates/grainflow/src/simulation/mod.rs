@@ -24,8 +24,8 @@ use crate::hard::HardEngine;
 use crate::io::checkpoint;
 use crate::io::thermo::ThermoTable;
 use crate::measure::{series, Averages, Sample, SampleSum};
-use crate::scenario::{Built, EngineKind, Interval};
-use crate::soft::{PairContact, SoftEngine, SoftSettings};
+use crate::scenario::{Built, EngineSetup, Interval};
+use crate::soft::{PairContact, SoftEngine};
 use crate::{Domain, Engine, Particles};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -178,19 +178,13 @@ impl Simulation {
             path: built.source.clone(),
             invalid,
         };
-        let engine: EngineState = match built.run.engine {
-            EngineKind::Soft => SoftEngine::new(
-                built.particles,
-                built.domain,
-                built.laws,
-                SoftSettings {
-                    dt,
-                    skin: built.run.skin,
-                },
-            )
-            .map_err(fail)?
-            .into(),
-            EngineKind::Hard => HardEngine::new(built.particles, built.domain, built.hard)
+        let engine: EngineState = match built.engine {
+            EngineSetup::Soft { laws, settings } => {
+                SoftEngine::new(built.particles, built.domain, laws, settings)
+                    .map_err(fail)?
+                    .into()
+            }
+            EngineSetup::Hard(config) => HardEngine::new(built.particles, built.domain, config)
                 .map_err(fail)?
                 .into(),
         };
