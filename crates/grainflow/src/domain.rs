@@ -1,4 +1,5 @@
-//! The simulation box: periodic axes, plane walls, gravity and Lees–Edwards shear.
+//! The simulation box: periodic axes, walls ([`crate::boundary`]), gravity and Lees–Edwards
+//! shear.
 //!
 //! The boundary condition is a value handed to whoever needs distances (after jax-md's
 //! `displacement`/`wrap` pair): both engines ask the [`Domain`] for the nearest-image
@@ -9,51 +10,9 @@
 //! +γ̇ L_y; a sphere leaving through the top face re-enters at the bottom with x reduced by
 //! the offset and v_x reduced by γ̇ L_y.
 
+use crate::boundary::{Plane, Wall};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
-
-/// Which face of the box along an axis a wall closes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum WallSide {
-    /// The face at `lo`; its normal into the box is +axis.
-    Lo,
-    /// The face at `hi`; its normal into the box is −axis.
-    Hi,
-}
-
-/// A plane wall closing one face of the box. Walls are contact partners of infinite mass
-/// and infinite radius, using the contact law of their material.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PlaneWall {
-    /// Axis normal to the wall (0 = x, 1 = y, 2 = z).
-    pub axis: usize,
-    /// Which face of the box the wall is.
-    pub side: WallSide,
-    /// Coordinate of the wall plane along `axis`.
-    pub position: f64,
-    /// Material index (into the scenario's material table).
-    pub material: u16,
-}
-
-impl PlaneWall {
-    /// Unit normal pointing from a sphere inside the box towards the wall.
-    pub fn outward_normal(&self) -> DVec3 {
-        let mut n = DVec3::ZERO;
-        n[self.axis] = match self.side {
-            WallSide::Lo => -1.0,
-            WallSide::Hi => 1.0,
-        };
-        n
-    }
-
-    /// Distance from point `x` to the wall plane (positive inside the box).
-    pub fn gap(&self, x: DVec3) -> f64 {
-        match self.side {
-            WallSide::Lo => x[self.axis] - self.position,
-            WallSide::Hi => self.position - x[self.axis],
-        }
-    }
-}
 
 /// Lees–Edwards sliding-brick images for simple shear in the x–y plane.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -152,8 +111,8 @@ pub struct Domain {
     pub hi: DVec3,
     /// Which axes wrap around.
     pub periodic: [bool; 3],
-    /// Walls on the faces of the non-periodic axes.
-    pub walls: Vec<PlaneWall>,
+    /// Walls: [`Domain::new`] puts a [`Plane`] on both faces of every non-periodic axis.
+    pub walls: Vec<Wall>,
     /// Gravitational acceleration.
     pub gravity: DVec3,
     /// Simple shear through sliding images (requires x and y periodic).
@@ -167,13 +126,11 @@ impl Domain {
         let mut walls = Vec::new();
         for axis in 0..3 {
             if !periodic[axis] {
-                for (side, position) in [(WallSide::Lo, lo[axis]), (WallSide::Hi, hi[axis])] {
-                    walls.push(PlaneWall {
-                        axis,
-                        side,
-                        position,
-                        material: wall_material,
-                    });
+                for (side, point) in [(-1.0, lo), (1.0, hi)] {
+                    // The normal into the box is minus the outward axis direction `side`.
+                    let mut outward = DVec3::ZERO;
+                    outward[axis] = side;
+                    walls.push(Wall::Plane(Plane::new(point, -outward, wall_material)));
                 }
             }
         }
@@ -360,7 +317,9 @@ mod tests {
     fn walls_on_closed_axes_only() {
         let d = Domain::new(DVec3::ZERO, DVec3::ONE, [true, true, false], 1);
         assert_eq!(d.walls.len(), 2);
-        assert_eq!(d.walls[0].outward_normal(), DVec3::new(0.0, 0.0, -1.0));
+        let c = d.walls[0].contact(DVec3::new(0.5, 0.5, 0.2), 0.25);
+        assert_eq!(c.normal, DVec3::new(0.0, 0.0, -1.0));
+        assert!((c.overlap - 0.05).abs() < 1e-12);
         assert!((d.walls[1].gap(DVec3::new(0.5, 0.5, 0.9)) - 0.1).abs() < 1e-12);
     }
 }

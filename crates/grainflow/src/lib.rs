@@ -5,6 +5,7 @@
 //! numbers in the docs are the chapter's. See `ARCHITECTURE.md` for the map of the crate.
 #![warn(missing_docs)]
 
+pub mod boundary;
 pub mod contact;
 pub mod domain;
 pub mod engine;

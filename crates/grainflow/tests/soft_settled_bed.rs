@@ -33,7 +33,7 @@ fn floor_force_equals_total_weight_once_settled() {
         .domain()
         .walls
         .iter()
-        .position(|w| w.axis == 2 && w.position == 0.0)
+        .position(|w| w.gap(DVec3::ZERO) == 0.0 && w.gap(DVec3::Z) == 1.0)
         .unwrap();
     eng.advance_to(60.0);
     let ke = eng.particles().kinetic_energy() / eng.particles().total_mass();

@@ -360,9 +360,8 @@ impl HardEngine {
             }
         }
         for (w, wall) in self.domain.walls.iter().enumerate() {
-            let n = wall.outward_normal();
             offer(
-                gap_closing_time(wall.gap(x) - r, v.dot(n), g.dot(n)),
+                wall.time_to_contact(x, v, r, g),
                 EventKind::Wall { wall: w as u32 },
             );
         }
@@ -497,9 +496,14 @@ impl HardEngine {
 
     fn wall_collision(&mut self, i: usize, w: usize) {
         self.sync(i);
-        let n = self.domain.walls[w].outward_normal();
+        let Flight { x, r, .. } = self.flight[i];
+        let contact = self.domain.walls[w].contact(x, r);
+        let n = contact.normal;
         let mut a = self.body(i, DVec3::ZERO);
-        let mut wall = Body::wall();
+        let mut wall = Body {
+            vel: contact.velocity,
+            ..Body::wall()
+        };
         let c = Contact::new(&a, &wall, n);
         if c.v_n < 0.0 {
             let (e, beta) = self.coefficients(&c, i, None);

@@ -85,13 +85,13 @@ pub fn shortest_contact_time(
         if let Some(wall) = domain.walls.first() {
             let pairs: Vec<(f64, f64)> = ea.iter().map(|&(r, m)| (m, r)).collect();
             let t = laws
-                .get(a as u16, wall.material)
+                .get(a as u16, wall.material())
                 .shortest_contact_time(&pairs, speed);
             consider(
                 t,
                 format!(
                     "{} sphere on a {} wall",
-                    materials[a].name, materials[wall.material as usize].name
+                    materials[a].name, materials[wall.material() as usize].name
                 ),
             );
         }

@@ -184,9 +184,7 @@ pub fn inside_walls(
                 key,
                 format!("sphere at {} of diameter {}", vector(x), 2.0 * radius),
                 format!(
-                    "crosses the wall at {} = {}; spheres must lie inside the box",
-                    ["x", "y", "z"][wall.axis],
-                    wall.position
+                    "crosses the wall at {wall}; spheres must lie inside the box"
                 ),
             ));
         }

@@ -358,8 +358,9 @@ impl SoftEngine {
             .enumerate()
             .filter(|(_, s)| s.force != DVec3::ZERO)
             .map(move |(k, s)| {
-                let wall = &self.domain.walls[k % nw];
-                let r = -wall.gap(pos[k / nw]) * wall.outward_normal();
+                let a = k / nw;
+                let c = self.domain.walls[k % nw].contact(pos[a], self.particles.radius[a]);
+                let r = -c.distance * c.normal;
                 // The slot holds the force on the wall; the sphere feels the opposite.
                 (r, -s.force)
             });
@@ -410,7 +411,7 @@ impl SoftEngine {
         let per_wall = (0..p.len() * nw).filter_map(|k| {
             let (a, w) = (k / nw, k % nw);
             let (kin, _) = forces::wall_kinematics(p, &self.domain, a, w, 0.0)?;
-            let law = self.laws.get(p.material[a], self.domain.walls[w].material);
+            let law = self.laws.get(p.material[a], self.domain.walls[w].material());
             Some((
                 law.elastic_energy(&kin, &self.wall_history[k]),
                 kin.overlap / (2.0 * p.radius[a]),

@@ -127,7 +127,8 @@ pub fn pair_forces(
 }
 
 /// Kinematics of sphere `a` against wall `w` (the wall is partner b: infinite mass and
-/// radius, at rest), with the lever arm from the centre, or `None` when apart.
+/// radius, moving with its surface velocity, see [`crate::boundary`]), with the lever arm
+/// from the centre, or `None` when apart.
 #[inline]
 pub fn wall_kinematics(
     p: &Particles,
@@ -136,14 +137,13 @@ pub fn wall_kinematics(
     w: usize,
     dt: f64,
 ) -> Option<(ContactKinematics, f64)> {
-    let wall = &domain.walls[w];
-    let gap = wall.gap(p.pos[a]);
-    let overlap = p.radius[a] - gap;
+    let c = domain.walls[w].contact(p.pos[a], p.radius[a]);
+    let (gap, overlap) = (c.distance, c.overlap);
     if overlap <= 0.0 {
         return None;
     }
-    let n = wall.outward_normal();
-    let v_rel = -p.vel[a] - (gap * p.omega[a]).cross(n);
+    let n = c.normal;
+    let v_rel = -(p.vel[a] - c.velocity) - (gap * p.omega[a]).cross(n);
     let vn = v_rel.dot(n);
     Some((
         ContactKinematics {
@@ -185,7 +185,7 @@ pub fn wall_forces(
                         *slot = ContactSlot::default();
                     }
                     Some((kin, lever)) => {
-                        let law = laws.get(p.material[a], domain.walls[w].material);
+                        let law = laws.get(p.material[a], domain.walls[w].material());
                         let f = law.force(&kin, hist).total(kin.normal);
                         *slot = ContactSlot {
                             force: f,
