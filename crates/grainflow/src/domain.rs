@@ -65,6 +65,23 @@ impl Images {
             image_velocity,
         }
     }
+
+    /// The event engine's candidates for a neighbour across a sheared y face, `wy` = ±1
+    /// image rows up: its separation `d` (y and z images already added) shifted by
+    /// wy × offset in x and rounded to the nearest x image, with the x repeats one period
+    /// either side, and the relative velocity `dv` plus the image's wy γ̇ L_y in x
+    /// (docs/conventions.md §2). Needs x periodic, as Lees–Edwards shear does.
+    #[inline]
+    pub fn sheared_repeats(&self, mut d: DVec3, mut dv: DVec3, wy: f64) -> ([DVec3; 3], DVec3) {
+        let lx = self.period.x;
+        d.x += wy * self.offset;
+        d.x -= (d.x / lx).round() * lx;
+        dv.x += wy * self.jump;
+        (
+            [-1.0, 0.0, 1.0].map(|k| d + DVec3::new(k * lx, 0.0, 0.0)),
+            dv,
+        )
+    }
 }
 
 /// The wrap rule of a [`Domain`] as a value a hot loop keeps in registers (see
@@ -219,6 +236,41 @@ impl Domain {
             length: self.lengths(),
             periodic: self.periodic,
             lees_edwards: self.lees_edwards,
+        }
+    }
+
+    /// Moves a sphere that leaves the box through the upper (`up`) or lower face of periodic
+    /// `axis` to the opposite face: x[axis] ∓= L. Through a sheared y face it also re-enters
+    /// shifted by ∓offset in x (brought back into [lo.x, hi.x)) with v_x ∓= γ̇ L_y
+    /// (docs/conventions.md §2), and the result is true (x.x changed).
+    pub fn wrap_through_face(&self, x: &mut DVec3, v: &mut DVec3, axis: usize, up: bool) -> bool {
+        let l = self.lengths();
+        let sign = if up { -1.0 } else { 1.0 };
+        x[axis] += sign * l[axis];
+        let (1, Some(le)) = (axis, self.lees_edwards) else {
+            return false;
+        };
+        x.x += sign * le.offset;
+        x.x -= ((x.x - self.lo.x) / l.x).floor() * l.x;
+        v.x += sign * le.shear_rate * l.y;
+        true
+    }
+
+    /// The x cell columns `lo..=hi` (unwrapped) that a cell stencil around column `ci`
+    /// reaches in the image row `crossing` rows away (+1 above the top face, −1 below the
+    /// bottom, 0 inside the box), for cells `width` wide in x: ci ± 1, except across a
+    /// sheared face, where the image of column m sits at m + crossing × offset/width and the
+    /// window widens by one column.
+    pub fn stencil_columns(&self, ci: usize, crossing: f64, width: f64) -> (i64, i64) {
+        match self.lees_edwards {
+            Some(le) if crossing != 0.0 => {
+                let shift = crossing * (le.offset / width);
+                (
+                    (ci as f64 - 1.0 - shift).floor() as i64,
+                    (ci as f64 + 1.0 - shift).floor() as i64 + 1,
+                )
+            }
+            _ => (ci as i64 - 1, ci as i64 + 1),
         }
     }
 

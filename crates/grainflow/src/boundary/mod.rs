@@ -9,9 +9,10 @@
 //! - [`Wall::contact`]: the [`WallContact`] of a sphere at x with radius R — distance from the
 //!   centre to the surface, overlap, unit normal from the sphere towards the wall, and the
 //!   wall's velocity at the contact point. The soft engine builds the contact kinematics from
-//!   it (normal and tangential relative velocity, eq. 25.7–25.9 with the wall as partner b);
-//!   the hard engine takes the normal and the wall's velocity for the collision operator
-//!   (eq. 25.21–25.27 with the wall as a body of infinite mass).
+//!   it for the normal and tangential laws (eq. 25.9–25.14, docs/contact-models.md) with the
+//!   wall as partner b; the hard engine takes the normal and the wall's velocity for the
+//!   collision operator (eq. 25.18–25.27, corrected as in docs/conventions.md §5) with the
+//!   wall as a body of infinite mass.
 //! - [`Wall::time_to_contact`]: when a sphere in flight under gravity first touches the wall,
 //!   for the hard engine's wall events (docs/hard-engine.md).
 //!

@@ -375,10 +375,7 @@ impl HardEngine {
             None => (f64::INFINITY, EventKind::Horizon),
         };
         let l = self.domain.lengths();
-        let (offset, jump) = self
-            .domain
-            .lees_edwards
-            .map_or((0.0, 0.0), |le| (le.offset, le.shear_rate * l.y));
+        let images = self.domain.images();
         self.cells.for_each_neighbour(c, layer, |j, image: Image| {
             if j == i {
                 return;
@@ -386,18 +383,15 @@ impl HardEngine {
             let fj = &self.flight[j];
             let (xj, vj) = fly(fj.x, fj.v, g, self.time - fj.t);
             let mut d = xj - x;
-            let mut dv = vj - v;
+            let dv = vj - v;
             d.y += f64::from(image.shift[1]) * l.y;
             d.z += f64::from(image.shift[2]) * l.z;
             let sigma = r + fj.r;
             let t = if image.sheared {
-                let wy = f64::from(image.shift[1]);
-                d.x += wy * offset;
-                d.x -= (d.x / l.x).round() * l.x;
-                dv.x += wy * jump;
-                [-1.0, 0.0, 1.0]
+                let (repeats, dv) = images.sheared_repeats(d, dv, f64::from(image.shift[1]));
+                repeats
                     .into_iter()
-                    .filter_map(|k| pair_time(d + DVec3::new(k * l.x, 0.0, 0.0), dv, sigma))
+                    .filter_map(|d| pair_time(d, dv, sigma))
                     .reduce(f64::min)
             } else {
                 d.x += f64::from(image.shift[0]) * l.x;
@@ -522,7 +516,6 @@ impl HardEngine {
         self.cells.remove(i);
         let mut c = self.cells.of[i];
         let n = self.cells.n[axis] as u32;
-        let l = self.domain.lengths();
         let f = &mut self.flight[i];
         let wrapped = if up { c[axis] + 1 == n } else { c[axis] == 0 };
         c[axis] = if up {
@@ -530,18 +523,9 @@ impl HardEngine {
         } else {
             (c[axis] + n - 1) % n
         };
-        if wrapped {
-            let sign = if up { -1.0 } else { 1.0 };
-            f.x[axis] += sign * l[axis];
-            if let (1, Some(le)) = (axis, self.domain.lees_edwards) {
-                // Leaving through the top re-enters at the bottom shifted back by the offset,
-                // with v_x reduced by γ̇ L_y (docs/conventions.md §2); the reverse through the bottom.
-                let x = &mut f.x.x;
-                *x += sign * le.offset;
-                *x -= ((*x - self.domain.lo.x) / l.x).floor() * l.x;
-                f.v.x += sign * le.shear_rate * l.y;
-                c[0] = self.cells.coordinate(*x, 0);
-            }
+        if wrapped && self.domain.wrap_through_face(&mut f.x, &mut f.v, axis, up) {
+            // Through a sheared face the sphere re-enters at another x.
+            c[0] = self.cells.coordinate(f.x.x, 0);
         }
         self.cells.insert(i, c);
         self.counters.cell_crossings += 1;

@@ -91,7 +91,8 @@ pub fn shortest_contact_time(
                 t,
                 format!(
                     "{} sphere on a {} wall",
-                    materials[a].name, materials[wall.material() as usize].name
+                    materials[a].name,
+                    materials[wall.material() as usize].name
                 ),
             );
         }

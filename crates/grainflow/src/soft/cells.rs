@@ -89,9 +89,6 @@ impl CellGrid {
     pub fn stencil(&self, domain: &Domain, c: usize) -> Vec<usize> {
         let [nx, ny, nz] = self.dims;
         let (ci, cj, ck) = (c % nx, (c / nx) % ny, c / (nx * ny));
-        let offset_cells = domain
-            .lees_edwards
-            .map_or(0.0, |le| le.offset / self.width.x);
         let mut cells = Vec::with_capacity(36);
         for dk in -1i64..=1 {
             let Some(k) = wrap_index(ck as i64 + dk, nz, domain.periodic[2]) else {
@@ -110,16 +107,7 @@ impl CellGrid {
                 } else {
                     0.0
                 };
-                let (lo_i, hi_i) = if crossing != 0.0 && domain.lees_edwards.is_some() {
-                    // Image of cell m across the face sits at m + crossing × offset.
-                    let shift = crossing * offset_cells;
-                    (
-                        (ci as f64 - 1.0 - shift).floor() as i64,
-                        (ci as f64 + 1.0 - shift).floor() as i64 + 1,
-                    )
-                } else {
-                    (ci as i64 - 1, ci as i64 + 1)
-                };
+                let (lo_i, hi_i) = domain.stencil_columns(ci, crossing, self.width.x);
                 for raw_i in lo_i..=hi_i {
                     let Some(i) = wrap_index(raw_i, nx, domain.periodic[0]) else {
                         continue;

@@ -411,7 +411,9 @@ impl SoftEngine {
         let per_wall = (0..p.len() * nw).filter_map(|k| {
             let (a, w) = (k / nw, k % nw);
             let (kin, _) = forces::wall_kinematics(p, &self.domain, a, w, 0.0)?;
-            let law = self.laws.get(p.material[a], self.domain.walls[w].material());
+            let law = self
+                .laws
+                .get(p.material[a], self.domain.walls[w].material());
             Some((
                 law.elastic_energy(&kin, &self.wall_history[k]),
                 kin.overlap / (2.0 * p.radius[a]),
