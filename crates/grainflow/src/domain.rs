@@ -1,4 +1,5 @@
-//! The simulation box: periodic axes, plane walls, gravity and Lees–Edwards shear.
+//! The simulation box: periodic axes, walls ([`crate::boundary`]), gravity and Lees–Edwards
+//! shear.
 //!
 //! The boundary condition is a value handed to whoever needs distances (after jax-md's
 //! `displacement`/`wrap` pair): both engines ask the [`Domain`] for the nearest-image
@@ -9,51 +10,9 @@
 //! +γ̇ L_y; a sphere leaving through the top face re-enters at the bottom with x reduced by
 //! the offset and v_x reduced by γ̇ L_y.
 
+use crate::boundary::{Plane, Wall};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
-
-/// Which face of the box along an axis a wall closes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum WallSide {
-    /// The face at `lo`; its normal into the box is +axis.
-    Lo,
-    /// The face at `hi`; its normal into the box is −axis.
-    Hi,
-}
-
-/// A plane wall closing one face of the box. Walls are contact partners of infinite mass
-/// and infinite radius, using the contact law of their material.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PlaneWall {
-    /// Axis normal to the wall (0 = x, 1 = y, 2 = z).
-    pub axis: usize,
-    /// Which face of the box the wall is.
-    pub side: WallSide,
-    /// Coordinate of the wall plane along `axis`.
-    pub position: f64,
-    /// Material index (into the scenario's material table).
-    pub material: u16,
-}
-
-impl PlaneWall {
-    /// Unit normal pointing from a sphere inside the box towards the wall.
-    pub fn outward_normal(&self) -> DVec3 {
-        let mut n = DVec3::ZERO;
-        n[self.axis] = match self.side {
-            WallSide::Lo => -1.0,
-            WallSide::Hi => 1.0,
-        };
-        n
-    }
-
-    /// Distance from point `x` to the wall plane (positive inside the box).
-    pub fn gap(&self, x: DVec3) -> f64 {
-        match self.side {
-            WallSide::Lo => x[self.axis] - self.position,
-            WallSide::Hi => self.position - x[self.axis],
-        }
-    }
-}
 
 /// Lees–Edwards sliding-brick images for simple shear in the x–y plane.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -106,6 +65,23 @@ impl Images {
             image_velocity,
         }
     }
+
+    /// The event engine's candidates for a neighbour across a sheared y face, `wy` = ±1
+    /// image rows up: its separation `d` (y and z images already added) shifted by
+    /// wy × offset in x and rounded to the nearest x image, with the x repeats one period
+    /// either side, and the relative velocity `dv` plus the image's wy γ̇ L_y in x
+    /// (docs/conventions.md §2). Needs x periodic, as Lees–Edwards shear does.
+    #[inline]
+    pub fn sheared_repeats(&self, mut d: DVec3, mut dv: DVec3, wy: f64) -> ([DVec3; 3], DVec3) {
+        let lx = self.period.x;
+        d.x += wy * self.offset;
+        d.x -= (d.x / lx).round() * lx;
+        dv.x += wy * self.jump;
+        (
+            [-1.0, 0.0, 1.0].map(|k| d + DVec3::new(k * lx, 0.0, 0.0)),
+            dv,
+        )
+    }
 }
 
 /// The wrap rule of a [`Domain`] as a value a hot loop keeps in registers (see
@@ -152,8 +128,8 @@ pub struct Domain {
     pub hi: DVec3,
     /// Which axes wrap around.
     pub periodic: [bool; 3],
-    /// Walls on the faces of the non-periodic axes.
-    pub walls: Vec<PlaneWall>,
+    /// Walls: [`Domain::new`] puts a [`Plane`] on both faces of every non-periodic axis.
+    pub walls: Vec<Wall>,
     /// Gravitational acceleration.
     pub gravity: DVec3,
     /// Simple shear through sliding images (requires x and y periodic).
@@ -167,13 +143,11 @@ impl Domain {
         let mut walls = Vec::new();
         for axis in 0..3 {
             if !periodic[axis] {
-                for (side, position) in [(WallSide::Lo, lo[axis]), (WallSide::Hi, hi[axis])] {
-                    walls.push(PlaneWall {
-                        axis,
-                        side,
-                        position,
-                        material: wall_material,
-                    });
+                for (side, point) in [(-1.0, lo), (1.0, hi)] {
+                    // The normal into the box is minus the outward axis direction `side`.
+                    let mut outward = DVec3::ZERO;
+                    outward[axis] = side;
+                    walls.push(Wall::Plane(Plane::new(point, -outward, wall_material)));
                 }
             }
         }
@@ -262,6 +236,41 @@ impl Domain {
             length: self.lengths(),
             periodic: self.periodic,
             lees_edwards: self.lees_edwards,
+        }
+    }
+
+    /// Moves a sphere that leaves the box through the upper (`up`) or lower face of periodic
+    /// `axis` to the opposite face: x[axis] ∓= L. Through a sheared y face it also re-enters
+    /// shifted by ∓offset in x (brought back into [lo.x, hi.x)) with v_x ∓= γ̇ L_y
+    /// (docs/conventions.md §2), and the result is true (x.x changed).
+    pub fn wrap_through_face(&self, x: &mut DVec3, v: &mut DVec3, axis: usize, up: bool) -> bool {
+        let l = self.lengths();
+        let sign = if up { -1.0 } else { 1.0 };
+        x[axis] += sign * l[axis];
+        let (1, Some(le)) = (axis, self.lees_edwards) else {
+            return false;
+        };
+        x.x += sign * le.offset;
+        x.x -= ((x.x - self.lo.x) / l.x).floor() * l.x;
+        v.x += sign * le.shear_rate * l.y;
+        true
+    }
+
+    /// The x cell columns `lo..=hi` (unwrapped) that a cell stencil around column `ci`
+    /// reaches in the image row `crossing` rows away (+1 above the top face, −1 below the
+    /// bottom, 0 inside the box), for cells `width` wide in x: ci ± 1, except across a
+    /// sheared face, where the image of column m sits at m + crossing × offset/width and the
+    /// window widens by one column.
+    pub fn stencil_columns(&self, ci: usize, crossing: f64, width: f64) -> (i64, i64) {
+        match self.lees_edwards {
+            Some(le) if crossing != 0.0 => {
+                let shift = crossing * (le.offset / width);
+                (
+                    (ci as f64 - 1.0 - shift).floor() as i64,
+                    (ci as f64 + 1.0 - shift).floor() as i64 + 1,
+                )
+            }
+            _ => (ci as i64 - 1, ci as i64 + 1),
         }
     }
 
@@ -360,7 +369,9 @@ mod tests {
     fn walls_on_closed_axes_only() {
         let d = Domain::new(DVec3::ZERO, DVec3::ONE, [true, true, false], 1);
         assert_eq!(d.walls.len(), 2);
-        assert_eq!(d.walls[0].outward_normal(), DVec3::new(0.0, 0.0, -1.0));
+        let c = d.walls[0].contact(DVec3::new(0.5, 0.5, 0.2), 0.25);
+        assert_eq!(c.normal, DVec3::new(0.0, 0.0, -1.0));
+        assert!((c.overlap - 0.05).abs() < 1e-12);
         assert!((d.walls[1].gap(DVec3::new(0.5, 0.5, 0.9)) - 0.1).abs() < 1e-12);
     }
 }

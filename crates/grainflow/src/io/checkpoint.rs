@@ -29,7 +29,7 @@ use crate::io::atomic::write_atomic_durable_with;
 pub const MAGIC: &[u8; 14] = b"GRAINFLOW-CKPT";
 /// Version of the layout above; bump it when the layout, the encoding or the serialised
 /// state types change (4: the run state is a `Simulation`, particles carry ids, the soft
-/// engine keeps its touching contacts' forces).
+/// engine keeps its touching contacts' forces, the domain's walls are `boundary::Wall`).
 pub const FORMAT_VERSION: u32 = 4;
 
 const HEADER_LEN: usize = MAGIC.len() + 4 + 8 + 8 + 8;
