@@ -110,9 +110,11 @@ fn interrupted_and_resumed_run_matches_a_straight_run_bit_for_bit() {
         };
         e.pair_contacts()
     };
-    assert!(contacts(&a)
-        .iter()
-        .any(|c| c.history.tangential.spring != glam::DVec3::ZERO));
+    assert!(contacts(&a).iter().any(|c| c
+        .history
+        .tangential::<grainflow::contact::CoulombHistory>()
+        .displacement
+        != glam::DVec3::ZERO));
     assert_eq!(contacts(&a), contacts(&b));
     let csv = |d: &Path| std::fs::read_to_string(d.join("thermo.csv")).unwrap();
     assert_eq!(csv(straight.path()), csv(split.path()));

@@ -6,6 +6,7 @@ mod common;
 
 use common::*;
 use glam::DVec3;
+use grainflow::contact::CoulombHistory;
 use grainflow::soft::SoftEngine;
 use grainflow::{Domain, Engine, Particles};
 
@@ -131,7 +132,12 @@ fn forced_neighbour_rebuilds_never_change_a_sliding_contact() {
         let (a, b) = (plain.pair_contacts(), rebuilt.pair_contacts());
         assert_eq!(a, b);
         if let Some(c) = a.first() {
-            max_t = max_t.max(c.history.tangential.spring.length());
+            max_t = max_t.max(
+                c.history
+                    .tangential::<CoulombHistory>()
+                    .displacement
+                    .length(),
+            );
         }
     }
     assert!(max_t > 0.0, "the contact must carry tangential history");

@@ -11,6 +11,25 @@
 //! the overlap α is positive in contact and α̇ positive while the spheres approach; the
 //! returned forces act on b (a receives the opposite).
 //!
+//! # Contact history
+//! Each model that remembers something between steps owns a named history type that says
+//! what it stores: [`WaltonBraunHistory`] (eq. 25.11: peak overlap and force, residual
+//! overlap), [`CoulombHistory`] (the spring's displacement), [`MindlinHistory`] (eq. 25.14:
+//! the tangential force and the normal force it was set at), [`WaltonHistory`] (the
+//! incremental-slip force, turning point T*, normal force and loading direction). A law
+//! takes `&mut` its own type ([`NormalLaw::History`], [`TangentialLaw::History`]).
+//!
+//! Per contact these live in one fixed-size `Copy` value, [`ContactHistory`]: a slot for the
+//! normal part ([`NormalHistory`]) and one for the tangential part ([`TangentialHistory`]),
+//! each as large as the largest history of its part, from which a model's type is loaded
+//! and into which it is stored ([`StoredIn`]) by the dispatch of [`NormalModel`] and
+//! [`TangentialModel`]. The slots are union-like rather than enums over the model
+//! histories because the pair's law already says which model a contact follows: a tag in
+//! every contact would repeat it, cost 8 bytes per part (an enum of the normal histories
+//! has no spare bits to hide its tag in) and a check per contact and step, and leave a
+//! "wrong variant" case with no meaning to handle. The all-zero slot of a new contact loads
+//! as every model's `Default`.
+//!
 //! # Adding a model
 //! Take [`normal::linear`] as the worked example: a parameter struct with its doc comment as
 //! the tutorial, an implementation of [`normal::NormalLaw`], a variant in [`NormalModel`],
@@ -24,8 +43,10 @@ pub mod tangential;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-pub use normal::{NormalForce, NormalLaw, NormalModel};
-pub use tangential::{TangentialLaw, TangentialModel};
+pub use normal::{NormalForce, NormalLaw, NormalModel, WaltonBraunHistory};
+pub use tangential::{
+    CoulombHistory, MindlinHistory, TangentialLaw, TangentialModel, WaltonHistory,
+};
 
 /// The state of a contact at one instant, as the force laws see it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -46,39 +67,76 @@ pub struct ContactKinematics {
     pub dt: f64,
 }
 
-/// Per-contact memory of the normal models (unused fields stay zero).
+/// A model's own history type, kept in the per-contact slot `S` ([`NormalHistory`] or
+/// [`TangentialHistory`]).
+///
+/// `load` of the all-zero slot of a new contact is the model's `Default`; `store` writes the
+/// model's fields back. Models without memory use `()`.
+pub trait StoredIn<S>: Copy + Default {
+    /// Reads the model's history from the slot.
+    fn load(slot: &S) -> Self;
+    /// Writes the model's history into the slot.
+    fn store(self, slot: &mut S);
+}
+
+impl<S> StoredIn<S> for () {
+    #[inline(always)]
+    fn load(_: &S) {}
+    #[inline(always)]
+    fn store(self, _: &mut S) {}
+}
+
+/// Runs `update` on the history `H` kept in `slot` and stores the result back.
+#[inline(always)]
+fn with_history<S, H: StoredIn<S>, R>(slot: &mut S, update: impl FnOnce(&mut H) -> R) -> R {
+    let mut history = H::load(slot);
+    let result = update(&mut history);
+    history.store(slot);
+    result
+}
+
+/// Slot of a contact's normal-model history: three scalars, read and written only through
+/// the history type of the pair's normal model ([`normal::WaltonBraunHistory`]; the other
+/// normal models remember nothing).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct NormalHistory {
-    /// Largest overlap this contact has reached.
-    pub max_overlap: f64,
-    /// Largest normal force this contact has carried.
-    pub max_force: f64,
-    /// Residual overlap α0 of the current unloading branch (hysteretic models).
-    pub residual_overlap: f64,
+    scalars: [f64; 3],
 }
 
-/// Per-contact memory of the tangential models (unused fields stay zero).
+/// Slot of a contact's tangential-model history: a vector, two scalars and a flag, read and
+/// written only through the history type of the pair's tangential model
+/// ([`tangential::CoulombHistory`], [`tangential::MindlinHistory`],
+/// [`tangential::WaltonHistory`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct TangentialHistory {
-    /// Stored tangential spring displacement (Coulomb spring), or stored tangential force
-    /// (force-incremental models).
-    pub spring: DVec3,
-    /// Turning-point force T* of the last load reversal (Walton's incremental slip), signed
-    /// along the current direction of the stored force.
-    pub turning_force: f64,
-    /// Normal force at the last update (Walton's T* scales with N; Mindlin's energy).
-    pub normal_force: f64,
-    /// Whether the last increment unloaded the stored force (Walton's incremental slip).
-    pub unloading: bool,
+    vector: DVec3,
+    scalars: [f64; 2],
+    flag: bool,
 }
 
-/// Everything a contact remembers between steps.
+/// Everything a contact remembers between steps: one fixed-size `Copy` value, so the soft
+/// engine keeps a plain `Vec` of them beside its neighbour list.
+///
+/// The meaning of the stored numbers belongs to the pair's law: read them with the history
+/// type of its models, e.g. `history.tangential::<CoulombHistory>().displacement`. Reading
+/// them as another model's type gives that model's view of foreign numbers (see the
+/// module documentation for why the slots carry no tag).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ContactHistory {
-    /// Memory of the normal part.
-    pub normal: NormalHistory,
-    /// Memory of the tangential part.
-    pub tangential: TangentialHistory,
+    normal: NormalHistory,
+    tangential: TangentialHistory,
+}
+
+impl ContactHistory {
+    /// The normal model's history, as the model whose history type is `H` keeps it.
+    pub fn normal<H: StoredIn<NormalHistory>>(&self) -> H {
+        H::load(&self.normal)
+    }
+
+    /// The tangential model's history, as the model whose history type is `H` keeps it.
+    pub fn tangential<H: StoredIn<TangentialHistory>>(&self) -> H {
+        H::load(&self.tangential)
+    }
 }
 
 /// The force on b of one contact, split into its parts.
@@ -157,5 +215,54 @@ impl PairTable {
     /// Number of materials.
     pub fn materials(&self) -> usize {
         self.materials
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn contact_history_stays_one_small_copy_value() {
+        // The union of the former per-field history (3 + 3 + 2 scalars and a flag).
+        assert!(std::mem::size_of::<ContactHistory>() <= 72);
+    }
+
+    #[test]
+    fn a_new_contact_loads_as_every_models_default() {
+        let h = ContactHistory::default();
+        assert_eq!(
+            h.normal::<WaltonBraunHistory>(),
+            WaltonBraunHistory::default()
+        );
+        assert_eq!(h.tangential::<CoulombHistory>(), CoulombHistory::default());
+        assert_eq!(h.tangential::<MindlinHistory>(), MindlinHistory::default());
+        assert_eq!(h.tangential::<WaltonHistory>(), WaltonHistory::default());
+    }
+
+    #[test]
+    fn each_history_reads_back_what_it_stored() {
+        let mut h = ContactHistory::default();
+        let walton = WaltonHistory {
+            force: DVec3::new(1.0, -2.0, 3.0),
+            turning_force: -0.5,
+            normal_force: 4.0,
+            unloading: true,
+        };
+        walton.store(&mut h.tangential);
+        assert_eq!(h.tangential::<WaltonHistory>(), walton);
+        let mindlin = MindlinHistory {
+            force: DVec3::new(0.0, 5.0, -1.0),
+            normal_force: 2.5,
+        };
+        mindlin.store(&mut h.tangential);
+        assert_eq!(h.tangential::<MindlinHistory>(), mindlin);
+        let normal = WaltonBraunHistory {
+            max_overlap: 1e-3,
+            max_force: 7.0,
+            residual_overlap: 4e-4,
+        };
+        normal.store(&mut h.normal);
+        assert_eq!(h.normal::<WaltonBraunHistory>(), normal);
     }
 }

@@ -9,7 +9,7 @@
 //! keeps the restitution close to (not exactly) e at every speed. The force never pulls.
 
 use super::{NormalForce, NormalLaw};
-use crate::contact::{ContactKinematics, NormalHistory};
+use crate::contact::ContactKinematics;
 use serde::{Deserialize, Serialize};
 
 /// Parameters of the Hertz model.
@@ -42,8 +42,10 @@ impl Hertz {
 }
 
 impl NormalLaw for Hertz {
+    type History = ();
+
     #[inline]
-    fn force(&self, k: &ContactKinematics, _history: &mut NormalHistory) -> NormalForce {
+    fn force(&self, k: &ContactKinematics, _history: &mut ()) -> NormalForce {
         let a = (k.radius * k.overlap).sqrt(); // contact radius √(R* α)
         let elastic = 4.0 / 3.0 * self.modulus * a * k.overlap;
         let sn = 2.0 * self.modulus * a; // dN/dα
@@ -55,7 +57,7 @@ impl NormalLaw for Hertz {
         }
     }
 
-    fn elastic_energy(&self, k: &ContactKinematics, _history: &NormalHistory) -> f64 {
+    fn elastic_energy(&self, k: &ContactKinematics, _history: &()) -> f64 {
         8.0 / 15.0 * self.modulus * k.radius.sqrt() * k.overlap.powf(2.5)
     }
 

@@ -14,7 +14,7 @@
 //! percent at e = 0.1) and shorten t_c. Models that must never pull are the others.
 
 use super::{NormalForce, NormalLaw};
-use crate::contact::{ContactKinematics, NormalHistory};
+use crate::contact::ContactKinematics;
 use serde::{Deserialize, Serialize};
 
 /// How the dashpot coefficient D is given.
@@ -54,8 +54,10 @@ impl LinearSpringDashpot {
 }
 
 impl NormalLaw for LinearSpringDashpot {
+    type History = ();
+
     #[inline]
-    fn force(&self, k: &ContactKinematics, _history: &mut NormalHistory) -> NormalForce {
+    fn force(&self, k: &ContactKinematics, _history: &mut ()) -> NormalForce {
         let n = self.stiffness * k.overlap + self.dashpot(k.mass) * k.overlap_rate;
         NormalForce {
             force: n,
@@ -64,7 +66,7 @@ impl NormalLaw for LinearSpringDashpot {
         }
     }
 
-    fn elastic_energy(&self, k: &ContactKinematics, _history: &NormalHistory) -> f64 {
+    fn elastic_energy(&self, k: &ContactKinematics, _history: &()) -> f64 {
         0.5 * self.stiffness * k.overlap * k.overlap
     }
 

@@ -15,9 +15,9 @@ pub mod walton_braun;
 pub use hertz::Hertz;
 pub use linear::LinearSpringDashpot;
 pub use power_law::PowerLaw;
-pub use walton_braun::{Unloading, WaltonBraun};
+pub use walton_braun::{Unloading, WaltonBraun, WaltonBraunHistory};
 
-use super::{ContactKinematics, NormalHistory};
+use super::{with_history, ContactKinematics, NormalHistory, StoredIn};
 use serde::{Deserialize, Serialize};
 
 /// What a normal model returns: the force and what the tangential part needs of it.
@@ -34,10 +34,13 @@ pub struct NormalForce {
 
 /// A normal force law.
 pub trait NormalLaw {
+    /// What the law remembers of a contact between steps (`()` for nothing; the contact's
+    /// [`NormalHistory`] slot for the dispatch over all models, [`NormalModel`]).
+    type History;
     /// Force for one contact; may update the contact's history.
-    fn force(&self, k: &ContactKinematics, history: &mut NormalHistory) -> NormalForce;
+    fn force(&self, k: &ContactKinematics, history: &mut Self::History) -> NormalForce;
     /// Elastic energy stored at the current overlap.
-    fn elastic_energy(&self, k: &ContactKinematics, history: &NormalHistory) -> f64;
+    fn elastic_energy(&self, k: &ContactKinematics, history: &Self::History) -> f64;
     /// Duration of a head-on binary impact at relative speed `speed` of spheres with
     /// effective mass `mass` and radius `radius`, used to check the time step.
     fn contact_time(&self, mass: f64, radius: f64, speed: f64) -> f64;
@@ -57,22 +60,24 @@ pub enum NormalModel {
 }
 
 impl NormalLaw for NormalModel {
+    type History = NormalHistory;
+
     #[inline]
-    fn force(&self, k: &ContactKinematics, history: &mut NormalHistory) -> NormalForce {
+    fn force(&self, k: &ContactKinematics, slot: &mut NormalHistory) -> NormalForce {
         match self {
-            NormalModel::Linear(m) => m.force(k, history),
-            NormalModel::Hertz(m) => m.force(k, history),
-            NormalModel::PowerLaw(m) => m.force(k, history),
-            NormalModel::WaltonBraun(m) => m.force(k, history),
+            NormalModel::Linear(m) => with_history(slot, |h| m.force(k, h)),
+            NormalModel::Hertz(m) => with_history(slot, |h| m.force(k, h)),
+            NormalModel::PowerLaw(m) => with_history(slot, |h| m.force(k, h)),
+            NormalModel::WaltonBraun(m) => with_history(slot, |h| m.force(k, h)),
         }
     }
 
-    fn elastic_energy(&self, k: &ContactKinematics, history: &NormalHistory) -> f64 {
+    fn elastic_energy(&self, k: &ContactKinematics, slot: &NormalHistory) -> f64 {
         match self {
-            NormalModel::Linear(m) => m.elastic_energy(k, history),
-            NormalModel::Hertz(m) => m.elastic_energy(k, history),
-            NormalModel::PowerLaw(m) => m.elastic_energy(k, history),
-            NormalModel::WaltonBraun(m) => m.elastic_energy(k, history),
+            NormalModel::Linear(m) => m.elastic_energy(k, &StoredIn::load(slot)),
+            NormalModel::Hertz(m) => m.elastic_energy(k, &StoredIn::load(slot)),
+            NormalModel::PowerLaw(m) => m.elastic_energy(k, &StoredIn::load(slot)),
+            NormalModel::WaltonBraun(m) => m.elastic_energy(k, &StoredIn::load(slot)),
         }
     }
 

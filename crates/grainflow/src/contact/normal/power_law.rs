@@ -15,7 +15,7 @@
 //! passed to the tangential part is the elastic one, n K α^{n−1}.
 
 use super::{power_law_half_time, power_slope, NormalForce, NormalLaw};
-use crate::contact::{ContactKinematics, NormalHistory};
+use crate::contact::ContactKinematics;
 use serde::{Deserialize, Serialize};
 
 /// Parameters of the power-law viscoelastic model.
@@ -44,8 +44,10 @@ pub fn clamped_linear_restitution(zeta: f64) -> f64 {
 }
 
 impl NormalLaw for PowerLaw {
+    type History = ();
+
     #[inline]
-    fn force(&self, k: &ContactKinematics, _history: &mut NormalHistory) -> NormalForce {
+    fn force(&self, k: &ContactKinematics, _history: &mut ()) -> NormalForce {
         let alpha = k.overlap.max(0.0);
         let elastic = self.stiffness * alpha.powf(self.exponent);
         let viscous = self.damping * alpha.powf(self.damping_exponent) * k.overlap_rate;
@@ -56,7 +58,7 @@ impl NormalLaw for PowerLaw {
         }
     }
 
-    fn elastic_energy(&self, k: &ContactKinematics, _history: &NormalHistory) -> f64 {
+    fn elastic_energy(&self, k: &ContactKinematics, _history: &()) -> f64 {
         self.stiffness * k.overlap.max(0.0).powf(self.exponent + 1.0) / (self.exponent + 1.0)
     }
 

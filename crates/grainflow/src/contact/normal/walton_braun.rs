@@ -33,7 +33,7 @@
 //! [`WaltonBraun::restitution`] gives this closed form for a head-on impact.
 
 use super::{power_law_half_time, power_slope, NormalForce, NormalLaw};
-use crate::contact::{ContactKinematics, NormalHistory};
+use crate::contact::{ContactKinematics, NormalHistory, StoredIn};
 use serde::{Deserialize, Serialize};
 
 /// How the unloading/reloading slope K2 is set.
@@ -59,6 +59,35 @@ pub struct WaltonBraun {
     pub unloading: Unloading,
     /// Power p of the displacement terms (1: linear, 1.5: Hertzian-like).
     pub power: f64,
+}
+
+/// What a Walton–Braun contact remembers (eq. 25.11, Fig. 25-6): the peak of its loading
+/// branch and the unloading branch through it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WaltonBraunHistory {
+    /// Largest overlap α_max reached so far.
+    pub max_overlap: f64,
+    /// Force F_max = K1 α_max^p at that overlap (sets K2 for [`Unloading::ForceDependent`]).
+    pub max_force: f64,
+    /// Residual overlap α0 = α_max − (F_max / K2)^{1/p} of the unloading branch.
+    pub residual_overlap: f64,
+}
+
+impl StoredIn<NormalHistory> for WaltonBraunHistory {
+    #[inline(always)]
+    fn load(slot: &NormalHistory) -> Self {
+        let [max_overlap, max_force, residual_overlap] = slot.scalars;
+        WaltonBraunHistory {
+            max_overlap,
+            max_force,
+            residual_overlap,
+        }
+    }
+
+    #[inline(always)]
+    fn store(self, slot: &mut NormalHistory) {
+        slot.scalars = [self.max_overlap, self.max_force, self.residual_overlap];
+    }
 }
 
 impl WaltonBraun {
@@ -87,8 +116,10 @@ impl WaltonBraun {
 }
 
 impl NormalLaw for WaltonBraun {
+    type History = WaltonBraunHistory;
+
     #[inline]
-    fn force(&self, k: &ContactKinematics, h: &mut NormalHistory) -> NormalForce {
+    fn force(&self, k: &ContactKinematics, h: &mut WaltonBraunHistory) -> NormalForce {
         let p = self.power;
         let alpha = k.overlap.max(0.0);
         let contact_radius = (k.radius * alpha).sqrt();
@@ -115,7 +146,7 @@ impl NormalLaw for WaltonBraun {
         }
     }
 
-    fn elastic_energy(&self, k: &ContactKinematics, h: &NormalHistory) -> f64 {
+    fn elastic_energy(&self, k: &ContactKinematics, h: &WaltonBraunHistory) -> f64 {
         // Only the unloading branch is recoverable: ∫ K2 (α − α0)^p dα from α0.
         let d = (k.overlap - h.residual_overlap).max(0.0);
         if k.overlap >= h.max_overlap {

@@ -11,7 +11,7 @@
 //! order in which neighbour lists are rebuilt: it is carried over by pair identity.
 
 use super::{rotate_into_tangent_plane, TangentialLaw};
-use crate::contact::{ContactKinematics, NormalForce, TangentialHistory};
+use crate::contact::{ContactKinematics, NormalForce, StoredIn, TangentialHistory};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -26,30 +26,49 @@ pub struct CoulombSpring {
     pub friction: f64,
 }
 
+/// What a Coulomb-spring contact remembers: the tangential spring's displacement.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CoulombHistory {
+    /// Spring displacement s accumulated since the contact formed (reset on sliding to the
+    /// extension that carries μN).
+    pub displacement: DVec3,
+}
+
+impl StoredIn<TangentialHistory> for CoulombHistory {
+    #[inline(always)]
+    fn load(slot: &TangentialHistory) -> Self {
+        CoulombHistory {
+            displacement: slot.vector,
+        }
+    }
+
+    #[inline(always)]
+    fn store(self, slot: &mut TangentialHistory) {
+        slot.vector = self.displacement;
+    }
+}
+
 impl TangentialLaw for CoulombSpring {
+    type History = CoulombHistory;
+
     #[inline]
-    fn force(
-        &self,
-        k: &ContactKinematics,
-        n: &NormalForce,
-        history: &mut TangentialHistory,
-    ) -> DVec3 {
-        let s = rotate_into_tangent_plane(history.spring, k.normal) + k.slip_velocity * k.dt;
+    fn force(&self, k: &ContactKinematics, n: &NormalForce, history: &mut CoulombHistory) -> DVec3 {
+        let s = rotate_into_tangent_plane(history.displacement, k.normal) + k.slip_velocity * k.dt;
         let trial = -self.stiffness * s - self.damping * k.slip_velocity;
         let cap = self.friction * n.force.abs();
         let t2 = trial.length_squared();
         if t2 > cap * cap {
             let t = trial * (cap / t2.sqrt());
-            history.spring = -(t + self.damping * k.slip_velocity) / self.stiffness;
+            history.displacement = -(t + self.damping * k.slip_velocity) / self.stiffness;
             t
         } else {
-            history.spring = s;
+            history.displacement = s;
             trial
         }
     }
 
-    fn elastic_energy(&self, _k: &ContactKinematics, history: &TangentialHistory) -> f64 {
-        0.5 * self.stiffness * history.spring.length_squared()
+    fn elastic_energy(&self, _k: &ContactKinematics, history: &CoulombHistory) -> f64 {
+        0.5 * self.stiffness * history.displacement.length_squared()
     }
 }
 
@@ -81,7 +100,7 @@ mod tests {
             stiffness: 0.0,
             contact_radius: 0.0,
         };
-        let mut h = TangentialHistory::default();
+        let mut h = CoulombHistory::default();
         let t = law.force(&kin(DVec3::X), &n, &mut h);
         assert!((t.x + 0.1).abs() < 1e-12, "elastic: −k_t v Δt");
         for _ in 0..1000 {
@@ -89,7 +108,10 @@ mod tests {
         }
         let t = law.force(&kin(DVec3::X), &n, &mut h);
         assert!((t.length() - 1.0).abs() < 1e-12, "sliding at μN = 1: {t}");
-        assert!((h.spring.x - 0.01).abs() < 1e-12, "spring reset to μN/k_t");
+        assert!(
+            (h.displacement.x - 0.01).abs() < 1e-12,
+            "spring reset to μN/k_t"
+        );
     }
 
     #[test]

@@ -26,7 +26,7 @@
 //! [`super::WaltonFriction`] with γ = 1/3, which follows this same curve on first loading.
 
 use super::{rotate_into_tangent_plane, TangentialLaw};
-use crate::contact::{ContactKinematics, NormalForce, TangentialHistory};
+use crate::contact::{ContactKinematics, NormalForce, StoredIn, TangentialHistory};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -69,22 +69,45 @@ impl Mindlin {
     }
 }
 
+/// What a Mindlin contact remembers: the force T of eq. 25.14 (see the module documentation
+/// for why the force and not the displacement) and the normal force it was set at.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MindlinHistory {
+    /// Tangential force T on b after the last update.
+    pub force: DVec3,
+    /// Normal force N (≥ 0) at the last update, for the stored elastic energy.
+    pub normal_force: f64,
+}
+
+impl StoredIn<TangentialHistory> for MindlinHistory {
+    #[inline(always)]
+    fn load(slot: &TangentialHistory) -> Self {
+        MindlinHistory {
+            force: slot.vector,
+            normal_force: slot.scalars[1],
+        }
+    }
+
+    #[inline(always)]
+    fn store(self, slot: &mut TangentialHistory) {
+        slot.vector = self.force;
+        slot.scalars[1] = self.normal_force;
+    }
+}
+
 impl TangentialLaw for Mindlin {
+    type History = MindlinHistory;
+
     #[inline]
-    fn force(
-        &self,
-        k: &ContactKinematics,
-        n: &NormalForce,
-        history: &mut TangentialHistory,
-    ) -> DVec3 {
+    fn force(&self, k: &ContactKinematics, n: &NormalForce, history: &mut MindlinHistory) -> DVec3 {
         let normal_force = n.force.max(0.0);
         history.normal_force = normal_force;
         let df = self.full_slip_displacement(normal_force, n.contact_radius);
         if df <= 0.0 {
-            history.spring = DVec3::ZERO;
+            history.force = DVec3::ZERO;
             return DVec3::ZERO;
         }
-        let t = rotate_into_tangent_plane(history.spring, k.normal);
+        let t = rotate_into_tangent_plane(history.force, k.normal);
         let s = -t.normalize_or_zero() * self.displacement_of(t.length(), normal_force, df)
             + k.slip_velocity * k.dt;
         let delta = s.length();
@@ -93,11 +116,11 @@ impl TangentialLaw for Mindlin {
         } else {
             DVec3::ZERO
         };
-        history.spring = t_new;
+        history.force = t_new;
         t_new
     }
 
-    fn elastic_energy(&self, k: &ContactKinematics, history: &TangentialHistory) -> f64 {
+    fn elastic_energy(&self, k: &ContactKinematics, history: &MindlinHistory) -> f64 {
         // ∫₀^δ T dδ' = μN [δ − (2/5) δ_f (1 − (1 − δ/δ_f)^{5/2})].
         let a = (k.radius * k.overlap.max(0.0)).sqrt();
         let n = history.normal_force;
@@ -105,7 +128,7 @@ impl TangentialLaw for Mindlin {
         if df <= 0.0 {
             return 0.0;
         }
-        let delta = self.displacement_of(history.spring.length(), n, df);
+        let delta = self.displacement_of(history.force.length(), n, df);
         self.friction * n * (delta - 0.4 * df * (1.0 - (1.0 - delta / df).powf(2.5)))
     }
 }

@@ -11,26 +11,24 @@ pub mod coulomb;
 pub mod mindlin;
 pub mod walton;
 
-pub use coulomb::CoulombSpring;
-pub use mindlin::Mindlin;
-pub use walton::WaltonFriction;
+pub use coulomb::{CoulombHistory, CoulombSpring};
+pub use mindlin::{Mindlin, MindlinHistory};
+pub use walton::{WaltonFriction, WaltonHistory};
 
-use super::{ContactKinematics, NormalForce, TangentialHistory};
+use super::{with_history, ContactKinematics, NormalForce, StoredIn, TangentialHistory};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 /// A tangential force law.
 pub trait TangentialLaw {
+    /// What the law remembers of a contact between steps (the contact's
+    /// [`TangentialHistory`] slot for the dispatch over all models, [`TangentialModel`]).
+    type History;
     /// Tangential force on b for one contact, given the normal part's result; may update
     /// the contact's history.
-    fn force(
-        &self,
-        k: &ContactKinematics,
-        n: &NormalForce,
-        history: &mut TangentialHistory,
-    ) -> DVec3;
+    fn force(&self, k: &ContactKinematics, n: &NormalForce, history: &mut Self::History) -> DVec3;
     /// Elastic energy stored in the tangential spring.
-    fn elastic_energy(&self, k: &ContactKinematics, history: &TangentialHistory) -> f64;
+    fn elastic_energy(&self, k: &ContactKinematics, history: &Self::History) -> f64;
 }
 
 /// The closed set of tangential models.
@@ -47,27 +45,24 @@ pub enum TangentialModel {
 }
 
 impl TangentialLaw for TangentialModel {
+    type History = TangentialHistory;
+
     #[inline]
-    fn force(
-        &self,
-        k: &ContactKinematics,
-        n: &NormalForce,
-        history: &mut TangentialHistory,
-    ) -> DVec3 {
+    fn force(&self, k: &ContactKinematics, n: &NormalForce, slot: &mut TangentialHistory) -> DVec3 {
         match self {
             TangentialModel::None => DVec3::ZERO,
-            TangentialModel::CoulombSpring(m) => m.force(k, n, history),
-            TangentialModel::Mindlin(m) => m.force(k, n, history),
-            TangentialModel::Walton(m) => m.force(k, n, history),
+            TangentialModel::CoulombSpring(m) => with_history(slot, |h| m.force(k, n, h)),
+            TangentialModel::Mindlin(m) => with_history(slot, |h| m.force(k, n, h)),
+            TangentialModel::Walton(m) => with_history(slot, |h| m.force(k, n, h)),
         }
     }
 
-    fn elastic_energy(&self, k: &ContactKinematics, history: &TangentialHistory) -> f64 {
+    fn elastic_energy(&self, k: &ContactKinematics, slot: &TangentialHistory) -> f64 {
         match self {
             TangentialModel::None => 0.0,
-            TangentialModel::CoulombSpring(m) => m.elastic_energy(k, history),
-            TangentialModel::Mindlin(m) => m.elastic_energy(k, history),
-            TangentialModel::Walton(m) => m.elastic_energy(k, history),
+            TangentialModel::CoulombSpring(m) => m.elastic_energy(k, &StoredIn::load(slot)),
+            TangentialModel::Mindlin(m) => m.elastic_energy(k, &StoredIn::load(slot)),
+            TangentialModel::Walton(m) => m.elastic_energy(k, &StoredIn::load(slot)),
         }
     }
 }

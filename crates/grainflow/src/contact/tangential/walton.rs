@@ -27,7 +27,7 @@
 //! there, while the Coulomb spring adds k_t Δs and rescales.)
 
 use super::{rotate_into_tangent_plane, TangentialLaw};
-use crate::contact::{ContactKinematics, NormalForce, TangentialHistory};
+use crate::contact::{ContactKinematics, NormalForce, StoredIn, TangentialHistory};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -60,9 +60,45 @@ impl WaltonFriction {
     }
 }
 
+/// What a contact under Walton's incremental slip remembers.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WaltonHistory {
+    /// Tangential force T on b after the last update.
+    pub force: DVec3,
+    /// Turning-point force T* of the last load reversal, signed along the current direction
+    /// of T (0 for a new contact).
+    pub turning_force: f64,
+    /// Normal force N (≥ 0) at the last update (T* scales with N).
+    pub normal_force: f64,
+    /// Whether the last increment unloaded T.
+    pub unloading: bool,
+}
+
+impl StoredIn<TangentialHistory> for WaltonHistory {
+    #[inline(always)]
+    fn load(slot: &TangentialHistory) -> Self {
+        let [turning_force, normal_force] = slot.scalars;
+        WaltonHistory {
+            force: slot.vector,
+            turning_force,
+            normal_force,
+            unloading: slot.flag,
+        }
+    }
+
+    #[inline(always)]
+    fn store(self, slot: &mut TangentialHistory) {
+        slot.vector = self.force;
+        slot.scalars = [self.turning_force, self.normal_force];
+        slot.flag = self.unloading;
+    }
+}
+
 impl TangentialLaw for WaltonFriction {
+    type History = WaltonHistory;
+
     #[inline]
-    fn force(&self, k: &ContactKinematics, n: &NormalForce, h: &mut TangentialHistory) -> DVec3 {
+    fn force(&self, k: &ContactKinematics, n: &NormalForce, h: &mut WaltonHistory) -> DVec3 {
         let normal_force = n.force.max(0.0);
         let cap = self.friction * normal_force;
         if h.normal_force > 0.0 {
@@ -70,7 +106,7 @@ impl TangentialLaw for WaltonFriction {
         }
         h.normal_force = normal_force;
 
-        let t = rotate_into_tangent_plane(h.spring, k.normal);
+        let t = rotate_into_tangent_plane(h.force, k.normal);
         let ds = k.slip_velocity * k.dt;
         let f = t.length();
         let u = if f > 0.0 {
@@ -101,13 +137,13 @@ impl TangentialLaw for WaltonFriction {
         if m2 > cap * cap {
             t_new *= cap / m2.sqrt();
         }
-        h.spring = t_new;
+        h.force = t_new;
         t_new
     }
 
-    fn elastic_energy(&self, _k: &ContactKinematics, h: &TangentialHistory) -> f64 {
+    fn elastic_energy(&self, _k: &ContactKinematics, h: &WaltonHistory) -> f64 {
         // Energy of a spring of the initial stiffness carrying T: exact for γ = 0, a lower
         // bound otherwise (the softened spring stores more per unit force).
-        0.5 * h.spring.length_squared() / self.stiffness
+        0.5 * h.force.length_squared() / self.stiffness
     }
 }
