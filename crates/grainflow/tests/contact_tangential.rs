@@ -212,6 +212,7 @@ fn run(model: &TangentialModel, history: &[(DVec3, f64)]) -> Vec<(DVec3, f64)> {
                 overlap_rate: 0.0,
                 normal: DVec3::Z,
                 slip_velocity: slip,
+                relative_spin: DVec3::ZERO,
                 radius: RADIUS,
                 mass: 1e-3,
                 dt: 1.0,

@@ -42,6 +42,7 @@ fn peak(partner: Partner) -> (f64, f64) {
         overlap_rate: 0.0,
         normal: glam::DVec3::X,
         slip_velocity: glam::DVec3::ZERO,
+        relative_spin: glam::DVec3::ZERO,
         radius: r,
         mass: m,
         dt: 0.0,

@@ -59,6 +59,9 @@ pub struct ContactKinematics {
     pub normal: DVec3,
     /// Tangential part of the relative surface velocity of b with respect to a.
     pub slip_velocity: DVec3,
+    /// Relative angular velocity ω_b − ω_a of the pair (−ω_a for a wall), for rolling and
+    /// twisting resistance laws.
+    pub relative_spin: DVec3,
     /// Effective radius R* = R_a R_b / (R_a + R_b) (R_a for a wall).
     pub radius: f64,
     /// Effective mass m* = m_a m_b / (m_a + m_b) (m_a for a wall).
@@ -146,6 +149,11 @@ pub struct ContactForce {
     pub normal: f64,
     /// Tangential force on b (perpendicular to n̂).
     pub tangential: DVec3,
+    /// Couple on b about the contact point, a receiving the opposite (rolling and twisting
+    /// resistance); `None` for laws that exert none, which is every current law. The force
+    /// loop adds it only when present, so those laws keep exactly the torques of their
+    /// lever arms (adding a zero couple would turn a −0.0 torque component into +0.0).
+    pub torque: Option<DVec3>,
 }
 
 impl ContactForce {
@@ -173,6 +181,7 @@ impl ContactLaw {
         ContactForce {
             normal: n.force,
             tangential: t,
+            torque: self.tangential.couple(k),
         }
     }
 

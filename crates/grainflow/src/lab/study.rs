@@ -377,6 +377,8 @@ fn friction_of(c: &Collider) -> Option<f64> {
         T::CoulombSpring(m) => Some(m.friction),
         T::Mindlin(m) => Some(m.friction),
         T::Walton(m) => Some(m.friction),
+        #[cfg(test)]
+        T::TestCouple(_) => None,
     }
 }
 

@@ -9,6 +9,11 @@
 //! torques of the pair cancel the moment of the pair of forces exactly and total angular
 //! momentum is conserved. The same arms give the surface velocities:
 //! v_rel = v_b − v_a − (l_a ω_a + l_b ω_b) × n̂.
+//!
+//! A law that exerts a couple (rolling or twisting resistance,
+//! [`crate::contact::ContactForce::torque`]) adds it to b's torque and takes it from a's,
+//! which conserves angular momentum too; laws without one leave the lever-arm torques
+//! untouched, bit for bit.
 
 use super::verlet::VerletList;
 use super::PARTICLES_PER_TASK;
@@ -61,6 +66,7 @@ pub fn pair_kinematics(
             overlap_rate: -vn,
             normal: n,
             slip_velocity: v_rel - vn * n,
+            relative_spin: p.omega[b] - p.omega[a],
             radius: ra * rb / sum,
             mass: ma * mb / (ma + mb),
             dt,
@@ -112,13 +118,18 @@ pub fn pair_forces(
                     }
                     Some((kin, la, lb)) => {
                         let law = laws.get(p.material[a], p.material[b]);
-                        let f = law.force(&kin, hist).total(kin.normal);
-                        let c = kin.normal.cross(f);
+                        let f = law.force(&kin, hist);
+                        let total = f.total(kin.normal);
+                        let c = kin.normal.cross(total);
                         *slot = ContactSlot {
-                            force: f,
+                            force: total,
                             torque_a: -la * c,
                             torque_b: -lb * c,
                         };
+                        if let Some(couple) = f.torque {
+                            slot.torque_a -= couple;
+                            slot.torque_b += couple;
+                        }
                         *act = true;
                     }
                 }
@@ -151,6 +162,7 @@ pub fn wall_kinematics(
             overlap_rate: -vn,
             normal: n,
             slip_velocity: v_rel - vn * n,
+            relative_spin: -p.omega[a],
             radius: p.radius[a],
             mass: p.mass[a],
             dt,
@@ -186,12 +198,16 @@ pub fn wall_forces(
                     }
                     Some((kin, lever)) => {
                         let law = laws.get(p.material[a], domain.walls[w].material);
-                        let f = law.force(&kin, hist).total(kin.normal);
+                        let f = law.force(&kin, hist);
+                        let total = f.total(kin.normal);
                         *slot = ContactSlot {
-                            force: f,
-                            torque_a: -lever * kin.normal.cross(f),
+                            force: total,
+                            torque_a: -lever * kin.normal.cross(total),
                             torque_b: DVec3::ZERO,
                         };
+                        if let Some(couple) = f.torque {
+                            slot.torque_a -= couple;
+                        }
                     }
                 }
             }
@@ -266,4 +282,69 @@ pub fn gather_and_kick(
                 }
             }
         });
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::contact::normal::linear::{Damping, LinearSpringDashpot};
+    use crate::contact::tangential::TestCouple;
+    use crate::contact::{ContactLaw, NormalModel, PairTable, TangentialModel};
+    use crate::soft::{SoftEngine, SoftSettings};
+    use crate::{Domain, Engine, Particles};
+    use glam::DVec3;
+
+    /// Two spinning spheres pressed together along x under a law whose only non-central
+    /// part is a viscous couple −c (ω_b − ω_a) on b.
+    fn spinning_pair() -> SoftEngine {
+        let mut p = Particles::default();
+        p.push(DVec3::new(4.0, 5.0, 5.0), DVec3::X, 0.5, 1.0, 0);
+        p.push(DVec3::new(4.99, 5.0, 5.0), -DVec3::X, 0.6, 1.0, 0);
+        p.omega[0] = DVec3::new(3.0, -1.0, 2.0);
+        p.omega[1] = DVec3::new(-2.0, 4.0, 0.5);
+        let law = ContactLaw {
+            normal: NormalModel::Linear(LinearSpringDashpot {
+                stiffness: 1e4,
+                damping: Damping::Coefficient(0.0),
+            }),
+            tangential: TangentialModel::TestCouple(TestCouple { coefficient: 0.05 }),
+        };
+        let domain = Domain::new(DVec3::ZERO, DVec3::splat(10.0), [true; 3], 0);
+        let settings = SoftSettings {
+            dt: 1e-4,
+            skin: 0.1,
+        };
+        SoftEngine::new(p, domain, PairTable::uniform(1, law), settings)
+    }
+
+    #[test]
+    fn a_couple_reaches_both_spheres_with_opposite_signs() {
+        let engine = spinning_pair();
+        let p = engine.particles();
+        // Head-on along x: the lever-arm torques vanish, what remains is the couple.
+        let couple = -0.05 * (p.omega[1] - p.omega[0]);
+        assert_eq!(p.torque[1], couple);
+        assert_eq!(p.torque[0], -couple);
+    }
+
+    #[test]
+    fn a_couple_conserves_angular_momentum() {
+        let mut engine = spinning_pair();
+        let spin = |e: &SoftEngine| e.particles().omega[1] - e.particles().omega[0];
+        let (l0, s0) = (engine.particles().angular_momentum(), spin(&engine));
+        let mut touching = 0;
+        for _ in 0..200 {
+            engine.step();
+            touching += usize::from(!engine.pair_contacts().is_empty());
+        }
+        let l = engine.particles().angular_momentum();
+        assert!(
+            touching > 50,
+            "the spheres must stay in contact: {touching} steps"
+        );
+        assert!((l - l0).length() < 1e-12 * l0.length(), "L: {l0} → {l}");
+        assert!(
+            spin(&engine).length() < 0.99 * s0.length(),
+            "the couple must act"
+        );
+    }
 }

@@ -82,6 +82,7 @@ mod tests {
             overlap_rate: 0.0,
             normal: DVec3::Z,
             slip_velocity: slip,
+            relative_spin: DVec3::ZERO,
             radius: 0.25,
             mass: 0.5,
             dt: 1e-3,

@@ -29,6 +29,12 @@ pub trait TangentialLaw {
     fn force(&self, k: &ContactKinematics, n: &NormalForce, history: &mut Self::History) -> DVec3;
     /// Elastic energy stored in the tangential spring.
     fn elastic_energy(&self, k: &ContactKinematics, history: &Self::History) -> f64;
+    /// Couple on b about the contact point (a receives the opposite), for the laws that
+    /// exert one ([`crate::contact::ContactForce::torque`]); none of the current models does.
+    #[inline]
+    fn couple(&self, _k: &ContactKinematics) -> Option<DVec3> {
+        None
+    }
 }
 
 /// The closed set of tangential models.
@@ -42,6 +48,9 @@ pub enum TangentialModel {
     Mindlin(Mindlin),
     /// Walton's incrementally-slipping friction.
     Walton(WaltonFriction),
+    /// A couple without tangential force, for the tests of the force loop.
+    #[cfg(test)]
+    TestCouple(TestCouple),
 }
 
 impl TangentialLaw for TangentialModel {
@@ -54,6 +63,8 @@ impl TangentialLaw for TangentialModel {
             TangentialModel::CoulombSpring(m) => with_history(slot, |h| m.force(k, n, h)),
             TangentialModel::Mindlin(m) => with_history(slot, |h| m.force(k, n, h)),
             TangentialModel::Walton(m) => with_history(slot, |h| m.force(k, n, h)),
+            #[cfg(test)]
+            TangentialModel::TestCouple(m) => with_history(slot, |h| m.force(k, n, h)),
         }
     }
 
@@ -63,7 +74,48 @@ impl TangentialLaw for TangentialModel {
             TangentialModel::CoulombSpring(m) => m.elastic_energy(k, &StoredIn::load(slot)),
             TangentialModel::Mindlin(m) => m.elastic_energy(k, &StoredIn::load(slot)),
             TangentialModel::Walton(m) => m.elastic_energy(k, &StoredIn::load(slot)),
+            #[cfg(test)]
+            TangentialModel::TestCouple(m) => m.elastic_energy(k, &StoredIn::load(slot)),
         }
+    }
+
+    #[inline]
+    fn couple(&self, k: &ContactKinematics) -> Option<DVec3> {
+        match self {
+            TangentialModel::None => None,
+            TangentialModel::CoulombSpring(m) => m.couple(k),
+            TangentialModel::Mindlin(m) => m.couple(k),
+            TangentialModel::Walton(m) => m.couple(k),
+            #[cfg(test)]
+            TangentialModel::TestCouple(m) => m.couple(k),
+        }
+    }
+}
+
+/// A law for the tests of the force loop only: no tangential force, and a viscous couple
+/// −c (ω_b − ω_a) on b (a receiving the opposite), standing in for the rolling and twisting
+/// resistance laws to come.
+#[cfg(test)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TestCouple {
+    /// Coefficient c (torque per unit relative angular velocity).
+    pub coefficient: f64,
+}
+
+#[cfg(test)]
+impl TangentialLaw for TestCouple {
+    type History = ();
+
+    fn force(&self, _k: &ContactKinematics, _n: &NormalForce, _history: &mut ()) -> DVec3 {
+        DVec3::ZERO
+    }
+
+    fn elastic_energy(&self, _k: &ContactKinematics, _history: &()) -> f64 {
+        0.0
+    }
+
+    fn couple(&self, k: &ContactKinematics) -> Option<DVec3> {
+        Some(-self.coefficient * k.relative_spin)
     }
 }
 
