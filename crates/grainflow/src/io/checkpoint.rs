@@ -29,8 +29,10 @@ use crate::io::atomic::write_atomic_durable_with;
 pub const MAGIC: &[u8; 14] = b"GRAINFLOW-CKPT";
 /// Version of the layout above; bump it when the layout, the encoding or the serialised
 /// state types change (3: the common measurement sample of both engines, the soft
-/// engine's peculiar-displacement rebuild state, the run's sample interval).
-pub const FORMAT_VERSION: u32 = 3;
+/// engine's peculiar-displacement rebuild state, the run's sample interval; 4: contact
+/// histories as per-model slots). The test `checkpoint_layout` fails when the traced serde
+/// format of the state changes without a bump here.
+pub const FORMAT_VERSION: u32 = 4;
 
 const HEADER_LEN: usize = MAGIC.len() + 4 + 8 + 8 + 8;
 
