@@ -17,6 +17,8 @@
 pub mod atomic;
 mod cell;
 pub mod checkpoint;
+#[cfg(test)]
+mod checkpoint_layout;
 pub mod dump;
 mod naming;
 mod number;

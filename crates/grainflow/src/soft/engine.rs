@@ -653,8 +653,10 @@ fn check_spheres(
     Ok(())
 }
 
-/// Contact slots in a checkpoint: their count and the (index, force) of those carrying a
-/// force. The torques are not kept: the next step recomputes every slot before reading them.
+/// Contact slots in a checkpoint: the (index, force) of those carrying a force. The
+/// slots after the last of them are empty (the engine sizes the slots to its lists before
+/// the next evaluation), and the torques are not kept: the next step recomputes every slot
+/// before reading them.
 mod touching_forces {
     use super::ContactSlot;
     use glam::DVec3;
@@ -667,18 +669,19 @@ mod touching_forces {
             .filter(|(_, slot)| slot.force != DVec3::ZERO)
             .map(|(k, slot)| (k as u32, slot.force))
             .collect();
-        (slots.len() as u64, touching).serialize(s)
+        touching.serialize(s)
     }
 
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<ContactSlot>, D::Error> {
-        let (len, touching) = <(u64, Vec<(u32, DVec3)>)>::deserialize(d)?;
-        let len = usize::try_from(len).map_err(serde::de::Error::custom)?;
+        let touching = Vec::<(u32, DVec3)>::deserialize(d)?;
+        let len = touching
+            .iter()
+            .map(|(k, _)| *k as usize + 1)
+            .max()
+            .unwrap_or(0);
         let mut slots = vec![ContactSlot::default(); len];
         for (k, force) in touching {
-            let slot = slots
-                .get_mut(k as usize)
-                .ok_or_else(|| serde::de::Error::custom("contact slot index out of range"))?;
-            slot.force = force;
+            slots[k as usize].force = force;
         }
         Ok(slots)
     }
