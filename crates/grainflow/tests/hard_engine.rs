@@ -188,9 +188,11 @@ fn collapse_guard_ends_zeno_bouncing_with_an_alarm() {
         sample_interval: 0.5,
         ..HardConfig::smooth(0.5)
     };
-    let mut e = HardEngine::new(p, d, cfg).unwrap();
+    // The alarm is raised when a measurement closes an interval: sample every 0.5.
+    let engine = HardEngine::new(p, d, cfg).unwrap();
+    let mut e = Simulation::from_engine(engine, Schedule::sampled_every(0.5));
     e.advance_to(10.0);
-    let c = e.counters();
+    let c = hard(&e).counters();
     // Past the Zeno time 4.24 the ball bounces elastically every ≤ t_c, i.e. ~10³ per unit time.
     assert!(c.guarded > 1000, "{c:?}");
     assert!(c.wall_collisions < 20_000, "{c:?}");
