@@ -132,22 +132,8 @@ struct Session {
     wall_at_start: f64,
 }
 
-/// One simulation in memory: an engine, its schedule, its samples and thermo rows.
-///
-/// ```
-/// use grainflow::scenario::{Scenario, DEFAULT_SCENARIO};
-/// use grainflow::{Engine, Simulation};
-///
-/// let text = DEFAULT_SCENARIO.replace("count = 1500", "count = 50");
-/// let scenario = Scenario::parse(&text, "bed.toml".as_ref()).unwrap();
-/// let mut sim = Simulation::new(scenario.build().unwrap()).unwrap();
-/// sim.advance_steps(100);
-/// assert_eq!(sim.engine().step_count(), 100);
-/// let lowest = sim.particles().pos.iter().map(|x| x.z).fold(f64::INFINITY, f64::min);
-/// assert!(lowest > 0.0);
-/// let p = sim.sample().pressure.total(); // eq. 25.6, compressive positive
-/// assert!(p.z_axis.z >= 0.0);
-/// ```
+/// One simulation in memory: an engine, its schedule, its samples and thermo rows (the
+/// crate's quickstart shows it in use).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Simulation {
     engine: EngineState,
