@@ -7,7 +7,7 @@ use common::{engine, lattice_gas, linear_law};
 use glam::DVec3;
 use grainflow::io::checkpoint::fingerprint;
 use grainflow::run::{execute, RunOptions, RunState, CHECKPOINT_FILE};
-use grainflow::scenario::Scenario;
+use grainflow::scenario::{Scenario, TimestepSpec, UntilSteadySpec};
 use grainflow::simulation::Schedule;
 use grainflow::Simulation;
 use std::path::Path;
@@ -182,4 +182,21 @@ fn inserting_and_removing_spheres_keeps_the_other_pairs_histories() {
         assert_eq!(Some(*h), old, "history of pair {k:?}");
     }
     assert_eq!(after.len(), expected.len());
+}
+
+/// A scenario written in code (every spec type is nameable) runs like its file: here the
+/// file's scenario with a time step and a steady-state stop set from code.
+#[test]
+fn a_scenario_spec_can_be_written_in_code() {
+    let mut scenario = Scenario::parse(SCENARIO, Path::new("code.toml")).unwrap();
+    scenario.spec.run.timestep = Some(TimestepSpec::Fixed(5e-5));
+    scenario.spec.run.until_steady = Some(UntilSteadySpec { average_time: 0.05 });
+    let mut sim = Simulation::new(scenario.build().unwrap()).unwrap();
+    sim.advance_steps(10);
+    assert!((sim.time() - 10.0 * 5e-5).abs() < 1e-15);
+    assert_eq!(sim.schedule().until_steady, Some(0.05));
+    // And the checks apply: a time step of zero is refused with its key.
+    scenario.spec.run.timestep = Some(TimestepSpec::Fixed(0.0));
+    let err = scenario.build().unwrap_err().to_string();
+    assert!(err.contains("run.timestep"), "{err}");
 }

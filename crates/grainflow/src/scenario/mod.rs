@@ -56,7 +56,7 @@ pub use insert::TRIES_PER_SPHERE;
 pub use lattice::Lattice;
 pub use schema::{
     DomainSpec, EngineKind, InteractionSpec, LatticeKind, OutputSpec, ParticleSetSpec, Region,
-    RunSpec, ScenarioSpec, ShearSpec, SnapshotFormat, SphereSpec,
+    RunSpec, ScenarioSpec, ShearSpec, SnapshotFormat, SphereSpec, TimestepSpec, UntilSteadySpec,
 };
 pub use settings::{Interval, OutputSettings, RunLength, RunSettings};
 pub use timestep::{impact_speed, shortest_contact_time, MIN_SPEED_PER_STEP, STEPS_PER_CONTACT};
