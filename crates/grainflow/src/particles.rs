@@ -109,7 +109,7 @@ impl Particles {
         ids.sort_unstable();
         lengths.iter().all(|&l| l == n)
             && ids.windows(2).all(|w| w[0] < w[1])
-            && ids.last().map_or(true, |&last| last < self.next_id)
+            && ids.last().is_none_or(|&last| last < self.next_id)
     }
 
     /// Translational kinetic energy Σ m v²/2.
