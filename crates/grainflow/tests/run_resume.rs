@@ -1,6 +1,8 @@
 //! The run driver: an interrupted run leaves complete outputs and a checkpoint from which
 //! it continues to exactly the state of an uninterrupted run, contact history included.
 
+mod common;
+
 use grainflow::io::checkpoint::fingerprint;
 use grainflow::measure::stress::entry;
 use grainflow::measure::PressureTensor;
@@ -10,36 +12,8 @@ use grainflow::Simulation;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-const SCENARIO: &str = r#"
-[run]
-engine = "soft"
-timestep = 1e-4
-steps = 3000
-skin = 0.2
-seed = 5
-[output]
-thermo_every = 100
-sample_every = 7
-snapshot_every = 1000
-formats = ["vtk", "dump"]
-[domain]
-lo = [0.0, 0.0, 0.0]
-hi = [7.7, 7.7, 7.7]
-periodic = [true, true, true]
-[[materials]]
-name = "m"
-density = 1.909859317102744
-[[interactions]]
-normal = { model = "linear", stiffness = 2e5, restitution = 0.7 }
-tangential = { model = "coulomb", stiffness = 57142.857, damping = 0.0, friction = 0.5 }
-[[particles]]
-kind = "lattice"
-lattice = "sc"
-spacing = 1.1
-diameter = 1.0
-material = "m"
-velocity = { distribution = "gaussian", std = 2.0 }
-"#;
+/// The frictional gas every test here runs (see `common::FRICTIONAL_GAS`).
+const SCENARIO: &str = common::FRICTIONAL_GAS;
 
 /// Options for a run into `dir` with no interrupt flag and no progress report.
 fn plain(dir: &Path, resume: bool) -> RunOptions<'static> {

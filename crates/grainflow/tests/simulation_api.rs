@@ -12,42 +12,22 @@ use grainflow::simulation::Schedule;
 use grainflow::Simulation;
 use std::path::Path;
 
-const SCENARIO: &str = r#"
-[run]
-engine = "soft"
-timestep = 1e-4
-steps = 1500
-skin = 0.2
-seed = 3
-[output]
-thermo_every = 100
-sample_every = 5
-snapshot_every = 0
-[domain]
-lo = [0.0, 0.0, 0.0]
-hi = [7.7, 7.7, 7.7]
-periodic = [true, true, true]
-[[materials]]
-name = "m"
-density = 1.909859317102744
-[[interactions]]
-normal = { model = "linear", stiffness = 2e5, restitution = 0.7 }
-tangential = { model = "coulomb", stiffness = 57142.857, damping = 0.0, friction = 0.5 }
-[[particles]]
-kind = "lattice"
-lattice = "sc"
-spacing = 1.1
-diameter = 1.0
-material = "m"
-velocity = { distribution = "gaussian", std = 3.0 }
-"#;
+/// The run-driver tests' frictional gas, shorter, with averaged samples and no snapshots.
+fn scenario_text() -> String {
+    common::FRICTIONAL_GAS
+        .replace("steps = 3000", "steps = 1500")
+        .replace("sample_every = 7", "sample_every = 5")
+        .replace("snapshot_every = 1000", "snapshot_every = 0")
+        .replace("std = 2.0", "std = 3.0")
+}
 
 /// The same scenario run to its end in memory and by `run::execute` into a directory:
 /// the same particles, the same samples and the same thermo table, bit for bit, and the
 /// bytes of the in-memory state continue to the same end as a straight run.
 #[test]
 fn a_simulation_driven_in_memory_equals_the_file_driven_run() {
-    let scenario = Scenario::parse(SCENARIO, Path::new("mem.toml")).unwrap();
+    let text = scenario_text();
+    let scenario = Scenario::parse(&text, Path::new("mem.toml")).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let options = RunOptions {
         out_dir: dir.path().into(),
@@ -55,9 +35,9 @@ fn a_simulation_driven_in_memory_equals_the_file_driven_run() {
         interrupt: None,
         on_progress: None,
     };
-    execute(scenario.build().unwrap(), fingerprint(SCENARIO), options).unwrap();
+    execute(scenario.build().unwrap(), fingerprint(&text), options).unwrap();
     let on_disk: RunState =
-        grainflow::io::checkpoint::load(&dir.path().join(CHECKPOINT_FILE), fingerprint(SCENARIO))
+        grainflow::io::checkpoint::load(&dir.path().join(CHECKPOINT_FILE), fingerprint(&text))
             .unwrap();
 
     let mut sim = Simulation::new(scenario.build().unwrap()).unwrap();
@@ -188,7 +168,7 @@ fn inserting_and_removing_spheres_keeps_the_other_pairs_histories() {
 /// file's scenario with a time step and a steady-state stop set from code.
 #[test]
 fn a_scenario_spec_can_be_written_in_code() {
-    let mut scenario = Scenario::parse(SCENARIO, Path::new("code.toml")).unwrap();
+    let mut scenario = Scenario::parse(&scenario_text(), Path::new("code.toml")).unwrap();
     scenario.spec.run.timestep = Some(TimestepSpec::Fixed(5e-5));
     scenario.spec.run.until_steady = Some(UntilSteadySpec { average_time: 0.05 });
     let mut sim = Simulation::new(scenario.build().unwrap()).unwrap();

@@ -92,3 +92,37 @@ pub fn run_impact(
     }
     panic!("impact did not end within {max_steps} steps");
 }
+
+/// A dense frictional gas of 343 soft spheres (linear spring–dashpot, Coulomb friction)
+/// in a periodic box, 3000 steps, with thermo rows, averaged samples, VTK and dump
+/// snapshots: the run-driver tests' scenario.
+pub const FRICTIONAL_GAS: &str = r#"
+[run]
+engine = "soft"
+timestep = 1e-4
+steps = 3000
+skin = 0.2
+seed = 5
+[output]
+thermo_every = 100
+sample_every = 7
+snapshot_every = 1000
+formats = ["vtk", "dump"]
+[domain]
+lo = [0.0, 0.0, 0.0]
+hi = [7.7, 7.7, 7.7]
+periodic = [true, true, true]
+[[materials]]
+name = "m"
+density = 1.909859317102744
+[[interactions]]
+normal = { model = "linear", stiffness = 2e5, restitution = 0.7 }
+tangential = { model = "coulomb", stiffness = 57142.857, damping = 0.0, friction = 0.5 }
+[[particles]]
+kind = "lattice"
+lattice = "sc"
+spacing = 1.1
+diameter = 1.0
+material = "m"
+velocity = { distribution = "gaussian", std = 2.0 }
+"#;
