@@ -27,14 +27,34 @@ const CASES: &[(&str, &str)] = &[
 /// The event-driven cases, run by collision count (`hard::bench`).
 const HARD_CASES: &[&str] = &["hard-gas-1m", "hard-shear-110k"];
 
+/// One line on each case, for `grainflow bench --list`.
+const DESCRIPTIONS: &[(&str, &str)] = &[
+    ("gas-32k", "soft: 32,768 spheres, periodic homogeneous cooling gas, 2000 steps"),
+    ("shear-32k", "soft: 32,768 spheres, Lees–Edwards simple shear at ν = 0.5"),
+    ("shear-1m", "soft: 10⁶ spheres, Lees–Edwards simple shear at ν = 0.5"),
+    ("hard-gas-1m", "hard: 10⁶ elastic smooth spheres at ν = 0.3, 2·10⁷ collisions (--side, --collisions)"),
+    ("hard-shear-110k", "hard: 110,592 spheres in simple shear, Walton's operator (--side, --collisions)"),
+];
+
+/// Prints every case with its line.
+fn list() {
+    println!("benchmark cases (docs/benchmarks.md §3), run with `grainflow bench NAME`:");
+    for (name, line) in DESCRIPTIONS {
+        println!("  {name:<16} {line}");
+    }
+}
+
 /// Arguments of `grainflow bench`.
 #[derive(Args)]
 pub struct BenchArgs {
-    /// Benchmark name (e.g. gas-32k, hard-gas-1m).
-    name: String,
-    /// Runs to take the median of.
-    #[arg(long, default_value_t = 1)]
-    repeat: usize,
+    /// Benchmark name (e.g. gas-32k, hard-gas-1m); without one the cases are listed.
+    name: Option<String>,
+    /// List the cases, one line each.
+    #[arg(long)]
+    list: bool,
+    /// Runs to take the median of (at least 1).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    repeat: u64,
     /// Hard cases only: lattice side instead of the standard one (scaling studies).
     #[arg(long)]
     side: Option<usize>,
@@ -45,27 +65,43 @@ pub struct BenchArgs {
 
 /// Runs `grainflow bench`.
 pub fn run(args: &BenchArgs) -> grainflow::Result<ExitCode> {
-    if HARD_CASES.contains(&args.name.as_str()) {
-        return Ok(run_hard(args));
+    let Some(wanted) = args.name.as_deref().filter(|_| !args.list) else {
+        list();
+        return Ok(ExitCode::SUCCESS);
+    };
+    if HARD_CASES.contains(&wanted) {
+        return Ok(run_hard(args, wanted));
     }
-    let Some((name, text)) = CASES.iter().find(|(n, _)| *n == args.name) else {
+    let Some((name, text)) = CASES.iter().find(|(n, _)| *n == wanted) else {
         let names: Vec<&str> = CASES
             .iter()
             .map(|(n, _)| *n)
             .chain(HARD_CASES.iter().copied())
             .collect();
-        eprintln!(
-            "error: unknown benchmark `{}`; available: {}",
-            args.name,
+        crate::say!(
+            "error: unknown benchmark `{wanted}`; available: {} (`grainflow bench --list`)",
             names.join(", ")
         );
         return Ok(ExitCode::from(2));
     };
+    for (flag, given) in [
+        ("--side", args.side.is_some()),
+        ("--collisions", args.collisions.is_some()),
+    ] {
+        if given {
+            crate::say!(
+                "error: {flag} is for the hard cases ({}) only; `{name}` is a soft case \
+                 with a fixed size",
+                HARD_CASES.join(", ")
+            );
+            return Ok(ExitCode::from(2));
+        }
+    }
     let label = format!("<embedded examples/bench/{name}.toml>");
     let scenario = Scenario::parse(text, Path::new(&label))?;
     let out = std::env::temp_dir().join(format!("grainflow-bench-{name}-{}", std::process::id()));
     let mut rates = Vec::new();
-    for run in 0..args.repeat.max(1) {
+    for run in 0..args.repeat {
         // Startup (building the state, the first neighbour list) is part of the timed run.
         let started = std::time::Instant::now();
         let built = scenario.build()?;
@@ -104,14 +140,14 @@ pub fn run(args: &BenchArgs) -> grainflow::Result<ExitCode> {
 }
 
 /// Runs a hard-sphere case `repeat` times and prints collisions/s and events/s.
-fn run_hard(args: &BenchArgs) -> ExitCode {
+fn run_hard(args: &BenchArgs, name: &str) -> ExitCode {
     let mut rates = Vec::new();
-    for run in 0..args.repeat.max(1) {
-        match grainflow::hard::bench::run_benchmark(&args.name, args.side, args.collisions) {
+    for run in 0..args.repeat {
+        match grainflow::hard::bench::run_benchmark(name, args.side, args.collisions) {
             Ok(r) => {
                 println!(
                     "{} run {}: {} spheres, {} collisions, {:.3e} collisions/s, {:.3e} events/s ({:.2} s, 1 thread)",
-                    args.name,
+                    name,
                     run + 1,
                     r.spheres,
                     r.collisions,
@@ -122,7 +158,7 @@ fn run_hard(args: &BenchArgs) -> ExitCode {
                 rates.push(r.collisions_per_second);
             }
             Err(message) => {
-                eprintln!("error: {message}");
+                crate::say!("error: {message}");
                 return ExitCode::from(2);
             }
         }
@@ -130,7 +166,7 @@ fn run_hard(args: &BenchArgs) -> ExitCode {
     rates.sort_by(f64::total_cmp);
     println!(
         "{}: median {:.3e} collisions/s over {} runs",
-        args.name,
+        name,
         rates[rates.len() / 2],
         rates.len()
     );

@@ -42,7 +42,7 @@ pub fn run(args: &CollideArgs) -> Result<(), grainflow::Error> {
     });
     let written = prepared.run(&out)?;
     for path in written {
-        eprintln!("wrote {}", path.display());
+        crate::say!("wrote {}", path.display());
     }
     Ok(())
 }

@@ -1,26 +1,50 @@
 //! The `grainflow` command: run a scenario, run a benchmark, run binary collisions, run a
-//! parameter study.
+//! parameter study, write a starter scenario, print shell completions.
 //!
 //! Every user error (a bad scenario file, a missing file, a checkpoint from another
-//! scenario) is printed as one message and exits with status 2; an interrupted run exits
-//! with status 130 after writing its checkpoint.
+//! scenario, a bad flag) is printed as one message and exits with status 2; a run or study
+//! stopped by Ctrl-C, SIGTERM or SIGHUP exits with status 130 after writing its
+//! checkpoint and summary. Messages go to stderr with `write!`, never `eprintln!`: a
+//! closed stderr (`grainflow run X 2>&1 | head -1`) loses the messages, not the run.
+
+/// `eprintln!` that ignores a failed write (a closed pipe) instead of panicking.
+#[macro_export]
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
 
 mod bench;
 mod collide;
+mod new;
+mod outdir;
+mod physics;
 mod progress;
 mod run;
+mod signals;
 mod sweep;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use std::process::ExitCode;
 
 /// Discrete-element simulation of inelastic, frictional granular flows.
 #[derive(Parser)]
-#[command(name = "grainflow", version, about)]
+#[command(
+    name = "grainflow",
+    version,
+    about,
+    after_help = "Examples:\n  grainflow new settling-bed && grainflow run settling-bed.toml -o bed\n  \
+                  grainflow run examples/simple-shear.toml -o shear --threads 4\n  \
+                  grainflow sweep examples/studies/restitution.toml\n  \
+                  grainflow bench --list"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
-    /// Worker threads (default: all cores).
+    /// Worker threads (default: all cores; at most the number of cores, more is capped
+    /// there with a warning; results do not depend on it).
     #[arg(long, global = true)]
     threads: Option<usize>,
 }
@@ -28,23 +52,67 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run a scenario (the embedded settling bed when none is given).
+    #[command(after_help = "Examples:\n  grainflow run examples/settling-bed.toml -o bed\n  \
+                            grainflow run examples/settling-bed.toml -o bed --resume   \
+                            # after Ctrl-C, SIGTERM or a kill\n  \
+                            grainflow run other.toml -o bed --force   # replace bed's files\n\n\
+                            Exit status: 0 done, 2 user error, 130 stopped by SIGINT/SIGTERM/SIGHUP \
+                            (checkpoint and summary written).")]
     Run(run::RunArgs),
-    /// Run a standard benchmark case and print its throughput.
+    /// Run a standard benchmark case and print its throughput (no case: list them).
+    #[command(after_help = "Examples:\n  grainflow bench --list\n  \
+                            grainflow bench gas-32k --repeat 3\n  \
+                            grainflow bench hard-gas-1m --side 50 --collisions 1000000")]
     Bench(bench::BenchArgs),
     /// Binary-collision laboratory: sweep impact speed and angle, write CSV and PNG plots.
+    #[command(after_help = "Example:\n  grainflow collide examples/collide/fig25-3_restitution.toml -o fig25-3")]
     Collide(collide::CollideArgs),
     /// Parameter study: run a scenario over a grid of values, write a CSV table and plots.
+    #[command(after_help = "Example:\n  grainflow sweep examples/studies/restitution.toml -o restitution\n  \
+                            (Ctrl-C or SIGTERM stops it; the same command continues it)")]
     Sweep(sweep::SweepArgs),
+    /// Write a commented starter scenario that runs as written.
+    #[command(after_help = "Examples:\n  grainflow new settling-bed\n  \
+                            grainflow new hard-gas gas.toml && grainflow run gas.toml -o gas")]
+    New(new::NewArgs),
+    /// Print a shell completion script.
+    #[command(after_help = "Examples:\n  grainflow completions bash > ~/.local/share/bash-completion/completions/grainflow\n  \
+                            grainflow completions zsh > ~/.zfunc/_grainflow\n  \
+                            grainflow completions fish > ~/.config/fish/completions/grainflow.fish")]
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
+}
+
+/// The thread count to use for `--threads requested`, or the message refusing it.
+fn threads(requested: usize) -> Result<usize, String> {
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    match requested {
+        0 => Err("--threads 0: give at least 1 worker thread (or leave --threads out for all cores)".into()),
+        n if n > cores => {
+            say!("warning: --threads {n} is more than the {cores} cores here; using {cores}");
+            Ok(cores)
+        }
+        n => Ok(n),
+    }
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    if let Some(n) = cli.threads {
+    if let Some(requested) = cli.threads {
+        let n = match threads(requested) {
+            Ok(n) => n,
+            Err(message) => {
+                say!("error: {message}");
+                return ExitCode::from(2);
+            }
+        };
         if let Err(e) = rayon::ThreadPoolBuilder::new()
             .num_threads(n)
             .build_global()
         {
-            eprintln!("error: cannot start {n} threads: {e}");
+            say!("error: cannot start {n} threads: {e}");
             return ExitCode::from(2);
         }
     }
@@ -52,12 +120,17 @@ fn main() -> ExitCode {
         Command::Run(args) => run::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Collide(args) => collide::run(args).map(|()| ExitCode::SUCCESS),
-        Command::Sweep(args) => sweep::run(args).map(|()| ExitCode::SUCCESS),
+        Command::Sweep(args) => sweep::run(args),
+        Command::New(args) => Ok(new::run(args)),
+        Command::Completions { shell } => {
+            clap_complete::generate(*shell, &mut Cli::command(), "grainflow", &mut std::io::stdout());
+            Ok(ExitCode::SUCCESS)
+        }
     };
     match outcome {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e}");
+            say!("error: {e}");
             ExitCode::from(2)
         }
     }

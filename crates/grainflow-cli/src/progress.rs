@@ -59,7 +59,7 @@ impl Reporter {
             }
             Reporter::Lines(last) => {
                 if last.elapsed() >= LINE_INTERVAL || p.time >= p.end_time {
-                    eprintln!("{message}");
+                    crate::say!("{message}");
                     *last = Instant::now();
                 }
             }

@@ -85,6 +85,7 @@ struct Outputs<'a> {
     checkpoint: Trigger,
     fingerprint: u64,
     thermo_written: Instant,
+    checkpoint_written: Instant,
 }
 
 impl Outputs<'_> {
@@ -117,7 +118,16 @@ impl Outputs<'_> {
     /// Writes thermo.csv and the checkpoint, so the two always agree.
     fn checkpoint(&mut self, state: &RunState) -> Result<()> {
         self.thermo(state)?;
-        checkpoint::save(&self.dir.join(CHECKPOINT_FILE), state, self.fingerprint)
+        checkpoint::save(&self.dir.join(CHECKPOINT_FILE), state, self.fingerprint)?;
+        self.checkpoint_written = Instant::now();
+        Ok(())
+    }
+
+    /// Whether a wall-clock checkpoint (`[output] checkpoint_wall_seconds`) is due. It is
+    /// taken where a chunk ended anyway, so it never moves a stop of the engine.
+    fn wall_checkpoint_due(&self) -> bool {
+        let every = self.settings.checkpoint_wall_seconds;
+        every > 0.0 && self.checkpoint_written.elapsed().as_secs_f64() >= every
     }
 
     fn thermo(&mut self, state: &RunState) -> Result<()> {
@@ -148,9 +158,14 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
         checkpoint: Trigger::every(interval_time(settings.checkpoint_every, dt)),
         fingerprint,
         thermo_written: Instant::now(),
+        checkpoint_written: Instant::now(),
     };
+    let end_time = built.run.end_time();
     let mut state = if options.resume {
-        checkpoint::load::<RunState>(&out.join(CHECKPOINT_FILE), fingerprint)?
+        let mut state = checkpoint::load::<RunState>(&out.join(CHECKPOINT_FILE), fingerprint)?;
+        // The scenario may ask for a longer (or shorter) run than the one checkpointed.
+        state.simulation.set_end_time(end_time);
+        state
     } else {
         let mut state = RunState {
             simulation: Simulation::new(built)?,
@@ -189,7 +204,7 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
         if snapshot {
             outputs.snapshot(&mut state)?;
         }
-        if checkpoint {
+        if checkpoint || outputs.wall_checkpoint_due() {
             outputs.checkpoint(&state)?;
         } else if new_rows && outputs.thermo_written.elapsed().as_secs_f64() >= THERMO_WRITE_SECONDS
         {

@@ -183,3 +183,17 @@ pub fn decode<T: DeserializeOwned>(bytes: &[u8], fingerprint: u64, origin: &Path
         ))
     })
 }
+
+/// The scenario fingerprint in the header of the checkpoint at `path`, or `None` when the
+/// file is missing or is not a checkpoint of this format version (nothing else is checked).
+pub fn read_fingerprint(path: &Path) -> Option<u64> {
+    use std::io::Read;
+    let mut header = [0u8; HEADER_LEN];
+    std::fs::File::open(path)
+        .ok()?
+        .read_exact(&mut header)
+        .ok()?;
+    let version = u32::from_le_bytes(header[14..18].try_into().expect("4 bytes"));
+    (&header[..MAGIC.len()] == MAGIC && version == FORMAT_VERSION)
+        .then(|| u64::from_le_bytes(header[18..26].try_into().expect("8 bytes")))
+}

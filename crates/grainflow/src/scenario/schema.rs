@@ -114,6 +114,10 @@ pub struct OutputSpec {
     pub checkpoint_every: Option<u64>,
     /// Checkpoint every so much time (0 = only at the end).
     pub checkpoint_interval: Option<f64>,
+    /// Checkpoint every so many seconds of wall-clock time (default 300; 0 = off), so a
+    /// killed run loses at most that much work. Taken at the end of a chunk of work, it
+    /// never changes where the engine stops, hence never the results.
+    pub checkpoint_wall_seconds: Option<f64>,
     /// Snapshot formats.
     pub formats: Option<Vec<SnapshotFormat>>,
     /// Soft engine: measure the stress every so many steps and give each thermo row (and

@@ -70,12 +70,19 @@ pub struct OutputSettings {
     pub snapshot_every: Interval,
     /// Checkpoints besides the final one; default none.
     pub checkpoint_every: Interval,
+    /// Wall-clock seconds between checkpoints besides those above (0 = none); default
+    /// [`DEFAULT_CHECKPOINT_WALL_SECONDS`].
+    pub checkpoint_wall_seconds: f64,
     /// Snapshot formats; default VTK and dump.
     pub formats: Vec<SnapshotFormat>,
     /// Steps between the soft engine's stress samples averaged into each thermo row
     /// (0: the row's instant only).
     pub sample_every: u64,
 }
+
+/// Wall-clock seconds between checkpoints when `[output] checkpoint_wall_seconds` is not
+/// given: a `kill -9` then loses at most five minutes of work.
+pub const DEFAULT_CHECKPOINT_WALL_SECONDS: f64 = 300.0;
 
 /// Thermo interval when `[output]` gives none.
 const DEFAULT_THERMO_STEPS: u64 = 100;
@@ -278,6 +285,12 @@ impl OutputSpec {
                 self.checkpoint_interval,
                 run.engine,
                 Interval::Off,
+            )?,
+            checkpoint_wall_seconds: check_range(
+                "checkpoint_wall_seconds",
+                self.checkpoint_wall_seconds
+                    .unwrap_or(DEFAULT_CHECKPOINT_WALL_SECONDS),
+                Range::NonNegative,
             )?,
             formats,
         })

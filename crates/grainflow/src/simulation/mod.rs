@@ -266,6 +266,12 @@ impl Simulation {
         &self.schedule
     }
 
+    /// Moves the end of the run (a continued run whose scenario asks for a longer or
+    /// shorter one); nothing else changes.
+    pub fn set_end_time(&mut self, end_time: f64) {
+        self.schedule.end_time = end_time;
+    }
+
     /// Simulated time now.
     pub fn time(&self) -> f64 {
         self.engine().time()

@@ -11,6 +11,7 @@ use crate::run::{execute, RunOptions};
 use crate::scenario::Scenario;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
 /// What [`Study::run`] did.
@@ -24,12 +25,24 @@ pub struct SweepReport {
     pub skipped: usize,
     /// Files written: `results.csv` and the plots.
     pub written: Vec<PathBuf>,
+    /// True when an interrupt stopped the study: the points in flight were checkpointed
+    /// (a later run resumes them), points not yet started were not run, and no plot was
+    /// written.
+    pub interrupted: bool,
 }
 
 impl Study {
     /// Runs every unfinished point into `out/points/NNN/`, in parallel, and writes
     /// `out/results.csv` and the plots.
     pub fn run(&self, out: &Path) -> Result<SweepReport> {
+        self.run_until(out, None)
+    }
+
+    /// [`Study::run`], stopping cleanly once `interrupt` is set (Ctrl-C, SIGTERM): each
+    /// point in flight writes its checkpoint and is resumed by the next run; finished
+    /// points are kept.
+    pub fn run_until(&self, out: &Path, interrupt: Option<&AtomicBool>) -> Result<SweepReport> {
+        let stopped = || interrupt.is_some_and(|f| f.load(Ordering::Relaxed));
         let n = self.points();
         let rows: Mutex<Vec<Option<Vec<f64>>>> = Mutex::new(vec![None; n]);
         let csv_path = out.join("results.csv");
@@ -41,7 +54,11 @@ impl Study {
                 let fp = fingerprint(&self.texts[point]);
                 let (summary, ran) = match finished(&dir, fp) {
                     Some(summary) => (summary, 0),
-                    None => (self.run_point(point, &dir, fp)?, 1),
+                    None if stopped() => return Ok(0),
+                    None => match self.run_point(point, &dir, fp, interrupt)? {
+                        Some(summary) => (summary, 1),
+                        None => return Ok(0),
+                    },
                 };
                 let row = self.row(&dir, &summary)?;
                 let mut rows = rows.lock().expect("no point panicked");
@@ -52,9 +69,17 @@ impl Study {
             .collect::<Result<Vec<usize>>>()?
             .into_iter()
             .sum();
+        let rows = rows.into_inner().expect("no point panicked");
+        if rows.iter().any(Option::is_none) {
+            return Ok(SweepReport {
+                points: n,
+                ran,
+                skipped: rows.iter().flatten().count() - ran,
+                written: vec![csv_path],
+                interrupted: true,
+            });
+        }
         let rows: Vec<Vec<f64>> = rows
-            .into_inner()
-            .expect("no point panicked")
             .into_iter()
             .map(|r| r.expect("every point has a row"))
             .collect();
@@ -71,30 +96,39 @@ impl Study {
             ran,
             skipped: n - ran,
             written,
+            interrupted: false,
         })
     }
 
     /// Builds and runs grid point `point` into `dir`, then records its fingerprint. The
     /// summary is read back from `summary.json`, so a later run that skips the point puts
     /// the same numbers in the table.
-    fn run_point(&self, point: usize, dir: &Path, fp: u64) -> Result<serde_json::Value> {
+    /// Returns `None` when the interrupt stopped it (its checkpoint and marker are kept, so
+    /// the next run resumes it).
+    fn run_point(
+        &self,
+        point: usize,
+        dir: &Path,
+        fp: u64,
+        interrupt: Option<&AtomicBool>,
+    ) -> Result<Option<serde_json::Value>> {
         let marker = dir.join("point.json");
+        let resume = interrupted(dir, fp);
         if marker.exists() {
             std::fs::remove_file(&marker).map_err(|e| Error::io(&marker, e))?;
         }
         let built = Scenario::parse(&self.texts[point], &self.point_label(point))?.build()?;
-        let summary = execute(
+        let report = execute(
             built,
             fp,
             RunOptions {
                 out_dir: dir.to_path_buf(),
-                resume: false,
-                interrupt: None,
+                resume,
+                interrupt,
                 on_progress: None,
             },
-        )?
-        .summary
-        .to_json();
+        )?;
+        let summary = report.summary.to_json();
         let parameters: serde_json::Map<String, serde_json::Value> = self
             .parameters(point)
             .into_iter()
@@ -107,7 +141,7 @@ impl Study {
         });
         let text = serde_json::to_string_pretty(&record).expect("JSON of plain values");
         write_atomic(&marker, text.as_bytes())?;
-        Ok(summary)
+        Ok((!report.interrupted).then_some(summary))
     }
 }
 
@@ -120,4 +154,18 @@ fn finished(dir: &Path, fp: u64) -> Option<serde_json::Value> {
     let summary = read("summary.json")?;
     (marker["fingerprint"].as_u64() == Some(fp) && summary["interrupted"] == false)
         .then_some(summary)
+}
+
+/// Whether `dir` holds a point of fingerprint `fp` stopped by an interrupt, with its
+/// checkpoint: the point is then resumed rather than run again.
+fn interrupted(dir: &Path, fp: u64) -> bool {
+    let read = |name: &str| -> Option<serde_json::Value> {
+        serde_json::from_str(&std::fs::read_to_string(dir.join(name)).ok()?).ok()
+    };
+    let (Some(marker), Some(summary)) = (read("point.json"), read("summary.json")) else {
+        return false;
+    };
+    marker["fingerprint"].as_u64() == Some(fp)
+        && summary["interrupted"] == true
+        && dir.join(crate::run::CHECKPOINT_FILE).exists()
 }
