@@ -29,11 +29,26 @@ const HARD_CASES: &[&str] = &["hard-gas-1m", "hard-shear-110k"];
 
 /// One line on each case, for `grainflow bench --list`.
 const DESCRIPTIONS: &[(&str, &str)] = &[
-    ("gas-32k", "soft: 32,768 spheres, periodic homogeneous cooling gas, 2000 steps"),
-    ("shear-32k", "soft: 32,768 spheres, Lees–Edwards simple shear at ν = 0.5"),
-    ("shear-1m", "soft: 10⁶ spheres, Lees–Edwards simple shear at ν = 0.5"),
-    ("hard-gas-1m", "hard: 10⁶ elastic smooth spheres at ν = 0.3, 2·10⁷ collisions (--side, --collisions)"),
-    ("hard-shear-110k", "hard: 110,592 spheres in simple shear, Walton's operator (--side, --collisions)"),
+    (
+        "gas-32k",
+        "soft: 32,768 spheres, periodic homogeneous cooling gas, 2000 steps",
+    ),
+    (
+        "shear-32k",
+        "soft: 32,768 spheres, Lees–Edwards simple shear at ν = 0.5",
+    ),
+    (
+        "shear-1m",
+        "soft: 10⁶ spheres, Lees–Edwards simple shear at ν = 0.5",
+    ),
+    (
+        "hard-gas-1m",
+        "hard: 10⁶ elastic smooth spheres at ν = 0.3, 2·10⁷ collisions (--side, --collisions)",
+    ),
+    (
+        "hard-shear-110k",
+        "hard: 110,592 spheres in simple shear, Walton's operator (--side, --collisions)",
+    ),
 ];
 
 /// Prints every case with its line.

@@ -52,12 +52,14 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run a scenario (the embedded settling bed when none is given).
-    #[command(after_help = "Examples:\n  grainflow run examples/settling-bed.toml -o bed\n  \
+    #[command(
+        after_help = "Examples:\n  grainflow run examples/settling-bed.toml -o bed\n  \
                             grainflow run examples/settling-bed.toml -o bed --resume   \
                             # after Ctrl-C, SIGTERM or a kill\n  \
                             grainflow run other.toml -o bed --force   # replace bed's files\n\n\
                             Exit status: 0 done, 2 user error, 130 stopped by SIGINT/SIGTERM/SIGHUP \
-                            (checkpoint and summary written).")]
+                            (checkpoint and summary written)."
+    )]
     Run(run::RunArgs),
     /// Run a standard benchmark case and print its throughput (no case: list them).
     #[command(after_help = "Examples:\n  grainflow bench --list\n  \
@@ -65,20 +67,26 @@ enum Command {
                             grainflow bench hard-gas-1m --side 50 --collisions 1000000")]
     Bench(bench::BenchArgs),
     /// Binary-collision laboratory: sweep impact speed and angle, write CSV and PNG plots.
-    #[command(after_help = "Example:\n  grainflow collide examples/collide/fig25-3_restitution.toml -o fig25-3")]
+    #[command(
+        after_help = "Example:\n  grainflow collide examples/collide/fig25-3_restitution.toml -o fig25-3"
+    )]
     Collide(collide::CollideArgs),
     /// Parameter study: run a scenario over a grid of values, write a CSV table and plots.
-    #[command(after_help = "Example:\n  grainflow sweep examples/studies/restitution.toml -o restitution\n  \
-                            (Ctrl-C or SIGTERM stops it; the same command continues it)")]
+    #[command(
+        after_help = "Example:\n  grainflow sweep examples/studies/restitution.toml -o restitution\n  \
+                            (Ctrl-C or SIGTERM stops it; the same command continues it)"
+    )]
     Sweep(sweep::SweepArgs),
     /// Write a commented starter scenario that runs as written.
     #[command(after_help = "Examples:\n  grainflow new settling-bed\n  \
                             grainflow new hard-gas gas.toml && grainflow run gas.toml -o gas")]
     New(new::NewArgs),
     /// Print a shell completion script.
-    #[command(after_help = "Examples:\n  grainflow completions bash > ~/.local/share/bash-completion/completions/grainflow\n  \
+    #[command(
+        after_help = "Examples:\n  grainflow completions bash > ~/.local/share/bash-completion/completions/grainflow\n  \
                             grainflow completions zsh > ~/.zfunc/_grainflow\n  \
-                            grainflow completions fish > ~/.config/fish/completions/grainflow.fish")]
+                            grainflow completions fish > ~/.config/fish/completions/grainflow.fish"
+    )]
     Completions {
         /// The shell.
         shell: clap_complete::Shell,
@@ -89,7 +97,10 @@ enum Command {
 fn threads(requested: usize) -> Result<usize, String> {
     let cores = std::thread::available_parallelism().map_or(1, usize::from);
     match requested {
-        0 => Err("--threads 0: give at least 1 worker thread (or leave --threads out for all cores)".into()),
+        0 => Err(
+            "--threads 0: give at least 1 worker thread (or leave --threads out for all cores)"
+                .into(),
+        ),
         n if n > cores => {
             say!("warning: --threads {n} is more than the {cores} cores here; using {cores}");
             Ok(cores)
@@ -123,7 +134,12 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep::run(args),
         Command::New(args) => Ok(new::run(args)),
         Command::Completions { shell } => {
-            clap_complete::generate(*shell, &mut Cli::command(), "grainflow", &mut std::io::stdout());
+            clap_complete::generate(
+                *shell,
+                &mut Cli::command(),
+                "grainflow",
+                &mut std::io::stdout(),
+            );
             Ok(ExitCode::SUCCESS)
         }
     };

@@ -59,7 +59,8 @@ velocity = { distribution = "gaussian", std = 1.0, zero_momentum = true }
 [hard]
 operator = "smooth"        # no friction: only the normal restitution acts
 restitution = 0.9
-collapse = "none"
+collapse = "tc"            # inelastic-collapse guard (§25.2): a sphere that collided less
+collapse_time = 1e-5       # than this ago collides elastically (the TC model)
 sample_interval = 0.1      # stress and temperature samples for summary.json
 "#;
 

@@ -44,7 +44,9 @@ impl Drop for Lock {
 
 fn alive(pid: i32) -> bool {
     // SAFETY: kill with signal 0 sends nothing; it only asks whether the process exists.
-    pid > 0 && (unsafe { libc::kill(pid, 0) } == 0 || std::io::Error::last_os_error().raw_os_error() == Some(libc::EPERM))
+    pid > 0
+        && (unsafe { libc::kill(pid, 0) } == 0
+            || std::io::Error::last_os_error().raw_os_error() == Some(libc::EPERM))
 }
 
 /// Creates `dir` and takes its lock: refused while another live process holds it; a lock

@@ -65,10 +65,17 @@ fn diff(path: &str, old: &Value, new: &Value, out: &mut Vec<String>) {
             keys.dedup();
             for k in keys {
                 let null = Value::Null;
-                diff(&join(k), a.get(k).unwrap_or(&null), b.get(k).unwrap_or(&null), out);
+                diff(
+                    &join(k),
+                    a.get(k).unwrap_or(&null),
+                    b.get(k).unwrap_or(&null),
+                    out,
+                );
             }
         }
-        (Value::Array(a), Value::Array(b)) if a.len() == b.len() && a.iter().any(Value::is_object) => {
+        (Value::Array(a), Value::Array(b))
+            if a.len() == b.len() && a.iter().any(Value::is_object) =>
+        {
             for (i, (x, y)) in a.iter().zip(b).enumerate() {
                 diff(&format!("{path}[{i}]"), x, y, out);
             }

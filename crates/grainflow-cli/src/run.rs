@@ -156,10 +156,8 @@ pub fn run(args: &RunArgs) -> grainflow::Result<ExitCode> {
 /// Tells which files of `out` to open with what.
 fn say_what_to_open(out: &Path) {
     let has = |pred: &dyn Fn(&str) -> bool| {
-        std::fs::read_dir(out).is_ok_and(|d| {
-            d.flatten()
-                .any(|e| pred(&e.file_name().to_string_lossy()))
-        })
+        std::fs::read_dir(out)
+            .is_ok_and(|d| d.flatten().any(|e| pred(&e.file_name().to_string_lossy())))
     };
     let d = out.display();
     say!("open:");

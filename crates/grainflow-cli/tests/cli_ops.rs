@@ -11,7 +11,8 @@ fn bin() -> Command {
 }
 
 fn grainflow(args: &[&str], cwd: &Path) -> Output {
-    bin().args(args)
+    bin()
+        .args(args)
         .current_dir(cwd)
         .output()
         .expect("the binary runs")
@@ -85,7 +86,10 @@ fn sigterm_and_sighup_stop_a_run_like_ctrl_c_and_resume_finishes() {
         let summary = json(&o.join("summary.json"));
         assert_eq!(summary["interrupted"], true, "{sig}");
         assert!(summary["simulated_time"].as_f64().unwrap() < 0.05);
-        assert!(!o.join(".grainflow.lock").exists(), "the lock is removed at exit");
+        assert!(
+            !o.join(".grainflow.lock").exists(),
+            "the lock is removed at exit"
+        );
     }
     let resumed = grainflow(
         &["run", "bed.toml", "-o", "out-TERM", "--resume", "-q"],
@@ -101,26 +105,30 @@ fn sigterm_and_sighup_stop_a_run_like_ctrl_c_and_resume_finishes() {
 fn sigterm_stops_a_sweep_keeping_finished_points_and_rerun_completes() {
     let dir = tempfile::tempdir().unwrap();
     // Three points of a long settling bed, one at a time: SIGTERM catches the first.
-    settling_bed(dir.path(), "bed.toml", "0.03", "");
+    settling_bed(dir.path(), "bed.toml", "0.05", "");
     std::fs::write(
         dir.path().join("study.toml"),
         "base = \"bed.toml\"\n\n[[vary]]\nkey = \"run.seed\"\nvalues = [1, 2]\n\n\
          [[results]]\nname = \"kinetic_energy\"\npath = \"kinetic_energy\"\n",
     )
     .unwrap();
-    let probe = grainflow(&["sweep", "study.toml", "-o", "bad", "--threads", "0"], dir.path());
+    let probe = grainflow(
+        &["sweep", "study.toml", "-o", "bad", "--threads", "0"],
+        dir.path(),
+    );
     assert_eq!(probe.status.code(), Some(2));
     let mut child = bin()
         .args(["sweep", "study.toml", "-o", "s", "--threads", "1"])
         .current_dir(dir.path())
-        .stderr(Stdio::piped())
+        .stderr(Stdio::null())
         .spawn()
         .unwrap();
     let deadline = Instant::now() + Duration::from_secs(60);
-    while !dir.path().join("s/points/000/thermo.csv").exists() {
+    while !dir.path().join("s/points/000").exists() {
         assert!(Instant::now() < deadline, "the first point never started");
-        std::thread::sleep(Duration::from_millis(50));
+        std::thread::sleep(Duration::from_millis(20));
     }
+    std::thread::sleep(Duration::from_millis(500));
     signal(&child, "-TERM");
     let status = child.wait().unwrap();
     assert_eq!(status.code(), Some(130));
@@ -129,7 +137,11 @@ fn sigterm_stops_a_sweep_keeping_finished_points_and_rerun_completes() {
     assert!(dir.path().join("s/points/000/checkpoint.bin").exists());
     let again = grainflow(&["sweep", "study.toml", "-o", "s"], dir.path());
     assert!(again.status.success(), "{}", stderr(&again));
-    assert!(stderr(&again).contains("2 points: 2 run"), "{}", stderr(&again));
+    assert!(
+        stderr(&again).contains("2 points: 2 run"),
+        "{}",
+        stderr(&again)
+    );
     let csv = std::fs::read_to_string(dir.path().join("s/results.csv")).unwrap();
     assert_eq!(csv.lines().count(), 3, "{csv}");
 }
@@ -159,20 +171,39 @@ fn bad_flags_are_refused_and_too_many_threads_capped() {
     let zero = grainflow(&["run", head_on, "--threads", "0", "-q"], dir.path());
     assert_eq!(zero.status.code(), Some(2));
     assert!(stderr(&zero).contains("--threads 0"), "{}", stderr(&zero));
-    let many = grainflow(&["run", head_on, "--threads", "100000", "-q", "-o", "m"], dir.path());
+    let many = grainflow(
+        &["run", head_on, "--threads", "100000", "-q", "-o", "m"],
+        dir.path(),
+    );
     assert!(many.status.success(), "{}", stderr(&many));
-    assert!(stderr(&many).contains("warning: --threads 100000"), "{}", stderr(&many));
+    assert!(
+        stderr(&many).contains("warning: --threads 100000"),
+        "{}",
+        stderr(&many)
+    );
     let repeat = grainflow(&["bench", "gas-32k", "--repeat", "0"], dir.path());
     assert_eq!(repeat.status.code(), Some(2), "{}", stderr(&repeat));
     let side = grainflow(&["bench", "gas-32k", "--side", "10"], dir.path());
     assert_eq!(side.status.code(), Some(2));
-    assert!(stderr(&side).contains("--side is for the hard cases"), "{}", stderr(&side));
+    assert!(
+        stderr(&side).contains("--side is for the hard cases"),
+        "{}",
+        stderr(&side)
+    );
     for args in [&["bench"][..], &["bench", "--list"][..]] {
         let list = grainflow(args, dir.path());
         assert!(list.status.success(), "{}", stderr(&list));
-        for case in ["gas-32k", "shear-32k", "shear-1m", "hard-gas-1m", "hard-shear-110k"] {
+        for case in [
+            "gas-32k",
+            "shear-32k",
+            "shear-1m",
+            "hard-gas-1m",
+            "hard-shear-110k",
+        ] {
             assert!(
-                stdout(&list).lines().any(|l| l.trim_start().starts_with(case)),
+                stdout(&list)
+                    .lines()
+                    .any(|l| l.trim_start().starts_with(case)),
                 "{case}: {}",
                 stdout(&list)
             );
@@ -185,16 +216,26 @@ fn an_output_directory_of_another_run_is_refused_unless_forced() {
     let dir = tempfile::tempdir().unwrap();
     let head_on = example("head-on.toml");
     let head_on = head_on.to_str().unwrap();
-    assert!(grainflow(&["run", head_on, "-o", "d", "-q"], dir.path()).status.success());
+    assert!(grainflow(&["run", head_on, "-o", "d", "-q"], dir.path())
+        .status
+        .success());
     let frames = |d: &str| {
         std::fs::read_dir(dir.path().join(d))
             .unwrap()
-            .filter(|e| e.as_ref().unwrap().file_name().to_string_lossy().starts_with("dump."))
+            .filter(|e| {
+                e.as_ref()
+                    .unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .starts_with("dump.")
+            })
             .count()
     };
     let first_frames = frames("d");
     // The same scenario again: its own old files are replaced, none left over.
-    assert!(grainflow(&["run", head_on, "-o", "d", "-q"], dir.path()).status.success());
+    assert!(grainflow(&["run", head_on, "-o", "d", "-q"], dir.path())
+        .status
+        .success());
     assert_eq!(frames("d"), first_frames);
     // Another scenario: refused, then forced.
     let other = std::fs::read_to_string(head_on)
@@ -204,18 +245,35 @@ fn an_output_directory_of_another_run_is_refused_unless_forced() {
     std::fs::write(dir.path().join("other.toml"), other).unwrap();
     let refused = grainflow(&["run", "other.toml", "-o", "d", "-q"], dir.path());
     assert_eq!(refused.status.code(), Some(2));
-    assert!(stderr(&refused).contains("another scenario"), "{}", stderr(&refused));
+    assert!(
+        stderr(&refused).contains("another scenario"),
+        "{}",
+        stderr(&refused)
+    );
     std::fs::write(dir.path().join("d/notes.txt"), "mine").unwrap();
-    let forced = grainflow(&["run", "other.toml", "-o", "d", "-q", "--force"], dir.path());
+    let forced = grainflow(
+        &["run", "other.toml", "-o", "d", "-q", "--force"],
+        dir.path(),
+    );
     assert!(forced.status.success(), "{}", stderr(&forced));
-    assert!(frames("d") < first_frames, "the first run's frames were removed");
-    assert!(dir.path().join("d/notes.txt").exists(), "files a run does not own are kept");
+    assert!(
+        frames("d") < first_frames,
+        "the first run's frames were removed"
+    );
+    assert!(
+        dir.path().join("d/notes.txt").exists(),
+        "files a run does not own are kept"
+    );
     // Unknown files alone refuse a directory too.
     std::fs::create_dir(dir.path().join("u")).unwrap();
     std::fs::write(dir.path().join("u/data.csv"), "x").unwrap();
     let unknown = grainflow(&["run", head_on, "-o", "u", "-q"], dir.path());
     assert_eq!(unknown.status.code(), Some(2));
-    assert!(stderr(&unknown).contains("data.csv"), "{}", stderr(&unknown));
+    assert!(
+        stderr(&unknown).contains("data.csv"),
+        "{}",
+        stderr(&unknown)
+    );
 }
 
 #[test]
@@ -225,10 +283,18 @@ fn an_output_directory_is_locked_by_a_live_run_and_a_stale_lock_is_taken_over() 
     let head_on = head_on.to_str().unwrap();
     std::fs::create_dir(dir.path().join("l")).unwrap();
     // A live process (this test) holds the lock.
-    std::fs::write(dir.path().join("l/.grainflow.lock"), std::process::id().to_string()).unwrap();
+    std::fs::write(
+        dir.path().join("l/.grainflow.lock"),
+        std::process::id().to_string(),
+    )
+    .unwrap();
     let locked = grainflow(&["run", head_on, "-o", "l", "-q"], dir.path());
     assert_eq!(locked.status.code(), Some(2));
-    assert!(stderr(&locked).contains("in use by another grainflow run"), "{}", stderr(&locked));
+    assert!(
+        stderr(&locked).contains("in use by another grainflow run"),
+        "{}",
+        stderr(&locked)
+    );
     // A dead process's lock is taken over, and removed at exit.
     let mut dead = Command::new("true").spawn().unwrap();
     let pid = dead.id();
@@ -247,8 +313,18 @@ fn thermo(path: &Path) -> String {
 #[test]
 fn wall_clock_checkpoints_survive_kill_9_and_resume_bit_exactly() {
     let dir = tempfile::tempdir().unwrap();
-    settling_bed(dir.path(), "off.toml", "0.03", "checkpoint_wall_seconds = 0");
-    settling_bed(dir.path(), "wall.toml", "0.03", "checkpoint_wall_seconds = 0.2");
+    settling_bed(
+        dir.path(),
+        "off.toml",
+        "0.03",
+        "checkpoint_wall_seconds = 0",
+    );
+    settling_bed(
+        dir.path(),
+        "wall.toml",
+        "0.03",
+        "checkpoint_wall_seconds = 0.2",
+    );
     let straight = grainflow(&["run", "off.toml", "-o", "straight", "-q"], dir.path());
     assert!(straight.status.success(), "{}", stderr(&straight));
     let mut child = bin()
@@ -258,13 +334,22 @@ fn wall_clock_checkpoints_survive_kill_9_and_resume_bit_exactly() {
         .unwrap();
     let deadline = Instant::now() + Duration::from_secs(120);
     while !dir.path().join("killed/checkpoint.bin").exists() {
-        assert!(Instant::now() < deadline, "no wall-clock checkpoint was written");
+        assert!(
+            Instant::now() < deadline,
+            "no wall-clock checkpoint was written"
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
-    assert!(!dir.path().join("killed/summary.json").exists(), "killed before the end");
-    let resumed = grainflow(&["run", "wall.toml", "-o", "killed", "--resume", "-q"], dir.path());
+    assert!(
+        !dir.path().join("killed/summary.json").exists(),
+        "killed before the end"
+    );
+    let resumed = grainflow(
+        &["run", "wall.toml", "-o", "killed", "--resume", "-q"],
+        dir.path(),
+    );
     assert!(resumed.status.success(), "{}", stderr(&resumed));
     assert_eq!(
         thermo(&dir.path().join("straight/thermo.csv")),
@@ -281,7 +366,9 @@ fn resume_accepts_comment_output_and_end_time_changes_and_lists_physical_ones() 
     let dir = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string(example("head-on.toml")).unwrap();
     std::fs::write(dir.path().join("a.toml"), &text).unwrap();
-    assert!(grainflow(&["run", "a.toml", "-o", "r", "-q"], dir.path()).status.success());
+    assert!(grainflow(&["run", "a.toml", "-o", "r", "-q"], dir.path())
+        .status
+        .success());
     let longer = text
         .replace("time = 4e-3 ", "time = 6e-3 ")
         .replace("snapshot_every = 1000", "snapshot_every = 2000")
@@ -291,7 +378,9 @@ fn resume_accepts_comment_output_and_end_time_changes_and_lists_physical_ones() 
     let resumed = grainflow(&["run", "a.toml", "-o", "r", "--resume", "-q"], dir.path());
     assert!(resumed.status.success(), "{}", stderr(&resumed));
     std::fs::write(dir.path().join("b.toml"), &longer).unwrap();
-    assert!(grainflow(&["run", "b.toml", "-o", "s", "-q"], dir.path()).status.success());
+    assert!(grainflow(&["run", "b.toml", "-o", "s", "-q"], dir.path())
+        .status
+        .success());
     assert_eq!(
         thermo(&dir.path().join("r/thermo.csv")),
         thermo(&dir.path().join("s/thermo.csv")),
@@ -306,7 +395,10 @@ fn resume_accepts_comment_output_and_end_time_changes_and_lists_physical_ones() 
     let refused = grainflow(&["run", "a.toml", "-o", "r", "--resume", "-q"], dir.path());
     assert_eq!(refused.status.code(), Some(2));
     let err = stderr(&refused);
-    assert!(err.contains("interactions[0].normal.restitution: 0.8 → 0.7"), "{err}");
+    assert!(
+        err.contains("interactions[0].normal.restitution: 0.8 → 0.7"),
+        "{err}"
+    );
     assert!(err.contains("domain.gravity"), "{err}");
 }
 
@@ -328,10 +420,17 @@ fn starters_run_as_written_and_help_completions_and_file_hints_exist() {
     let run = grainflow(&["run", "hard-gas.toml", "-o", "g"], dir.path());
     assert!(run.status.success(), "{}", stderr(&run));
     let err = stderr(&run);
-    assert!(err.contains("snapshots.pvd") && err.contains("lammpstrj") && err.contains("thermo.csv"), "{err}");
+    assert!(
+        err.contains("snapshots.pvd") && err.contains("lammpstrj") && err.contains("thermo.csv"),
+        "{err}"
+    );
     for sub in ["run", "bench", "collide", "sweep", "new", "completions"] {
         let help = grainflow(&[sub, "--help"], dir.path());
-        assert!(stdout(&help).contains("Example"), "{sub}: {}", stdout(&help));
+        assert!(
+            stdout(&help).contains("Example"),
+            "{sub}: {}",
+            stdout(&help)
+        );
     }
     for shell in ["bash", "zsh", "fish"] {
         let c = grainflow(&["completions", shell], dir.path());
