@@ -1,26 +1,11 @@
 //! The `grainflow` command as a user meets it: runs that write their outputs, and bad
 //! input that gets one clear message and exit status 2, never a panic.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn grainflow(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_grainflow"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("the binary runs")
-}
-
-fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::{example, grainflow, stderr};
+use std::path::Path;
+use std::process::Output;
 
 #[test]
 fn default_run_writes_outputs_a_person_can_open() {

@@ -1,36 +1,13 @@
 //! The command line under operations: signals, closed pipes, flags, output directories,
 //! wall-clock checkpoints, restarts with an edited scenario, help and starters.
 
+mod common;
+
+use common::{bin, example, grainflow, head_on, stderr, stdout};
 use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_grainflow"))
-}
-
-fn grainflow(args: &[&str], cwd: &Path) -> Output {
-    bin()
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("the binary runs")
-}
-
-fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
 
 fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
@@ -150,7 +127,7 @@ fn sigterm_stops_a_sweep_keeping_finished_points_and_rerun_completes() {
 fn a_closed_stderr_pipe_does_not_stop_the_run() {
     let dir = tempfile::tempdir().unwrap();
     let mut child = bin()
-        .args(["run", example("head-on.toml").to_str().unwrap(), "-o", "p"])
+        .args(["run", &head_on(), "-o", "p"])
         .current_dir(dir.path())
         .stderr(Stdio::piped())
         .spawn()
@@ -166,8 +143,7 @@ fn a_closed_stderr_pipe_does_not_stop_the_run() {
 #[test]
 fn bad_flags_are_refused_and_too_many_threads_capped() {
     let dir = tempfile::tempdir().unwrap();
-    let head_on = example("head-on.toml");
-    let head_on = head_on.to_str().unwrap();
+    let head_on = &head_on();
     let zero = grainflow(&["run", head_on, "--threads", "0", "-q"], dir.path());
     assert_eq!(zero.status.code(), Some(2));
     assert!(stderr(&zero).contains("--threads 0"), "{}", stderr(&zero));
@@ -214,8 +190,7 @@ fn bad_flags_are_refused_and_too_many_threads_capped() {
 #[test]
 fn an_output_directory_of_another_run_is_refused_unless_forced() {
     let dir = tempfile::tempdir().unwrap();
-    let head_on = example("head-on.toml");
-    let head_on = head_on.to_str().unwrap();
+    let head_on = &head_on();
     assert!(grainflow(&["run", head_on, "-o", "d", "-q"], dir.path())
         .status
         .success());
@@ -279,8 +254,7 @@ fn an_output_directory_of_another_run_is_refused_unless_forced() {
 #[test]
 fn an_output_directory_is_locked_by_a_live_run_and_a_stale_lock_is_taken_over() {
     let dir = tempfile::tempdir().unwrap();
-    let head_on = example("head-on.toml");
-    let head_on = head_on.to_str().unwrap();
+    let head_on = &head_on();
     std::fs::create_dir(dir.path().join("l")).unwrap();
     // A live process (this test) holds the lock.
     std::fs::write(
