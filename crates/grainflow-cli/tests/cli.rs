@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{example, grainflow, stderr};
+use common::{count_files, example, grainflow, stderr};
 use std::path::Path;
 use std::process::Output;
 
@@ -41,16 +41,7 @@ fn default_run_writes_outputs_a_person_can_open() {
         "initial state plus 20 frames"
     );
     assert!(out_dir.join("checkpoint.bin").exists());
-    let dumps = std::fs::read_dir(&out_dir)
-        .unwrap()
-        .filter(|e| {
-            e.as_ref()
-                .unwrap()
-                .file_name()
-                .to_string_lossy()
-                .ends_with(".lammpstrj")
-        })
-        .count();
+    let dumps = count_files(&out_dir, |n| n.ends_with(".lammpstrj"));
     assert_eq!(dumps, 21);
 }
 

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{bin, example, grainflow, head_on, stderr, stdout};
+use common::{assert_says, bin, count_files, example, grainflow, head_on, stderr, stdout};
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
@@ -113,12 +113,7 @@ fn sigterm_stops_a_sweep_keeping_finished_points_and_rerun_completes() {
     assert_eq!(point["interrupted"], true);
     assert!(dir.path().join("s/points/000/checkpoint.bin").exists());
     let again = grainflow(&["sweep", "study.toml", "-o", "s"], dir.path());
-    assert!(again.status.success(), "{}", stderr(&again));
-    assert!(
-        stderr(&again).contains("2 points: 2 run"),
-        "{}",
-        stderr(&again)
-    );
+    assert_says(&again, 0, "2 points: 2 run");
     let csv = std::fs::read_to_string(dir.path().join("s/results.csv")).unwrap();
     assert_eq!(csv.lines().count(), 3, "{csv}");
 }
@@ -145,27 +140,16 @@ fn bad_flags_are_refused_and_too_many_threads_capped() {
     let dir = tempfile::tempdir().unwrap();
     let head_on = &head_on();
     let zero = grainflow(&["run", head_on, "--threads", "0", "-q"], dir.path());
-    assert_eq!(zero.status.code(), Some(2));
-    assert!(stderr(&zero).contains("--threads 0"), "{}", stderr(&zero));
+    assert_says(&zero, 2, "--threads 0");
     let many = grainflow(
         &["run", head_on, "--threads", "100000", "-q", "-o", "m"],
         dir.path(),
     );
-    assert!(many.status.success(), "{}", stderr(&many));
-    assert!(
-        stderr(&many).contains("warning: --threads 100000"),
-        "{}",
-        stderr(&many)
-    );
+    assert_says(&many, 0, "warning: --threads 100000");
     let repeat = grainflow(&["bench", "gas-32k", "--repeat", "0"], dir.path());
     assert_eq!(repeat.status.code(), Some(2), "{}", stderr(&repeat));
     let side = grainflow(&["bench", "gas-32k", "--side", "10"], dir.path());
-    assert_eq!(side.status.code(), Some(2));
-    assert!(
-        stderr(&side).contains("--side is for the hard cases"),
-        "{}",
-        stderr(&side)
-    );
+    assert_says(&side, 2, "--side is for the hard cases");
     for args in [&["bench"][..], &["bench", "--list"][..]] {
         let list = grainflow(args, dir.path());
         assert!(list.status.success(), "{}", stderr(&list));
@@ -194,18 +178,7 @@ fn an_output_directory_of_another_run_is_refused_unless_forced() {
     assert!(grainflow(&["run", head_on, "-o", "d", "-q"], dir.path())
         .status
         .success());
-    let frames = |d: &str| {
-        std::fs::read_dir(dir.path().join(d))
-            .unwrap()
-            .filter(|e| {
-                e.as_ref()
-                    .unwrap()
-                    .file_name()
-                    .to_string_lossy()
-                    .starts_with("dump.")
-            })
-            .count()
-    };
+    let frames = |d: &str| count_files(&dir.path().join(d), |n| n.starts_with("dump."));
     let first_frames = frames("d");
     // The same scenario again: its own old files are replaced, none left over.
     assert!(grainflow(&["run", head_on, "-o", "d", "-q"], dir.path())
@@ -219,12 +192,7 @@ fn an_output_directory_of_another_run_is_refused_unless_forced() {
         .replace("restitution = 0.8", "restitution = 0.5");
     std::fs::write(dir.path().join("other.toml"), other).unwrap();
     let refused = grainflow(&["run", "other.toml", "-o", "d", "-q"], dir.path());
-    assert_eq!(refused.status.code(), Some(2));
-    assert!(
-        stderr(&refused).contains("another scenario"),
-        "{}",
-        stderr(&refused)
-    );
+    assert_says(&refused, 2, "another scenario");
     std::fs::write(dir.path().join("d/notes.txt"), "mine").unwrap();
     let forced = grainflow(
         &["run", "other.toml", "-o", "d", "-q", "--force"],
@@ -243,12 +211,7 @@ fn an_output_directory_of_another_run_is_refused_unless_forced() {
     std::fs::create_dir(dir.path().join("u")).unwrap();
     std::fs::write(dir.path().join("u/data.csv"), "x").unwrap();
     let unknown = grainflow(&["run", head_on, "-o", "u", "-q"], dir.path());
-    assert_eq!(unknown.status.code(), Some(2));
-    assert!(
-        stderr(&unknown).contains("data.csv"),
-        "{}",
-        stderr(&unknown)
-    );
+    assert_says(&unknown, 2, "data.csv");
 }
 
 #[test]
@@ -263,12 +226,7 @@ fn an_output_directory_is_locked_by_a_live_run_and_a_stale_lock_is_taken_over() 
     )
     .unwrap();
     let locked = grainflow(&["run", head_on, "-o", "l", "-q"], dir.path());
-    assert_eq!(locked.status.code(), Some(2));
-    assert!(
-        stderr(&locked).contains("in use by another grainflow run"),
-        "{}",
-        stderr(&locked)
-    );
+    assert_says(&locked, 2, "in use by another grainflow run");
     // A dead process's lock is taken over, and removed at exit.
     let mut dead = Command::new("true").spawn().unwrap();
     let pid = dead.id();

@@ -39,3 +39,18 @@ pub fn stderr(o: &Output) -> String {
 pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
+
+/// Asserts that the command exited with `code` and said `needle` on stderr.
+pub fn assert_says(o: &Output, code: i32, needle: &str) {
+    let err = stderr(o);
+    assert_eq!(o.status.code(), Some(code), "{err}");
+    assert!(err.contains(needle), "stderr lacks `{needle}`: {err}");
+}
+
+/// How many files in `dir` have names that satisfy `pred`.
+pub fn count_files(dir: &Path, pred: impl Fn(&str) -> bool) -> usize {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .filter(|e| pred(&e.as_ref().unwrap().file_name().to_string_lossy()))
+        .count()
+}
