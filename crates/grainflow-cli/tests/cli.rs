@@ -1,26 +1,11 @@
 //! The `grainflow` command as a user meets it: runs that write their outputs, and bad
 //! input that gets one clear message and exit status 2, never a panic.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn grainflow(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_grainflow"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("the binary runs")
-}
-
-fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../examples")
-        .join(name)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::{count_files, example, grainflow, stderr};
+use std::path::Path;
+use std::process::Output;
 
 #[test]
 fn default_run_writes_outputs_a_person_can_open() {
@@ -56,16 +41,7 @@ fn default_run_writes_outputs_a_person_can_open() {
         "initial state plus 20 frames"
     );
     assert!(out_dir.join("checkpoint.bin").exists());
-    let dumps = std::fs::read_dir(&out_dir)
-        .unwrap()
-        .filter(|e| {
-            e.as_ref()
-                .unwrap()
-                .file_name()
-                .to_string_lossy()
-                .ends_with(".lammpstrj")
-        })
-        .count();
+    let dumps = count_files(&out_dir, |n| n.ends_with(".lammpstrj"));
     assert_eq!(dumps, 21);
 }
 
