@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The whole test suite, as CI runs it: the Rust workspace, then the Python package
+# (crates/grainflow-py + python/) built in release into a virtual environment and its
+# pytest tests, which compare it against the `grainflow` binary the Rust tests built.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo test --workspace
+venv="${GRAINFLOW_VENV:-target/python-venv}"
+# System site packages: maturin, pytest and numpy installed for the machine are reused.
+[ -x "$venv/bin/python" ] || python3 -m venv --system-site-packages "$venv"
+"$venv/bin/python" -m pip install --quiet maturin pytest numpy
+"$venv/bin/python" -m pip install --quiet --no-build-isolation ./python
+GRAINFLOW_BIN="$PWD/target/debug/grainflow" "$venv/bin/python" -m pytest python/tests -q
