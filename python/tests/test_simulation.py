@@ -1,9 +1,12 @@
 """grainflow.Simulation: the CLI's results, shapes and dtypes, errors, outputs, the GIL."""
 
 import json
+import os
 import subprocess
+import sys
 import threading
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -265,3 +268,32 @@ def test_no_memory_growth_over_many_short_runs():
     # ru_maxrss is in KiB on Linux. A leak of one simulation per run (~100 KB with its
     # cell grid) would add ~100 MB.
     assert after - before < 20 * 1024, (before, after)
+
+
+def test_ctrl_c_stops_a_run_cleanly(tmp_path):
+    script = tmp_path / "interrupt.py"
+    script.write_text(
+        """
+import os, signal, threading
+import grainflow
+from conftest import SOFT
+sim = grainflow.Simulation.from_toml(SOFT.replace("steps = 400 ", "steps = 100000000 "))
+# The timer thread needs the GIL to fire: run() must release it.
+threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+try:
+    sim.run()
+    print("finished")
+except KeyboardInterrupt:
+    n = sim.step_count
+    sim.step(10)  # the state is whole: it goes on
+    print("interrupted", n, sim.step_count - n)
+"""
+    )
+    env = dict(os.environ, PYTHONPATH=str(Path(__file__).parent))
+    out = subprocess.run(
+        [sys.executable, str(script)], capture_output=True, text=True, timeout=120, env=env
+    )
+    assert out.returncode == 0, out.stderr
+    words = out.stdout.split()
+    assert words[0] == "interrupted", out.stdout
+    assert 0 < int(words[1]) < 100_000_000 and int(words[2]) == 10

@@ -102,7 +102,8 @@ pub fn from_vectors(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<DVec3>> 
     let arr: PyReadonlyArray2<f64> = arr.extract().map_err(|_| {
         ScenarioError::new_err(format!(
             "`{what}`: must be an N×3 array (one row per sphere), got {} dimension(s)",
-            arr.getattr("ndim").map_or("?".to_string(), |d| d.to_string())
+            arr.getattr("ndim")
+                .map_or("?".to_string(), |d| d.to_string())
         ))
     })?;
     let shape = arr.shape();

@@ -28,9 +28,8 @@ fn outcome_dict<'py>(py: Python<'py>, label: &str, o: &Outcome) -> PyResult<Boun
     d.set_item("dt", o.dt)?;
     d.set_item("separated", o.separated)?;
     let trace = PyDict::new(py);
-    let column = |f: fn(&grainflow::lab::TracePoint) -> f64| -> Vec<f64> {
-        o.trace.iter().map(f).collect()
-    };
+    let column =
+        |f: fn(&grainflow::lab::TracePoint) -> f64| -> Vec<f64> { o.trace.iter().map(f).collect() };
     trace.set_item("time", column(|p| p.time).into_pyarray(py))?;
     trace.set_item("overlap", column(|p| p.overlap).into_pyarray(py))?;
     trace.set_item("normal_force", column(|p| p.normal_force).into_pyarray(py))?;

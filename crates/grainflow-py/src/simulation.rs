@@ -41,7 +41,10 @@ impl PySimulation {
         match self.sim.soft() {
             Some(soft) => {
                 let dt = soft.settings().dt;
-                let interval = self.sim.engine().progress_interval(self.sim.schedule().end_time);
+                let interval = self
+                    .sim
+                    .engine()
+                    .progress_interval(self.sim.schedule().end_time);
                 ((interval / dt).round() as u64).max(1)
             }
             None => HARD_STEP_CHUNK,
@@ -94,9 +97,8 @@ impl PySimulation {
     fn load(_cls: &Bound<'_, PyType>, path: PathBuf) -> PyResult<Self> {
         let bytes = std::fs::read(&path)
             .map_err(|e| PyOSError::new_err(format!("{}: {e}", path.display())))?;
-        let sim = Simulation::from_bytes(&bytes).map_err(|e| {
-            crate::ScenarioError::new_err(format!("{}: {e}", path.display()))
-        })?;
+        let sim = Simulation::from_bytes(&bytes)
+            .map_err(|e| crate::ScenarioError::new_err(format!("{}: {e}", path.display())))?;
         Ok(PySimulation { sim })
     }
 
@@ -319,7 +321,13 @@ impl PySimulation {
 
     /// Writes the spheres now as a VTK unstructured grid (.vtu, for ParaView).
     fn write_vtk(&self, path: PathBuf) -> PyResult<()> {
-        write_vtu(&path, self.sim.particles(), self.sim.domain(), self.sim.time()).map_err(py_err)
+        write_vtu(
+            &path,
+            self.sim.particles(),
+            self.sim.domain(),
+            self.sim.time(),
+        )
+        .map_err(py_err)
     }
 
     /// Writes the spheres now as one LAMMPS dump frame (for OVITO); values are written
