@@ -154,7 +154,8 @@ def collide(
 ) -> List[Dict[str, Any]]:
     """Run a binary-collision study (chapter Figs. 25-2 to 25-8) in memory.
 
-    ``study`` is a file of examples/collide/, its TOML text, or a dict of its keys. Each
+    ``study`` is a file of examples/collide/ (a path, or a str without a newline or
+    ``=``), its TOML text (a str with either), or a dict of its keys. Each
     impact is integrated by the soft engine itself. Returns one dict per collision:
     ``label``, ``normal_speed``, ``slip_speed``, ``restitution`` (e = v_n'/v_n, 25.16),
     ``beta`` (β = −v_s'/v_s, 25.17; NaN head-on), ``tan_incidence``, ``tan_recoil``,

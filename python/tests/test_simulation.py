@@ -251,7 +251,7 @@ def test_run_releases_the_gil():
 def test_no_memory_growth_over_many_short_runs():
     import resource
 
-    text = grainflow.DEFAULT_SCENARIO.replace("count = 1500", "count = 8").replace(
+    text = grainflow.DEFAULT_SCENARIO.replace("count = 1500", "count = 200").replace(
         "time = 0.2 ", "steps = 5 "
     )
 
@@ -265,8 +265,8 @@ def test_no_memory_growth_over_many_short_runs():
     before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     short_runs(1000)
     after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    # ru_maxrss is in KiB on Linux. A leak of one simulation per run (~100 KB with its
-    # cell grid) would add ~100 MB.
+    # ru_maxrss is in KiB on Linux. One of these simulations with its arrays holds about
+    # 220 KiB (measured by keeping 200 of them), so leaking one per run would add ~220 MiB.
     assert after - before < 20 * 1024, (before, after)
 
 
