@@ -8,6 +8,8 @@ cargo test --workspace
 venv="${GRAINFLOW_VENV:-target/python-venv}"
 # System site packages: maturin, pytest and numpy installed for the machine are reused.
 [ -x "$venv/bin/python" ] || python3 -m venv --system-site-packages "$venv"
+venv="$(cd "$venv" && pwd)"
+export PATH="$venv/bin:$PATH"   # maturin's build hook calls the `maturin` executable
 "$venv/bin/python" -m pip install --quiet maturin pytest numpy
 "$venv/bin/python" -m pip install --quiet --no-build-isolation ./python
 GRAINFLOW_BIN="$PWD/target/debug/grainflow" "$venv/bin/python" -m pytest python/tests -q
