@@ -19,9 +19,9 @@
 
 use super::steady::{detect, SteadyState};
 use super::stress::{entry, shear_stress_scale};
-use super::{Estimate, PressureTensor, Temperature};
+use super::{Estimate, MeanFlow, PressureTensor, Temperature};
 use crate::engine::ContactVirial;
-use crate::{Engine, Particles};
+use crate::{Domain, Engine, Particles};
 use glam::DMat3;
 use serde::{Deserialize, Serialize};
 
@@ -316,6 +316,8 @@ pub struct TensorReport {
 /// Granular temperatures averaged over the steady part.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TemperatureReport {
+    /// What the fluctuations are measured against, in words ([`super::MeanFlow::definition`]).
+    pub definition: &'static str,
     /// Translational T.
     pub translational: Estimate,
     /// Rotational T_rot.
@@ -359,10 +361,11 @@ pub struct Measured {
 impl Measured {
     /// The summary of `samples` (in time order) over their steady part, ρ_s being the
     /// spheres' mass over their volume and σ their mean diameter; `None` without samples.
-    pub fn of(samples: &[Sample], particles: &Particles, shear_rate: f64) -> Option<Self> {
+    pub fn of(samples: &[Sample], particles: &Particles, domain: &Domain) -> Option<Self> {
         if samples.is_empty() {
             return None;
         }
+        let shear_rate = domain.shear_rate();
         let steady = steady_state(samples);
         let window = &samples[steady.start..];
         let first = window[0];
@@ -405,6 +408,7 @@ impl Measured {
                 total_std_error,
             },
             temperature: TemperatureReport {
+                definition: MeanFlow::definition(domain),
                 translational: estimate(window, |s| s.temperature.translational),
                 rotational: estimate(window, |s| s.temperature.rotational),
             },
@@ -479,7 +483,12 @@ mod tests {
         let mut p = Particles::default();
         p.push(DVec3::ZERO, DVec3::ZERO, 0.5, 2.0, 0);
         p.push(DVec3::ONE, DVec3::ZERO, 1.5, 2.0, 0);
-        let s = Measured::of(&series.samples, &p, 0.5).unwrap();
+        let mut sheared = Domain::new(DVec3::ZERO, DVec3::splat(10.0), [true; 3], 0);
+        sheared.lees_edwards = Some(crate::domain::LeesEdwards {
+            shear_rate: 0.5,
+            offset: 0.0,
+        });
+        let s = Measured::of(&series.samples, &p, &sheared).unwrap();
         let scale = 2.0 * 4.0 * 0.25;
         let star = s.stress_star.as_ref().unwrap();
         assert!((star.xx.mean - 2.5 / scale).abs() < 1e-12);
@@ -493,7 +502,8 @@ mod tests {
         assert_eq!(s.coordination_number.map(|z| z.mean), Some(4.0));
         assert!(s.collision_frequency.is_none());
         // Unsheared: no stress_star.
-        assert!(Measured::of(&series.samples, &p, 0.0)
+        let still = Domain::new(DVec3::ZERO, DVec3::splat(10.0), [true; 3], 0);
+        assert!(Measured::of(&series.samples, &p, &still)
             .unwrap()
             .stress_star
             .is_none());

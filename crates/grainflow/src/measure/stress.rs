@@ -2,13 +2,14 @@
 //!
 //! P = (1/V) [ Σ_i m_i c_i ⊗ c_i + Σ_contacts r_ab ⊗ F_b←a ]   (eq. 25.6, docs/conventions.md §3)
 //!
-//! compressive positive, with c the peculiar velocity about the streaming profile
-//! u_x = γ̇ (y − y_c), r_ab = x_b − x_a the nearest-image branch vector and F_b←a the
-//! contact force on b. The full tensor is kept: its contact part is not symmetric when
+//! compressive positive, with c the peculiar velocity about the mean flow
+//! ([`super::MeanFlow`]: the streaming profile u_x = γ̇ (y − y_c) under shear, the box's
+//! mass-weighted mean velocity otherwise), r_ab = x_b − x_a the nearest-image branch
+//! vector and F_b←a the contact force on b. The full tensor is kept: its contact part is not symmetric when
 //! friction transmits torque. In forward shear P_xy < 0; the shear stress reported is
 //! −P_xy ([`PressureTensor::shear_stress`]).
 
-use super::peculiar_velocity;
+use super::MeanFlow;
 use crate::{Domain, Engine, Particles};
 use glam::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
@@ -51,11 +52,14 @@ impl PressureTensor {
         -entry(&self.total(), 0, 1)
     }
 
-    /// Kinetic part (1/V) Σ m c ⊗ c, with c measured against the domain's streaming profile.
+    /// Kinetic part (1/V) Σ m c ⊗ c, with c measured against the mean flow of
+    /// [`MeanFlow::of`]: the streaming profile under shear, the box's mass-weighted mean
+    /// velocity otherwise.
     pub fn kinetic_part(particles: &Particles, domain: &Domain) -> DMat3 {
         let p = particles;
+        let flow = MeanFlow::of(p, domain);
         let sum = (0..p.len()).fold(DMat3::ZERO, |acc, i| {
-            let c = peculiar_velocity(domain, p.pos[i], p.vel[i]);
+            let c = flow.peculiar(domain, p.pos[i], p.vel[i]);
             acc + outer(c, p.mass[i] * c)
         });
         sum * (1.0 / domain.volume())

@@ -1,12 +1,14 @@
 //! Granular temperature, translational and rotational.
 
-use super::peculiar_velocity;
+use super::MeanFlow;
 use crate::{Domain, Particles};
 use serde::{Deserialize, Serialize};
 
 /// Granular temperatures of a set of spheres.
 ///
-/// Translational: T = ⟨m c²⟩ / (3 ⟨m⟩), with c the peculiar velocity (docs/conventions.md §2).
+/// Translational: T = ⟨m c²⟩ / (3 ⟨m⟩), with c the peculiar velocity about the mean flow
+/// of [`MeanFlow::of`] (the streaming profile of docs/conventions.md §2 under shear, the
+/// box's mass-weighted mean velocity otherwise).
 /// Rotational: T_rot = ⟨I ω²⟩ / (3 ⟨m⟩), so that both are energy per degree of freedom
 /// divided by the mean mass and agree under equipartition.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -25,8 +27,9 @@ impl Temperature {
             return Self::default();
         }
         let p = particles;
+        let flow = MeanFlow::of(p, domain);
         let (trans, rot) = (0..p.len()).fold((0.0, 0.0), |(t, r), i| {
-            let c = peculiar_velocity(domain, p.pos[i], p.vel[i]);
+            let c = flow.peculiar(domain, p.pos[i], p.vel[i]);
             (
                 t + p.mass[i] * c.length_squared(),
                 r + p.inertia[i] * p.omega[i].length_squared(),

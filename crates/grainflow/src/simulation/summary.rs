@@ -111,7 +111,7 @@ impl Summary {
             seed: schedule.seed,
             counters: e.report(),
             throughput: sim.throughput(),
-            measured: Measured::of(sim.samples(), p, domain.shear_rate()),
+            measured: Measured::of(sim.samples(), p, domain),
             until_steady: schedule.until_steady.map(|average_time| UntilSteadyReport {
                 average_time,
                 reached: sim.steady_long_enough(),

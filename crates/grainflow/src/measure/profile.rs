@@ -1,0 +1,1 @@
+//! Coarse-grained profiles along an axis.
