@@ -9,11 +9,14 @@
 //! checkpoint left off and reaches the same state, bit for bit, as a straight run.
 //!
 //! Files in OUT/ (all written atomically): `summary.json`, `thermo.csv`, `checkpoint.bin`,
-//! `snapshots.pvd` + `snapshot.*.vtu` + `box.vtu` (ParaView), `dump.*.lammpstrj` (OVITO).
+//! `snapshots.pvd` + `snapshot.*.vtu` + `box.vtu` (ParaView), `dump.*.lammpstrj` (OVITO),
+//! `profile.csv` + `profile.png` with `[output.profile]` (its frames are kept in memory
+//! only: a resumed run averages the frames taken since it resumed).
 
 use crate::error::{Error, Result};
 use crate::io::vtk::PvdCollection;
-use crate::io::{checkpoint, dump, numbered_file_name, summary, vtk};
+use crate::io::{checkpoint, dump, numbered_file_name, profile, summary, vtk};
+use crate::measure::profile::{ProfileSeries, Slabs};
 use crate::scenario::{Built, Interval, OutputSettings, SnapshotFormat};
 use crate::simulation::{Simulation, Summary, Trigger};
 use serde::{Deserialize, Serialize};
@@ -83,6 +86,8 @@ struct Outputs<'a> {
     settings: &'a OutputSettings,
     snapshot: Trigger,
     checkpoint: Trigger,
+    profile: Trigger,
+    profiles: Option<ProfileSeries>,
     fingerprint: u64,
     thermo_written: Instant,
 }
@@ -146,6 +151,8 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
         settings: &settings,
         snapshot: Trigger::every(interval_time(settings.snapshot_every, dt)),
         checkpoint: Trigger::every(interval_time(settings.checkpoint_every, dt)),
+        profile: Trigger::every(settings.profile.and_then(|p| interval_time(p.every, dt))),
+        profiles: None,
         fingerprint,
         thermo_written: Instant::now(),
     };
@@ -161,6 +168,9 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
         }
         state
     };
+    outputs.profiles = settings
+        .profile
+        .map(|p| ProfileSeries::new(Slabs::of(state.simulation.domain(), p.axis, p.bins)));
     let end = state.simulation.schedule().end_time;
     let chunk = state.simulation.engine().progress_interval(end);
     let mut on_progress = options.on_progress;
@@ -177,6 +187,7 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
             .next_after(sim.engine(), t)
             .min(outputs.snapshot.next_after(sim.engine(), t))
             .min(outputs.checkpoint.next_after(sim.engine(), t))
+            .min(outputs.profile.next_after(sim.engine(), t))
             .min(t + chunk)
             .min(end);
         sim.run_to(target);
@@ -186,6 +197,11 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
             outputs.snapshot.fired_since(engine, t),
             outputs.checkpoint.fired_since(engine, t),
         );
+        if outputs.profile.fired_since(engine, t) {
+            if let Some(series) = outputs.profiles.as_mut() {
+                series.sample(&state.simulation);
+            }
+        }
         if snapshot {
             outputs.snapshot(&mut state)?;
         }
@@ -210,6 +226,10 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
     let mut summary = state.simulation.summary();
     summary.interrupted = interrupted;
     summary::write_json(&out.join("summary.json"), &summary)?;
+    if let Some(series) = &outputs.profiles {
+        profile::write_profile_csv(&out.join("profile.csv"), series)?;
+        profile::write_profile_png(&out.join("profile.png"), series)?;
+    }
     Ok(RunReport {
         summary,
         interrupted,

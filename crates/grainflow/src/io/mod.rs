@@ -12,6 +12,7 @@
 //! | `snapshot.*.vtu`, `snapshots.pvd`, `box.vtu` | [`vtk`] | ParaView |
 //! | `dump.*.lammpstrj` | [`dump`] | OVITO (wildcard sequence) |
 //! | `checkpoint.bin` | [`checkpoint`] | `grainflow` itself |
+//! | `profile.csv`, `profile.png` | [`profile`] | pandas, people |
 //! | `*.png` | [`plot`] | people |
 
 pub mod atomic;
@@ -23,6 +24,7 @@ pub mod dump;
 mod naming;
 mod number;
 pub mod plot;
+pub mod profile;
 pub mod summary;
 pub mod thermo;
 pub mod vtk;

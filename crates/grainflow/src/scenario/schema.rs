@@ -119,6 +119,35 @@ pub struct OutputSpec {
     /// Soft engine: measure the stress every so many steps and give each thermo row (and
     /// the summary) the mean since the last row (0 = the row's instant only).
     pub sample_every: Option<u64>,
+    /// `[output.profile]`: coarse-grained profiles along an axis (measure::profile).
+    pub profile: Option<ProfileSpec>,
+}
+
+/// `[output.profile]`: slabs along `axis`, a frame every `every` steps or `interval` of
+/// time (default: with each thermo row), averaged into `profile.csv` at the end.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProfileSpec {
+    /// "x", "y" or "z".
+    pub axis: ProfileAxis,
+    /// Number of slabs (≥ 1).
+    pub bins: u64,
+    /// A frame every so many steps.
+    pub every: Option<u64>,
+    /// A frame every so much time.
+    pub interval: Option<f64>,
+}
+
+/// An axis of the box.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ProfileAxis {
+    /// x.
+    X,
+    /// y.
+    Y,
+    /// z.
+    Z,
 }
 
 /// A snapshot file format.

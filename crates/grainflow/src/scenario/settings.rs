@@ -75,6 +75,19 @@ pub struct OutputSettings {
     /// Steps between the soft engine's stress samples averaged into each thermo row
     /// (0: the row's instant only).
     pub sample_every: u64,
+    /// Coarse-grained profiles (`[output.profile]`); default none.
+    pub profile: Option<ProfileSettings>,
+}
+
+/// `[output.profile]`, checked.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProfileSettings {
+    /// 0, 1, 2 for x, y, z.
+    pub axis: usize,
+    /// Number of slabs.
+    pub bins: usize,
+    /// When a frame is taken.
+    pub every: Interval,
 }
 
 /// Thermo interval when `[output]` gives none.
@@ -262,7 +275,33 @@ impl OutputSpec {
             )),
             n => n.unwrap_or(0),
         };
+        let profile = match &self.profile {
+            None => None,
+            Some(spec) => {
+                if spec.bins == 0 {
+                    return Err(InvalidParameter::new("profile.bins", 0, "must be ≥ 1"));
+                }
+                let every = interval(
+                    "profile.",
+                    spec.every,
+                    spec.interval,
+                    run.engine,
+                    thermo_every,
+                )
+                .map_err(|e| InvalidParameter {
+                    key: e.key.replace("profile._", "profile."),
+                    allowed: e.allowed.replace("profile._", "profile."),
+                    value: e.value,
+                })?;
+                Some(ProfileSettings {
+                    axis: spec.axis as usize,
+                    bins: spec.bins as usize,
+                    every,
+                })
+            }
+        };
         Ok(OutputSettings {
+            profile,
             thermo_every,
             sample_every,
             snapshot_every: interval(

@@ -1,0 +1,127 @@
+//! `profile.csv` and `profile.png`: the time-averaged coarse-grained profiles of
+//! [`crate::measure::profile`] (see docs/outputs.md).
+//!
+//! One row per slab: `position` (slab centre along the axis), then for each quantity its
+//! mean and `*_error` (block-averaged standard error, empty when it cannot be estimated):
+//! `solid_fraction`, `u_x u_y u_z` (mean velocity), `temperature` (about the local mean),
+//! `p_xx … p_zz` (all nine entries of the pressure tensor of eq. 25.6, kinetic + contact,
+//! row then column) and `pc_xx … pc_zz` (its contact part).
+
+use std::path::Path;
+
+use crate::error::Result;
+use crate::io::atomic::write_atomic_with;
+use crate::io::plot::{Figure, Series, SeriesStyle};
+use crate::measure::profile::ProfileSeries;
+use crate::measure::Estimate;
+
+const AXES: [&str; 3] = ["x", "y", "z"];
+
+/// The header of `profile.csv`.
+pub fn header() -> Vec<String> {
+    let mut cols = vec!["position".to_string()];
+    let mut pair = |name: String| {
+        cols.push(name.clone());
+        cols.push(format!("{name}_error"));
+    };
+    pair("solid_fraction".into());
+    for a in AXES {
+        pair(format!("u_{a}"));
+    }
+    pair("temperature".into());
+    for prefix in ["p", "pc"] {
+        for i in AXES {
+            for j in AXES {
+                pair(format!("{prefix}_{i}{j}"));
+            }
+        }
+    }
+    cols
+}
+
+fn number(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:e}")
+    } else {
+        String::new()
+    }
+}
+
+/// Writes the time averages of `series` as `profile.csv` at `path`, atomically.
+pub fn write_profile_csv(path: &Path, series: &ProfileSeries) -> Result<()> {
+    let rows = series.averages();
+    write_atomic_with(path, |w| {
+        writeln!(w, "{}", header().join(","))?;
+        for r in &rows {
+            let mut cells = vec![number(r.centre)];
+            let mut add = |e: &Estimate| {
+                cells.push(number(e.mean));
+                cells.push(number(e.stderr));
+            };
+            add(&r.solid_fraction);
+            r.velocity.iter().for_each(&mut add);
+            add(&r.temperature);
+            for t in [&r.stress, &r.contact_stress] {
+                t.iter().flatten().for_each(&mut add);
+            }
+            writeln!(w, "{}", cells.join(","))?;
+        }
+        Ok(())
+    })
+}
+
+/// Plots the solid fraction, the temperature and the diagonal stresses of `series`
+/// against position, each normalised by its largest magnitude so that one figure holds
+/// them (the values are in `profile.csv`), as a PNG at `path`.
+pub fn write_profile_png(path: &Path, series: &ProfileSeries) -> Result<()> {
+    let rows = series.averages();
+    let axis = AXES[series.slabs.axis];
+    let mut figure = Figure::new(
+        "time-averaged profiles (each over its largest magnitude)",
+        format!("{axis} (slab centre)"),
+        "value / max |value|",
+    );
+    let mut add = |label: String, f: &dyn Fn(usize) -> Estimate| {
+        let values: Vec<Estimate> = (0..rows.len()).map(f).collect();
+        let scale = values
+            .iter()
+            .map(|e| e.mean.abs())
+            .filter(|x| x.is_finite())
+            .fold(0.0, f64::max);
+        if scale <= 0.0 {
+            return;
+        }
+        let points = rows
+            .iter()
+            .zip(&values)
+            .map(|(r, e)| (r.centre, e.mean / scale))
+            .collect();
+        let errors = values
+            .iter()
+            .map(|e| {
+                if e.stderr.is_finite() {
+                    e.stderr / scale
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        figure.series.push(
+            Series::new(
+                format!("{label} (max {scale:.3e})"),
+                points,
+                SeriesStyle::LineAndMarkers,
+            )
+            .with_y_err(errors),
+        );
+    };
+    add("solid fraction".into(), &|b| rows[b].solid_fraction);
+    add("T".into(), &|b| rows[b].temperature);
+    for (k, a) in AXES.iter().enumerate() {
+        add(format!("P_{a}{a}"), &|b| rows[b].stress[k][k]);
+    }
+    if figure.series.is_empty() || rows.is_empty() {
+        return Ok(());
+    }
+    figure.save_png(path, 800, 600)
+}
