@@ -9,7 +9,8 @@
 //! checkpoint left off and reaches the same state, bit for bit, as a straight run.
 //!
 //! Files in OUT/ (all written atomically): `summary.json`, `thermo.csv`, `checkpoint.bin`,
-//! `snapshots.pvd` + `snapshot.*.vtu` + `box.vtu` (ParaView), `dump.*.lammpstrj` (OVITO),
+//! `snapshots.pvd` + `snapshot.*.vtu` + `box.vtu` (ParaView; sheared, also `box.pvd` +
+//! `box.*.vtu`, the moving cell), `dump.*.lammpstrj` (OVITO),
 //! `profile.csv` + `profile.png` with `[output.profile]` (its frames are kept in memory
 //! only: a resumed run averages the frames taken since it resumed).
 
@@ -100,7 +101,8 @@ impl Outputs<'_> {
         for format in &self.settings.formats {
             match format {
                 SnapshotFormat::Vtk => {
-                    if index == 0 {
+                    let sheared = e.domain().lees_edwards.is_some();
+                    if index == 0 || sheared {
                         vtk::write_box_vtu(&self.dir.join("box.vtu"), e.domain())?;
                     }
                     let name = numbered_file_name("snapshot", index, "vtu");
@@ -108,6 +110,15 @@ impl Outputs<'_> {
                     state
                         .snapshots
                         .add(&self.dir.join("snapshots.pvd"), e.time(), &name)?;
+                    if sheared {
+                        // The sheared cell moves: one outline per snapshot, as a series.
+                        let box_name = numbered_file_name("box", index, "vtu");
+                        vtk::write_box_vtu(&self.dir.join(&box_name), e.domain())?;
+                        state
+                            .snapshots
+                            .renamed(|f| f.replacen("snapshot.", "box.", 1))
+                            .write(&self.dir.join("box.pvd"))?;
+                    }
                 }
                 SnapshotFormat::Dump => {
                     let step = e.step_count();

@@ -25,8 +25,10 @@
 //! For a triclinic cell LAMMPS writes the bounding box of the tilted cell, not the
 //! rectangle: xlo_bound = xlo + min(0, xy, xz, xy + xz), xhi_bound = xhi + max(0, xy, xz,
 //! xy + xz), ylo_bound = ylo + min(0, yz), yhi_bound = yhi + max(0, yz); readers recover
-//! xlo, xhi by undoing this. The tilt is the Lees–Edwards offset (xz = yz = 0), the cell
-//! convention shared with `box.vtu`. Ids are 1-based (LAMMPS has no atom 0) and
+//! xlo, xhi by undoing this. The tilt is the Lees–Edwards offset reduced to LAMMPS's range
+//! [−L_x/2, L_x/2] (xz = yz = 0; a whole strain is 0), and the positions are shifted by
+//! whole periods into that cell ([`crate::io::cell`], the convention shared with
+//! `box.vtu`). Ids are 1-based (LAMMPS has no atom 0) and
 //! `type` is the material index plus one for the same reason.
 
 use std::io::Write;
@@ -35,7 +37,7 @@ use std::path::Path;
 use crate::domain::Domain;
 use crate::error::Result;
 use crate::io::atomic::write_atomic_with;
-use crate::io::cell::cell_edges;
+use crate::io::cell::{cell_edges, into_cell};
 use crate::io::number::Exact;
 use crate::particles::Particles;
 
@@ -63,7 +65,7 @@ pub fn write_lammps_dump(
                 Exact(particles.radius[i])
             )?;
             for v in [
-                particles.pos[i],
+                into_cell(domain, particles.pos[i]),
                 particles.vel[i],
                 particles.omega[i],
                 particles.force[i],

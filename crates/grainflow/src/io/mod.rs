@@ -16,7 +16,7 @@
 //! | `*.png` | [`plot`] | people |
 
 pub mod atomic;
-mod cell;
+pub mod cell;
 pub mod checkpoint;
 #[cfg(test)]
 mod checkpoint_layout;

@@ -21,8 +21,9 @@ const EDGES: [u64; 24] = [
 /// `VTK_LINE` cells, so ParaView draws it as a wireframe whatever the representation.
 ///
 /// With Lees–Edwards shear the cell is the sheared parallelepiped whose top face is shifted
-/// by the current offset (see the cell convention in `io::cell`, shared with the LAMMPS
-/// dump's tilt); as the offset changes, write one box file per snapshot to follow it.
+/// by the current offset reduced to [−L_x/2, L_x/2] (see the cell convention in
+/// `io::cell`, shared with the LAMMPS dump's tilt); as the offset changes, a run writes
+/// one box file per snapshot (`box.NNNNNNNNN.vtu` in `box.pvd`) to follow it.
 pub fn write_box_vtu(path: &Path, domain: &Domain) -> Result<()> {
     let [a, b, c] = cell_edges(domain);
     let corners: Vec<DVec3> = (0..8)

@@ -53,6 +53,21 @@ impl PvdCollection {
         self.write(pvd_path)
     }
 
+    /// The same times with every file name mapped by `rename` (e.g. the cell outline
+    /// written beside each snapshot).
+    pub fn renamed(&self, rename: impl Fn(&str) -> String) -> PvdCollection {
+        PvdCollection {
+            entries: self
+                .entries
+                .iter()
+                .map(|e| PvdEntry {
+                    time: e.time,
+                    file: rename(&e.file),
+                })
+                .collect(),
+        }
+    }
+
     /// Writes the collection to `pvd_path` atomically.
     pub fn write(&self, pvd_path: &Path) -> Result<()> {
         write_atomic(pvd_path, self.to_xml().as_bytes())

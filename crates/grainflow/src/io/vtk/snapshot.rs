@@ -8,6 +8,7 @@ use super::xml::{write_unstructured_grid, PointArray, UniformCells, VTK_VERTEX};
 use crate::domain::Domain;
 use crate::error::Result;
 use crate::io::atomic::write_atomic_with;
+use crate::io::cell::into_cell;
 use crate::particles::Particles;
 
 /// Writes the spheres at simulation time `time` to `path` atomically.
@@ -17,7 +18,8 @@ use crate::particles::Particles;
 /// scenario's material table) and `id` (the sphere's index in [`Particles`], 0-based; the
 /// LAMMPS dump writes it plus one). In a Lees–Edwards box there is also
 /// `velocity_fluctuation`, v − γ̇ (y − y_c) x̂, the velocity relative to the mean shear
-/// flow, which is what granular temperature measures. Field data: `TimeValue` (which
+/// flow, which is what granular temperature measures; the points are shifted by whole
+/// periods into the tilted cell of `box.vtu` (`io::cell::into_cell`). Field data: `TimeValue` (which
 /// ParaView shows as the time of a lone file) and, when sheared, `shear_offset`.
 pub fn write_vtu(path: &Path, particles: &Particles, domain: &Domain, time: f64) -> Result<()> {
     let diameter: Vec<f64> = particles.radius.iter().map(|r| 2.0 * r).collect();
@@ -31,6 +33,11 @@ pub fn write_vtu(path: &Path, particles: &Particles, domain: &Domain, time: f64)
             .collect()
     });
 
+    let points: Vec<DVec3> = particles
+        .pos
+        .iter()
+        .map(|x| into_cell(domain, *x))
+        .collect();
     let mut point_data = vec![
         PointArray::Scalar("radius", &particles.radius),
         PointArray::Scalar("diameter", &diameter),
@@ -52,6 +59,6 @@ pub fn write_vtu(path: &Path, particles: &Particles, domain: &Domain, time: f64)
         points_per_cell: 1,
     };
     write_atomic_with(path, |w| {
-        write_unstructured_grid(w, &field_data, &particles.pos, &point_data, &cells)
+        write_unstructured_grid(w, &field_data, &points, &point_data, &cells)
     })
 }
