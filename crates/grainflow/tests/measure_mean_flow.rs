@@ -18,7 +18,7 @@ steps = 500
 skin = 0.2
 seed = 3
 [output]
-thermo_every = 50
+thermo_every = 10
 snapshot_every = 0
 [domain]
 lo = [0.0, 0.0, 0.0]
@@ -85,7 +85,7 @@ fn a_sheared_box_keeps_the_streaming_profile_definition() {
 [run]
 engine = "soft"
 timestep = 1e-4
-steps = 20
+steps = 500
 skin = 0.2
 seed = 3
 [output]

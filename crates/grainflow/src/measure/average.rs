@@ -83,15 +83,22 @@ pub struct Estimate {
     /// Standard error of the mean from block averages (NaN with fewer than 2 samples).
     #[serde(rename = "error")]
     pub stderr: f64,
+    /// Whether the block averages reached their plateau ([`BlockAverage::converged`]);
+    /// false, `error` is a lower bound (or `null`: too few samples). A constant series
+    /// (error exactly 0) counts as converged.
+    #[serde(default)]
+    pub converged: bool,
 }
 
 impl Estimate {
     /// Mean and block-averaged standard error of `values` (NaN for an empty series).
     pub fn of(values: &[f64]) -> Self {
         let mean = values.iter().sum::<f64>() / values.len() as f64;
+        let blocks = block_average(values);
         Estimate {
             mean,
-            stderr: block_average(values).map_or(f64::NAN, |b| b.std_error),
+            stderr: blocks.map_or(f64::NAN, |b| b.std_error),
+            converged: blocks.is_some_and(|b| b.converged || b.std_error == 0.0),
         }
     }
 }

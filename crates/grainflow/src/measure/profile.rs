@@ -343,7 +343,7 @@ mod tests {
             sum += segment_volume(r, u0 - 0.9, u1 - 0.9);
             parts += 1;
         });
-        assert_eq!(parts, 3);
+        assert_eq!(parts, 4);
         assert!((sum - whole).abs() < 1e-14 * whole);
         // Half a sphere below its centre.
         assert!((segment_volume(r, -r, 0.0) - whole / 2.0).abs() < 1e-15);

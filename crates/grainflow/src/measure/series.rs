@@ -239,20 +239,28 @@ fn estimate(window: &[Sample], f: impl Fn(&Sample) -> f64) -> Estimate {
 /// A 3×3 tensor as rows, [row][column].
 pub type Rows = [[f64; 3]; 3];
 
-/// Mean tensor of `part` over `window` and the standard error of every entry (each
-/// entry's block average computed once).
-fn tensor(window: &[Sample], part: impl Fn(&Sample) -> DMat3) -> (Rows, Rows) {
+/// Whether each entry's block average converged, [row][column].
+pub type Converged = [[bool; 3]; 3];
+
+/// Mean tensor of `part` over `window`, the standard error of every entry and whether it
+/// converged (each entry's block average computed once).
+fn tensor(window: &[Sample], part: impl Fn(&Sample) -> DMat3) -> (Rows, Rows, Converged) {
     let mut mean = [[0.0; 3]; 3];
     let mut error = [[0.0; 3]; 3];
+    let mut converged = [[false; 3]; 3];
     for i in 0..3 {
         for j in 0..3 {
             let e = estimate(window, |s| entry(&part(s), i, j));
             mean[i][j] = e.mean;
             error[i][j] = e.stderr;
+            converged[i][j] = e.converged;
         }
     }
-    (mean, error)
+    (mean, error, converged)
 }
+
+/// Fewest spheres for which steady-state statistics are given.
+pub const MIN_SPHERES: usize = 10;
 
 impl MeasurementSeries {
     /// Appends a sample.
@@ -303,14 +311,20 @@ pub struct TensorReport {
     pub kinetic: Rows,
     /// Its standard errors.
     pub kinetic_std_error: Rows,
+    /// Whether they converged (false: a lower bound).
+    pub kinetic_converged: Converged,
     /// Contact (collisional) part.
     pub contact: Rows,
     /// Its standard errors.
     pub contact_std_error: Rows,
+    /// Whether they converged.
+    pub contact_converged: Converged,
     /// Kinetic + contact.
     pub total: Rows,
     /// Its standard errors.
     pub total_std_error: Rows,
+    /// Whether they converged.
+    pub total_converged: Converged,
 }
 
 /// Granular temperatures averaged over the steady part.
@@ -337,12 +351,20 @@ pub struct StressStar {
     pub xy: Estimate,
 }
 
-/// What the summary reports of a run's samples: the steady part and its averages (see
-/// the module documentation).
+/// What the summary reports of a run's samples: the steady part and, when there are
+/// enough spheres and samples for them, its averages (see the module documentation).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Measured {
-    /// The steady part.
+    /// The steady part (with too few spheres or samples: not detected, and why).
     pub steady_state: SteadyReport,
+    /// The averages over it; `None` (absent) with too few spheres or samples.
+    #[serde(flatten)]
+    pub statistics: Option<Statistics>,
+}
+
+/// Averages over the steady part.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Statistics {
     /// Pressure tensor.
     pub pressure_tensor: TensorReport,
     /// Temperatures.
@@ -361,17 +383,44 @@ pub struct Measured {
 impl Measured {
     /// The summary of `samples` (in time order) over their steady part, ρ_s being the
     /// spheres' mass over their volume and σ their mean diameter; `None` without samples.
+    /// With fewer than [`MIN_SPHERES`] spheres, or too few samples for a steady-state
+    /// search ([`super::steady::detect`]), the steady state is not detected, the reason
+    /// says so, and no averages are given.
     pub fn of(samples: &[Sample], particles: &Particles, domain: &Domain) -> Option<Self> {
         if samples.is_empty() {
             return None;
         }
         let shear_rate = domain.shear_rate();
-        let steady = steady_state(samples);
+        let mut steady = steady_state(samples);
         let window = &samples[steady.start..];
         let first = window[0];
-        let (kinetic, kinetic_std_error) = tensor(window, |s| s.pressure.kinetic);
-        let (contact, contact_std_error) = tensor(window, |s| s.pressure.contact);
-        let (total, total_std_error) = tensor(window, |s| s.pressure.total());
+        let too_few_samples = samples.len() < super::steady::BATCH * super::steady::MIN_BATCHES;
+        let too_few_spheres = particles.len() < MIN_SPHERES;
+        if too_few_spheres {
+            steady.detected = false;
+            steady.reason = Some(format!(
+                "{} spheres are too few for steady-state statistics (at least {MIN_SPHERES} needed)",
+                particles.len()
+            ));
+        }
+        let steady_state = SteadyReport {
+            detected: steady.detected,
+            reason: steady.reason,
+            method: "MSER-5 on P_xx, P_yy, P_zz, P_xy, T; halves agree within 3 standard errors; series constant to round-off are steady",
+            from_time: first.time - first.span,
+            samples: window.len(),
+        };
+        if too_few_samples || too_few_spheres {
+            return Some(Measured {
+                steady_state,
+                statistics: None,
+            });
+        }
+        let (kinetic, kinetic_std_error, kinetic_converged) =
+            tensor(window, |s| s.pressure.kinetic);
+        let (contact, contact_std_error, contact_converged) =
+            tensor(window, |s| s.pressure.contact);
+        let (total, total_std_error, total_converged) = tensor(window, |s| s.pressure.total());
         let optional = |f: fn(&Sample) -> Option<f64>| {
             window
                 .iter()
@@ -391,30 +440,28 @@ impl Measured {
             }
         });
         Some(Measured {
-            steady_state: SteadyReport {
-                detected: steady.detected,
-                reason: steady.reason,
-                method:
-                    "MSER-5 on P_xx, P_yy, P_zz, P_xy, T; halves agree within 3 standard errors",
-                from_time: first.time - first.span,
-                samples: window.len(),
-            },
-            pressure_tensor: TensorReport {
-                kinetic,
-                kinetic_std_error,
-                contact,
-                contact_std_error,
-                total,
-                total_std_error,
-            },
-            temperature: TemperatureReport {
-                definition: MeanFlow::definition(domain),
-                translational: estimate(window, |s| s.temperature.translational),
-                rotational: estimate(window, |s| s.temperature.rotational),
-            },
-            coordination_number: optional(|s| s.coordination),
-            collision_frequency: optional(|s| s.collision_frequency),
-            stress_star,
+            steady_state,
+            statistics: Some(Statistics {
+                pressure_tensor: TensorReport {
+                    kinetic,
+                    kinetic_std_error,
+                    kinetic_converged,
+                    contact,
+                    contact_std_error,
+                    contact_converged,
+                    total,
+                    total_std_error,
+                    total_converged,
+                },
+                temperature: TemperatureReport {
+                    definition: MeanFlow::definition(domain),
+                    translational: estimate(window, |s| s.temperature.translational),
+                    rotational: estimate(window, |s| s.temperature.rotational),
+                },
+                coordination_number: optional(|s| s.coordination),
+                collision_frequency: optional(|s| s.collision_frequency),
+                stress_star,
+            }),
         })
     }
 }
@@ -461,6 +508,43 @@ mod tests {
     }
 
     #[test]
+    fn too_few_spheres_or_samples_get_no_steady_statistics() {
+        let samples: Vec<Sample> = (0..200).map(|k| sample(k as f64, -1.0)).collect();
+        let d = Domain::new(DVec3::ZERO, DVec3::splat(10.0), [true; 3], 0);
+        let mut p = Particles::default();
+        p.push(DVec3::ZERO, DVec3::ZERO, 0.5, 2.0, 0);
+        p.push(DVec3::ONE, DVec3::ZERO, 0.5, 2.0, 0);
+        let two = Measured::of(&samples, &p, &d).unwrap();
+        assert!(!two.steady_state.detected);
+        assert!(two
+            .steady_state
+            .reason
+            .unwrap()
+            .contains("2 spheres are too few"));
+        assert!(two.statistics.is_none());
+        for k in 0..8 {
+            p.push(DVec3::splat(2.0 + k as f64), DVec3::ZERO, 0.5, 2.0, 0);
+        }
+        let ten = Measured::of(&samples, &p, &d).unwrap();
+        assert!(ten.steady_state.detected, "{:?}", ten.steady_state.reason);
+        let stats = ten.statistics.unwrap();
+        // A constant series: exact, converged.
+        assert!(stats.temperature.translational.converged);
+        assert!(stats.pressure_tensor.total_converged[0][1]);
+        let short = Measured::of(&samples[..20], &p, &d).unwrap();
+        assert!(!short.steady_state.detected);
+        assert!(short
+            .steady_state
+            .reason
+            .clone()
+            .unwrap()
+            .contains("too few"));
+        assert!(short.statistics.is_none());
+        let json = serde_json::to_value(&short).unwrap();
+        assert!(json.get("pressure_tensor").is_none());
+    }
+
+    #[test]
     fn the_transient_is_cut_and_the_rest_scaled_by_density_diameter_and_rate() {
         // 40 samples of a start-up transient carrying P_xy = −100, then 160 steady ones
         // alternating about −1: MSER-5 cuts exactly the transient.
@@ -479,7 +563,7 @@ mod tests {
         let steady = steady_state(&series.samples);
         assert_eq!(steady.start, 40);
         assert!(steady.detected, "{:?}", steady.reason);
-        // Two spheres of diameters 1 and 3, density 2: σ = 2, ρ_s = 2.
+        // Spheres of diameters 1 and 3, density 2: σ = 2, ρ_s = 2.
         let mut p = Particles::default();
         p.push(DVec3::ZERO, DVec3::ZERO, 0.5, 2.0, 0);
         p.push(DVec3::ONE, DVec3::ZERO, 1.5, 2.0, 0);
@@ -488,7 +572,14 @@ mod tests {
             shear_rate: 0.5,
             offset: 0.0,
         });
-        let s = Measured::of(&series.samples, &p, &sheared).unwrap();
+        // Ten spheres (enough for statistics), still of σ = 2, ρ_s = 2.
+        let mut p = p;
+        for k in 0..4 {
+            p.push(DVec3::splat(2.0 + k as f64), DVec3::ZERO, 0.5, 2.0, 0);
+            p.push(DVec3::splat(2.5 + k as f64), DVec3::ZERO, 1.5, 2.0, 0);
+        }
+        let measured = Measured::of(&series.samples, &p, &sheared).unwrap();
+        let s = measured.statistics.as_ref().unwrap();
         let scale = 2.0 * 4.0 * 0.25;
         let star = s.stress_star.as_ref().unwrap();
         assert!((star.xx.mean - 2.5 / scale).abs() < 1e-12);
@@ -497,13 +588,15 @@ mod tests {
         assert_eq!(star.xx.stderr, 0.0);
         assert!(star.xy.stderr > 0.0);
         assert_eq!(s.pressure_tensor.total[1][1], 3.5);
-        assert_eq!(s.steady_state.from_time, 40.0);
+        assert_eq!(measured.steady_state.from_time, 40.0);
         assert_eq!(s.temperature.rotational.mean, 0.125);
         assert_eq!(s.coordination_number.map(|z| z.mean), Some(4.0));
         assert!(s.collision_frequency.is_none());
         // Unsheared: no stress_star.
         let still = Domain::new(DVec3::ZERO, DVec3::splat(10.0), [true; 3], 0);
         assert!(Measured::of(&series.samples, &p, &still)
+            .unwrap()
+            .statistics
             .unwrap()
             .stress_star
             .is_none());

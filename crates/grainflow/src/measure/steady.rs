@@ -14,7 +14,10 @@
 //!   three of their combined standard errors (block averages, [`super::block_average`]).
 //!
 //! Several observables (the stress components and the temperature) are tested together and
-//! the latest truncation of all of them is used.
+//! the latest truncation of all of them is used. A series whose whole spread is at
+//! round-off level ([`at_round_off`]: max − min ≤ [`ROUND_OFF`] × max |x|, e.g. P_xx of a
+//! bed at rest) is steady from its first sample: MSER would read its last-digit drift as
+//! a transient.
 
 use super::block_average;
 use serde::{Deserialize, Serialize};
@@ -27,6 +30,18 @@ pub const MIN_BATCHES: usize = 10;
 
 /// Agreement asked of the two halves' means, in combined standard errors.
 pub const SETTLED_SIGMAS: f64 = 3.0;
+
+/// Relative spread below which a series is constant up to round-off.
+pub const ROUND_OFF: f64 = 1e-10;
+
+/// True when `series` varies only at round-off level (see the module documentation).
+pub fn at_round_off(series: &[f64]) -> bool {
+    let (lo, hi, big) = series.iter().fold(
+        (f64::INFINITY, f64::NEG_INFINITY, 0.0f64),
+        |(lo, hi, big), &x| (lo.min(x), hi.max(x), big.max(x.abs())),
+    );
+    hi - lo <= ROUND_OFF * big
+}
 
 /// The outcome of a steady-state search over a sampled series.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -90,6 +105,9 @@ pub fn detect(observables: &[(&str, Vec<f64>)]) -> SteadyState {
     let mut start = 0;
     let mut failures = vec![];
     for (name, series) in observables {
+        if n >= BATCH * MIN_BATCHES && at_round_off(series) {
+            continue;
+        }
         match mser_truncation(series) {
             None => {
                 return SteadyState {
@@ -110,7 +128,7 @@ pub fn detect(observables: &[(&str, Vec<f64>)]) -> SteadyState {
         }
     }
     for (name, series) in observables {
-        if !settled(&series[start..]) {
+        if !at_round_off(&series[start..]) && !settled(&series[start..]) {
             failures.push(format!(
                 "{name}: the two halves of the kept part differ by more than {SETTLED_SIGMAS} standard errors"
             ));
@@ -178,6 +196,19 @@ mod tests {
         let (d_slow, _) = mser_truncation(&slow).unwrap();
         assert!(d_slow > d_fast);
         assert_eq!(detect(&[("a", fast), ("b", slow)]).start, d_slow);
+    }
+
+    #[test]
+    fn a_series_drifting_at_round_off_is_steady() {
+        // P_xx of a bed at rest: its last digits creep, the rest is fixed.
+        let pxx: Vec<f64> = (0..200).map(|k| 5.0 + 1e-14 * k as f64).collect();
+        let noise = noisy(200, 4, |_| 3.0);
+        let s = detect(&[("P_xx", pxx), ("P_zz", vec![7.0; 200]), ("x", noise)]);
+        assert!(s.detected, "{:?}", s.reason);
+        assert!(s.start <= 50, "cut at {}", s.start);
+        // A visible drift is still a drift.
+        let ramp: Vec<f64> = (0..200).map(|k| 5.0 + 1e-3 * k as f64).collect();
+        assert!(!detect(&[("P_xx", ramp)]).detected);
     }
 
     #[test]

@@ -57,6 +57,34 @@ pub fn radial_distribution(
         .collect()
 }
 
+/// Solid fraction of the region the spheres occupy: their volume over that of the box cut,
+/// along every axis closed by walls, to the span of the spheres [min(x − r), max(x + r)]
+/// (periodic axes keep their whole length). A settled bed in a tall box reports its
+/// packing (slightly low: the span runs to the top of the highest sphere) where the box's
+/// fraction counts the empty space above it. 0 without spheres.
+pub fn bulk_solid_fraction(p: &Particles, domain: &Domain) -> f64 {
+    if p.is_empty() {
+        return 0.0;
+    }
+    let mut volume = 1.0;
+    for axis in 0..3 {
+        let (lo, hi) = (domain.lo[axis], domain.hi[axis]);
+        let length = if domain.periodic[axis] {
+            hi - lo
+        } else {
+            let (a, b) = (0..p.len()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), i| {
+                (
+                    a.min(p.pos[i][axis] - p.radius[i]),
+                    b.max(p.pos[i][axis] + p.radius[i]),
+                )
+            });
+            b.min(hi) - a.max(lo)
+        };
+        volume *= length;
+    }
+    p.solid_volume() / volume
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

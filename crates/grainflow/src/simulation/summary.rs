@@ -2,7 +2,7 @@
 //!
 //! Layout: who ran (engine, particles, threads, seed), how far (simulated and wall time,
 //! the engine's counters, throughput in its unit), the state at the end (energies,
-//! solid fraction of the box), the measurements over the steady part
+//! solid fraction of the whole box and of the region the spheres occupy), the measurements over the steady part
 //! ([`crate::measure::series::Measured`]: steady state, pressure tensor with standard
 //! errors, temperatures, coordination number or collision frequency, `stress_star` when
 //! sheared), the `until_steady` outcome, and the engine's last thermo columns (`final`).
@@ -10,6 +10,7 @@
 use super::Simulation;
 use crate::engine::EngineReport;
 use crate::measure::series::Measured;
+use crate::measure::structure::bulk_solid_fraction;
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
 use std::collections::BTreeMap;
@@ -63,8 +64,12 @@ pub struct Summary {
     pub interrupted: bool,
     /// Worker threads.
     pub threads: usize,
-    /// Volume of the spheres over the volume of the box.
+    /// Volume of the spheres over the volume of the whole box (empty space included).
     pub solid_fraction: f64,
+    /// Volume of the spheres over the region they occupy
+    /// ([`crate::measure::structure::bulk_solid_fraction`]: the box cut to their span
+    /// along walled axes), the packing of a bed in a tall box.
+    pub bulk_solid_fraction: f64,
     /// Imposed shear rate γ̇ (0 without Lees–Edwards shear).
     pub shear_rate: f64,
     /// Translational kinetic energy Σ m v²/2.
@@ -105,6 +110,7 @@ impl Summary {
             interrupted: false,
             threads: rayon::current_num_threads(),
             solid_fraction: p.solid_volume() / domain.volume(),
+            bulk_solid_fraction: bulk_solid_fraction(p, domain),
             shear_rate: domain.shear_rate(),
             kinetic_energy: p.kinetic_energy(),
             rotational_energy: p.rotational_energy(),
