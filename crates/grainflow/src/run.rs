@@ -10,13 +10,14 @@
 //!
 //! Files in OUT/ (all written atomically): `summary.json`, `thermo.csv`, `checkpoint.bin`,
 //! `snapshots.pvd` + `snapshot.*.vtu` + `box.vtu` (ParaView; sheared, also `box.pvd` +
-//! `box.*.vtu`, the moving cell), `dump.*.lammpstrj` (OVITO),
+//! `box.*.vtu`, the moving cell), `dump.*.lammpstrj` (OVITO), `contacts.*.lammpstrj` (the contact network),
 //! `profile.csv` + `profile.png` with `[output.profile]` (its frames are kept in memory
 //! only: a resumed run averages the frames taken since it resumed).
 
 use crate::error::{Error, Result};
 use crate::io::vtk::PvdCollection;
-use crate::io::{checkpoint, dump, numbered_file_name, profile, summary, vtk};
+use crate::io::{checkpoint, contact_dump, dump, numbered_file_name, profile, summary, vtk};
+use crate::measure::network::{contact_counts, contact_records};
 use crate::measure::profile::{ProfileSeries, Slabs};
 use crate::scenario::{Built, Interval, OutputSettings, SnapshotFormat};
 use crate::simulation::{Simulation, Summary, Trigger};
@@ -98,6 +99,7 @@ impl Outputs<'_> {
     fn snapshot(&self, state: &mut RunState) -> Result<()> {
         let e = state.simulation.engine();
         let index = state.snapshots.entries().len() as u64;
+        let counts = contact_counts(&state.simulation);
         for format in &self.settings.formats {
             match format {
                 SnapshotFormat::Vtk => {
@@ -106,7 +108,13 @@ impl Outputs<'_> {
                         vtk::write_box_vtu(&self.dir.join("box.vtu"), e.domain())?;
                     }
                     let name = numbered_file_name("snapshot", index, "vtu");
-                    vtk::write_vtu(&self.dir.join(&name), e.particles(), e.domain(), e.time())?;
+                    vtk::write_vtu(
+                        &self.dir.join(&name),
+                        e.particles(),
+                        e.domain(),
+                        e.time(),
+                        &counts,
+                    )?;
                     state
                         .snapshots
                         .add(&self.dir.join("snapshots.pvd"), e.time(), &name)?;
@@ -123,7 +131,24 @@ impl Outputs<'_> {
                 SnapshotFormat::Dump => {
                     let step = e.step_count();
                     let name = numbered_file_name("dump", step, "lammpstrj");
-                    dump::write_lammps_dump(&self.dir.join(name), e.particles(), e.domain(), step)?;
+                    dump::write_lammps_dump(
+                        &self.dir.join(name),
+                        e.particles(),
+                        e.domain(),
+                        step,
+                        &counts,
+                    )?;
+                }
+                SnapshotFormat::Contacts => {
+                    let step = e.step_count();
+                    let name = numbered_file_name("contacts", step, "lammpstrj");
+                    let records = contact_records(&state.simulation);
+                    contact_dump::write_contact_dump(
+                        &self.dir.join(name),
+                        &records,
+                        e.domain(),
+                        step,
+                    )?;
                 }
             }
         }

@@ -18,6 +18,7 @@ fn sample() -> Particles {
         );
         p.omega[i] = DVec3::new(0.0, x, -x);
         p.force[i] = DVec3::new(1.0, 2.0, 3.0) * x;
+        p.torque[i] = DVec3::new(-0.25, 0.5, 0.125) * x;
     }
     p
 }
@@ -65,7 +66,7 @@ fn orthogonal_box_dump_round_trips() {
         [true, true, false],
         0,
     );
-    write_lammps_dump(&path, &p, &d, 100).unwrap();
+    write_lammps_dump(&path, &p, &d, 100, &[3, 0, 1, 2]).unwrap();
     let f = read_frame(&std::fs::read_to_string(&path).unwrap());
 
     assert_eq!(f.step, 100);
@@ -75,14 +76,16 @@ fn orthogonal_box_dump_round_trips() {
         f.bounds,
         vec![vec![-1.0, 9.0], vec![0.0, 5.0], vec![0.0, 2.0]]
     );
-    let expected_columns = "id type radius x y z vx vy vz omegax omegay omegaz fx fy fz";
+    let expected_columns =
+        "id type radius x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz contacts";
     assert_eq!(f.columns.join(" "), expected_columns);
     assert_eq!(f.atoms.len(), 4);
     for (i, atom) in f.atoms.iter().enumerate() {
         let mut expected = vec![(i + 1) as f64, f64::from(p.material[i]) + 1.0, p.radius[i]];
-        for v in [p.pos[i], p.vel[i], p.omega[i], p.force[i]] {
+        for v in [p.pos[i], p.vel[i], p.omega[i], p.force[i], p.torque[i]] {
             expected.extend(v.to_array());
         }
+        expected.push([3.0, 0.0, 1.0, 2.0][i]);
         assert_eq!(*atom, expected, "atom {i}");
     }
 }
@@ -101,7 +104,7 @@ fn sheared_box_writes_the_offset_as_xy_tilt() {
         shear_rate: 1.0,
         offset: 3.25,
     });
-    write_lammps_dump(&path, &sample(), &d, 7).unwrap();
+    write_lammps_dump(&path, &sample(), &d, 7, &[]).unwrap();
     let f = read_frame(&std::fs::read_to_string(&path).unwrap());
     assert_eq!(f.box_header, "ITEM: BOX BOUNDS xy xz yz pp pp pp");
     // LAMMPS triclinic: xlo_bound = xlo + min(0, xy, xz, xy + xz), xhi_bound = xhi + max(…).
@@ -120,7 +123,7 @@ fn empty_dump_has_no_atom_lines() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("empty.lammpstrj");
     let d = Domain::new(DVec3::ZERO, DVec3::ONE, [true; 3], 0);
-    write_lammps_dump(&path, &Particles::default(), &d, 0).unwrap();
+    write_lammps_dump(&path, &Particles::default(), &d, 0, &[]).unwrap();
     let f = read_frame(&std::fs::read_to_string(&path).unwrap());
     assert_eq!(f.count, 0);
     assert!(f.atoms.is_empty());

@@ -17,7 +17,7 @@
 //! xlo_bound xhi_bound xy
 //! ylo_bound yhi_bound xz
 //! zlo_bound zhi_bound yz
-//! ITEM: ATOMS id type radius x y z vx vy vz omegax omegay omegaz fx fy fz
+//! ITEM: ATOMS id type radius x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz contacts
 //! 1 1 0.5 …
 //! ```
 //!
@@ -42,14 +42,20 @@ use crate::io::number::Exact;
 use crate::particles::Particles;
 
 /// The per-atom columns, in the order of every atom line.
-pub const ATOM_COLUMNS: &str = "id type radius x y z vx vy vz omegax omegay omegaz fx fy fz";
+/// `tqx tqy tqz` is the torque, `contacts` the number of spheres and walls the sphere
+/// touches (measure::network::contact_counts; 0 for the event engine).
+pub const ATOM_COLUMNS: &str =
+    "id type radius x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz contacts";
 
-/// Writes the spheres at time step `step` to `path` atomically as one LAMMPS dump frame.
+/// Writes the spheres at time step `step` to `path` atomically as one LAMMPS dump frame,
+/// `contacts[i]` being sphere i's contact count (0 for every sphere when `contacts` is
+/// shorter).
 pub fn write_lammps_dump(
     path: &Path,
     particles: &Particles,
     domain: &Domain,
     step: u64,
+    contacts: &[u32],
 ) -> Result<()> {
     write_atomic_with(path, |w| {
         writeln!(w, "ITEM: TIMESTEP\n{step}")?;
@@ -69,16 +75,18 @@ pub fn write_lammps_dump(
                 particles.vel[i],
                 particles.omega[i],
                 particles.force[i],
+                particles.torque[i],
             ] {
                 write!(w, " {} {} {}", Exact(v.x), Exact(v.y), Exact(v.z))?;
             }
-            writeln!(w)?;
+            writeln!(w, " {}", contacts.get(i).copied().unwrap_or(0))?;
         }
         Ok(())
     })
 }
 
-fn write_box(w: &mut dyn Write, domain: &Domain) -> std::io::Result<()> {
+/// The `ITEM: BOX BOUNDS` lines of `domain` (shared with the local contact dump).
+pub(crate) fn write_box(w: &mut dyn Write, domain: &Domain) -> std::io::Result<()> {
     let flags: Vec<&str> = domain
         .periodic
         .iter()

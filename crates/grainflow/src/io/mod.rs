@@ -11,6 +11,7 @@
 //! | `summary.json` | [`summary`] | any JSON reader |
 //! | `snapshot.*.vtu`, `snapshots.pvd`, `box.vtu` | [`vtk`] | ParaView |
 //! | `dump.*.lammpstrj` | [`dump`] | OVITO (wildcard sequence) |
+//! | `contacts.*.lammpstrj` | [`contact_dump`] | OVITO, scripts (LAMMPS local dump) |
 //! | `checkpoint.bin` | [`checkpoint`] | `grainflow` itself |
 //! | `profile.csv`, `profile.png` | [`profile`] | pandas, people |
 //! | `*.png` | [`plot`] | people |
@@ -20,6 +21,7 @@ pub mod cell;
 pub mod checkpoint;
 #[cfg(test)]
 mod checkpoint_layout;
+pub mod contact_dump;
 pub mod dump;
 mod naming;
 mod number;

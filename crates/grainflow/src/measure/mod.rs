@@ -10,6 +10,7 @@
 //! an inhomogeneous flow is measured by [`profile`].
 
 pub mod average;
+pub mod network;
 pub mod profile;
 pub mod series;
 pub mod steady;

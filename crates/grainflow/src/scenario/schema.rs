@@ -158,6 +158,8 @@ pub enum SnapshotFormat {
     Vtk,
     /// LAMMPS dump text, for OVITO.
     Dump,
+    /// The contact network as LAMMPS local dump text (`contacts.*.lammpstrj`).
+    Contacts,
 }
 
 /// `[domain]`.

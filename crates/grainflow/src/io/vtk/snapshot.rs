@@ -14,14 +14,21 @@ use crate::particles::Particles;
 /// Writes the spheres at simulation time `time` to `path` atomically.
 ///
 /// Each sphere is a point (its centre) with a `VTK_VERTEX` cell. Point arrays:
-/// `radius`, `diameter`, `velocity`, `omega`, `force`, `material` (index into the
+/// `radius`, `diameter`, `velocity`, `omega`, `force`, `torque`, `contacts` (spheres and
+/// walls touched, when `contacts` has one count per sphere), `material` (index into the
 /// scenario's material table) and `id` (the sphere's index in [`Particles`], 0-based; the
 /// LAMMPS dump writes it plus one). In a Lees–Edwards box there is also
 /// `velocity_fluctuation`, v − γ̇ (y − y_c) x̂, the velocity relative to the mean shear
 /// flow, which is what granular temperature measures; the points are shifted by whole
 /// periods into the tilted cell of `box.vtu` (`io::cell::into_cell`). Field data: `TimeValue` (which
 /// ParaView shows as the time of a lone file) and, when sheared, `shear_offset`.
-pub fn write_vtu(path: &Path, particles: &Particles, domain: &Domain, time: f64) -> Result<()> {
+pub fn write_vtu(
+    path: &Path,
+    particles: &Particles,
+    domain: &Domain,
+    time: f64,
+    contacts: &[u32],
+) -> Result<()> {
     let diameter: Vec<f64> = particles.radius.iter().map(|r| 2.0 * r).collect();
     let connectivity: Vec<u64> = (0..particles.len() as u64).collect();
     let fluctuation: Option<Vec<DVec3>> = domain.lees_edwards.map(|_| {
@@ -44,9 +51,13 @@ pub fn write_vtu(path: &Path, particles: &Particles, domain: &Domain, time: f64)
         PointArray::Vector("velocity", &particles.vel),
         PointArray::Vector("omega", &particles.omega),
         PointArray::Vector("force", &particles.force),
+        PointArray::Vector("torque", &particles.torque),
         PointArray::UInt16("material", &particles.material),
         PointArray::Index("id"),
     ];
+    if contacts.len() == particles.len() {
+        point_data.push(PointArray::UInt32("contacts", contacts));
+    }
     let mut field_data = vec![("TimeValue", time)];
     if let (Some(le), Some(fluctuation)) = (domain.lees_edwards, &fluctuation) {
         point_data.push(PointArray::Vector("velocity_fluctuation", fluctuation));

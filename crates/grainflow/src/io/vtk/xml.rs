@@ -19,6 +19,8 @@ pub(super) enum PointArray<'a> {
     Vector(&'a str, &'a [DVec3]),
     /// `UInt16`, one component.
     UInt16(&'a str, &'a [u16]),
+    /// `UInt32`, one component.
+    UInt32(&'a str, &'a [u32]),
     /// `Int64` 0, 1, …, n−1: the index of each point.
     Index(&'a str),
 }
@@ -105,6 +107,13 @@ fn write_point_array(w: &mut dyn Write, array: &PointArray<'_>, n_points: usize)
         PointArray::Vector(name, values) => write_vectors(w, name, values),
         PointArray::UInt16(name, values) => {
             begin_array(w, "UInt16", name, 1, "")?;
+            for value in *values {
+                writeln!(w, "{value}")?;
+            }
+            end_array(w)
+        }
+        PointArray::UInt32(name, values) => {
+            begin_array(w, "UInt32", name, 1, "")?;
             for value in *values {
                 writeln!(w, "{value}")?;
             }
