@@ -102,18 +102,24 @@ impl Outputs<'_> {
         let counts = contact_counts(&state.simulation);
         for format in &self.settings.formats {
             match format {
-                SnapshotFormat::Vtk => {
+                SnapshotFormat::Vtk | SnapshotFormat::VtkBinary => {
+                    let encoding = if *format == SnapshotFormat::VtkBinary {
+                        vtk::VtkEncoding::Raw
+                    } else {
+                        vtk::VtkEncoding::Ascii
+                    };
                     let sheared = e.domain().lees_edwards.is_some();
                     if index == 0 || sheared {
                         vtk::write_box_vtu(&self.dir.join("box.vtu"), e.domain())?;
                     }
                     let name = numbered_file_name("snapshot", index, "vtu");
-                    vtk::write_vtu(
+                    vtk::write_vtu_encoded(
                         &self.dir.join(&name),
                         e.particles(),
                         e.domain(),
                         e.time(),
                         &counts,
+                        encoding,
                     )?;
                     state
                         .snapshots

@@ -160,6 +160,9 @@ pub enum SnapshotFormat {
     Dump,
     /// The contact network as LAMMPS local dump text (`contacts.*.lammpstrj`).
     Contacts,
+    /// VTK as [`SnapshotFormat::Vtk`], the arrays appended raw binary.
+    #[serde(rename = "vtk-binary")]
+    VtkBinary,
 }
 
 /// `[domain]`.

@@ -250,6 +250,13 @@ impl OutputSpec {
                 ));
             }
         }
+        if formats.contains(&SnapshotFormat::Vtk) && formats.contains(&SnapshotFormat::VtkBinary) {
+            return Err(InvalidParameter::new(
+                "formats",
+                "[\"vtk\", \"vtk-binary\"]",
+                "give one of `vtk` and `vtk-binary`: both write the same snapshot files",
+            ));
+        }
         let thermo_every = interval(
             "thermo",
             self.thermo_every,

@@ -4,7 +4,7 @@ use std::path::Path;
 
 use glam::DVec3;
 
-use super::xml::{write_unstructured_grid, UniformCells, VTK_LINE};
+use super::xml::{write_unstructured_grid, UniformCells, VtkEncoding, VTK_LINE};
 use crate::domain::Domain;
 use crate::error::Result;
 use crate::io::atomic::write_atomic_with;
@@ -38,6 +38,6 @@ pub fn write_box_vtu(path: &Path, domain: &Domain) -> Result<()> {
         points_per_cell: 2,
     };
     write_atomic_with(path, |w| {
-        write_unstructured_grid(w, &[], &corners, &[], &cells)
+        write_unstructured_grid(w, &[], &corners, &[], &cells, VtkEncoding::Ascii)
     })
 }

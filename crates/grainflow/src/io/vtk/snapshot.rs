@@ -4,6 +4,7 @@ use std::path::Path;
 
 use glam::DVec3;
 
+pub use super::xml::VtkEncoding;
 use super::xml::{write_unstructured_grid, PointArray, UniformCells, VTK_VERTEX};
 use crate::domain::Domain;
 use crate::error::Result;
@@ -28,6 +29,19 @@ pub fn write_vtu(
     domain: &Domain,
     time: f64,
     contacts: &[u32],
+) -> Result<()> {
+    write_vtu_encoded(path, particles, domain, time, contacts, VtkEncoding::Ascii)
+}
+
+/// [`write_vtu`] with the data arrays in `encoding` (appended raw binary for
+/// `formats = ["vtk-binary"]`, see docs/outputs.md).
+pub fn write_vtu_encoded(
+    path: &Path,
+    particles: &Particles,
+    domain: &Domain,
+    time: f64,
+    contacts: &[u32],
+    encoding: VtkEncoding,
 ) -> Result<()> {
     let diameter: Vec<f64> = particles.radius.iter().map(|r| 2.0 * r).collect();
     let connectivity: Vec<u64> = (0..particles.len() as u64).collect();
@@ -70,6 +84,6 @@ pub fn write_vtu(
         points_per_cell: 1,
     };
     write_atomic_with(path, |w| {
-        write_unstructured_grid(w, &field_data, &points, &point_data, &cells)
+        write_unstructured_grid(w, &field_data, &points, &point_data, &cells, encoding)
     })
 }

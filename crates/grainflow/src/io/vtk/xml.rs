@@ -1,4 +1,4 @@
-//! The shared writer of VTK XML `UnstructuredGrid` files in ASCII format.
+//! The shared writer of VTK XML `UnstructuredGrid` files, ASCII or appended raw binary.
 
 use std::io::{self, Write};
 
@@ -35,14 +35,134 @@ pub(super) struct UniformCells<'a> {
     pub points_per_cell: usize,
 }
 
-/// Writes a complete `.vtu` file: `field_data` (one `Float64` tuple each, e.g. ParaView's
-/// `TimeValue`), the points, the per-point arrays and the cells.
+/// How the data arrays of a `.vtu` are stored.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum VtkEncoding {
+    /// Text inside each `DataArray`, full round-trip precision (the default).
+    #[default]
+    Ascii,
+    /// VTK's appended raw binary: each `DataArray` names an `offset` into one
+    /// `<AppendedData encoding="raw">` block after `_`, where every array is a UInt64 byte
+    /// count (`header_type="UInt64"`) followed by its values, little-endian
+    /// (`byte_order="LittleEndian"`). Read by ParaView, VTK and meshio.
+    Raw,
+}
+
+/// The values of one array, as stored.
+enum Values<'a> {
+    F64(std::borrow::Cow<'a, [f64]>),
+    I64(Vec<i64>),
+    U8(Vec<u8>),
+    U16(&'a [u16]),
+    U32(&'a [u32]),
+}
+
+impl Values<'_> {
+    fn type_name(&self) -> &'static str {
+        match self {
+            Values::F64(_) => "Float64",
+            Values::I64(_) => "Int64",
+            Values::U8(_) => "UInt8",
+            Values::U16(_) => "UInt16",
+            Values::U32(_) => "UInt32",
+        }
+    }
+
+    fn len(&self) -> usize {
+        match self {
+            Values::F64(v) => v.len(),
+            Values::I64(v) => v.len(),
+            Values::U8(v) => v.len(),
+            Values::U16(v) => v.len(),
+            Values::U32(v) => v.len(),
+        }
+    }
+
+    fn bytes(&self) -> Vec<u8> {
+        match self {
+            Values::F64(v) => v.iter().flat_map(|x| x.to_le_bytes()).collect(),
+            Values::I64(v) => v.iter().flat_map(|x| x.to_le_bytes()).collect(),
+            Values::U8(v) => v.clone(),
+            Values::U16(v) => v.iter().flat_map(|x| x.to_le_bytes()).collect(),
+            Values::U32(v) => v.iter().flat_map(|x| x.to_le_bytes()).collect(),
+        }
+    }
+
+    /// Entry `i` as text (floats to round-trip precision).
+    fn text(&self, i: usize) -> String {
+        match self {
+            Values::F64(v) => Exact(v[i]).to_string(),
+            Values::I64(v) => v[i].to_string(),
+            Values::U8(v) => v[i].to_string(),
+            Values::U16(v) => v[i].to_string(),
+            Values::U32(v) => v[i].to_string(),
+        }
+    }
+}
+
+fn flatten(v: &[DVec3]) -> Values<'static> {
+    Values::F64(
+        v.iter()
+            .flat_map(|x| x.to_array())
+            .collect::<Vec<_>>()
+            .into(),
+    )
+}
+
+/// Writes `DataArray`s in one encoding, keeping the appended blocks for the end.
+struct Arrays<'w> {
+    w: &'w mut dyn Write,
+    encoding: VtkEncoding,
+    appended: Vec<u8>,
+}
+
+impl Arrays<'_> {
+    /// One `DataArray` of `components` per tuple, written as text `per_row` values a line.
+    fn array(
+        &mut self,
+        name: &str,
+        (components, per_row): (usize, usize),
+        extra: &str,
+        values: Values<'_>,
+    ) -> io::Result<()> {
+        let head = format!(
+            "<DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{components}\"{extra}",
+            values.type_name(),
+            escape_attribute(name)
+        );
+        match self.encoding {
+            VtkEncoding::Ascii => {
+                writeln!(self.w, "{head} format=\"ascii\">")?;
+                let per_row = per_row.max(1);
+                for row in 0..values.len() / per_row {
+                    let cells: Vec<String> = (0..per_row)
+                        .map(|c| values.text(row * per_row + c))
+                        .collect();
+                    writeln!(self.w, "{}", cells.join(" "))?;
+                }
+                writeln!(self.w, "</DataArray>")
+            }
+            VtkEncoding::Raw => {
+                let offset = self.appended.len();
+                let bytes = values.bytes();
+                self.appended
+                    .extend_from_slice(&(bytes.len() as u64).to_le_bytes());
+                self.appended.extend_from_slice(&bytes);
+                writeln!(self.w, "{head} format=\"appended\" offset=\"{offset}\"/>")
+            }
+        }
+    }
+}
+
+/// Writes a complete `.vtu` file in `encoding`: `field_data` (one `Float64` tuple each,
+/// e.g. ParaView's `TimeValue`), the points, the per-point arrays and the cells.
 pub(super) fn write_unstructured_grid(
     w: &mut dyn Write,
     field_data: &[(&str, f64)],
     points: &[DVec3],
     point_data: &[PointArray<'_>],
     cells: &UniformCells<'_>,
+    encoding: VtkEncoding,
 ) -> io::Result<()> {
     let n_cells = cells.connectivity.len() / cells.points_per_cell;
     writeln!(w, "<?xml version=\"1.0\"?>")?;
@@ -51,121 +171,70 @@ pub(super) fn write_unstructured_grid(
         "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">"
     )?;
     writeln!(w, "<UnstructuredGrid>")?;
+    let mut out = Arrays {
+        w,
+        encoding,
+        appended: Vec::new(),
+    };
     if !field_data.is_empty() {
-        writeln!(w, "<FieldData>")?;
+        writeln!(out.w, "<FieldData>")?;
         for (name, value) in field_data {
-            begin_array(w, "Float64", name, 1, " NumberOfTuples=\"1\"")?;
-            writeln!(w, "{}", Exact(*value))?;
-            end_array(w)?;
+            out.array(
+                name,
+                (1, 1),
+                " NumberOfTuples=\"1\"",
+                Values::F64(vec![*value].into()),
+            )?;
         }
-        writeln!(w, "</FieldData>")?;
+        writeln!(out.w, "</FieldData>")?;
     }
     writeln!(
-        w,
+        out.w,
         "<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{n_cells}\">",
         points.len()
     )?;
-    writeln!(w, "<PointData>")?;
+    writeln!(out.w, "<PointData>")?;
     for array in point_data {
-        write_point_array(w, array, points.len())?;
+        let (name, components, values) = match array {
+            PointArray::Scalar(name, v) => (*name, 1, Values::F64((*v).into())),
+            PointArray::Vector(name, v) => (*name, 3, flatten(v)),
+            PointArray::UInt16(name, v) => (*name, 1, Values::U16(v)),
+            PointArray::UInt32(name, v) => (*name, 1, Values::U32(v)),
+            PointArray::Index(name) => (*name, 1, Values::I64((0..points.len() as i64).collect())),
+        };
+        out.array(name, (components, components), "", values)?;
     }
-    writeln!(w, "</PointData>")?;
-    writeln!(w, "<Points>")?;
-    write_vectors(w, "position", points)?;
-    writeln!(w, "</Points>")?;
-    writeln!(w, "<Cells>")?;
-    begin_array(w, "Int64", "connectivity", 1, "")?;
-    for cell in cells.connectivity.chunks(cells.points_per_cell) {
-        write_row(w, cell.iter())?;
+    writeln!(out.w, "</PointData>")?;
+    writeln!(out.w, "<Points>")?;
+    out.array("position", (3, 3), "", flatten(points))?;
+    writeln!(out.w, "</Points>")?;
+    writeln!(out.w, "<Cells>")?;
+    let connectivity = cells.connectivity.iter().map(|&c| c as i64).collect();
+    out.array(
+        "connectivity",
+        (1, cells.points_per_cell),
+        "",
+        Values::I64(connectivity),
+    )?;
+    let offsets = (1..=n_cells)
+        .map(|k| (k * cells.points_per_cell) as i64)
+        .collect();
+    out.array("offsets", (1, 1), "", Values::I64(offsets))?;
+    out.array(
+        "types",
+        (1, 1),
+        "",
+        Values::U8(vec![cells.cell_type; n_cells]),
+    )?;
+    writeln!(out.w, "</Cells>")?;
+    writeln!(out.w, "</Piece>")?;
+    writeln!(out.w, "</UnstructuredGrid>")?;
+    if encoding == VtkEncoding::Raw {
+        write!(out.w, "<AppendedData encoding=\"raw\">\n_")?;
+        out.w.write_all(&out.appended)?;
+        writeln!(out.w, "\n</AppendedData>")?;
     }
-    end_array(w)?;
-    begin_array(w, "Int64", "offsets", 1, "")?;
-    for k in 1..=n_cells {
-        writeln!(w, "{}", k * cells.points_per_cell)?;
-    }
-    end_array(w)?;
-    begin_array(w, "UInt8", "types", 1, "")?;
-    for _ in 0..n_cells {
-        writeln!(w, "{}", cells.cell_type)?;
-    }
-    end_array(w)?;
-    writeln!(w, "</Cells>")?;
-    writeln!(w, "</Piece>")?;
-    writeln!(w, "</UnstructuredGrid>")?;
-    writeln!(w, "</VTKFile>")
-}
-
-fn write_point_array(w: &mut dyn Write, array: &PointArray<'_>, n_points: usize) -> io::Result<()> {
-    match array {
-        PointArray::Scalar(name, values) => {
-            begin_array(w, "Float64", name, 1, "")?;
-            for value in *values {
-                writeln!(w, "{}", Exact(*value))?;
-            }
-            end_array(w)
-        }
-        PointArray::Vector(name, values) => write_vectors(w, name, values),
-        PointArray::UInt16(name, values) => {
-            begin_array(w, "UInt16", name, 1, "")?;
-            for value in *values {
-                writeln!(w, "{value}")?;
-            }
-            end_array(w)
-        }
-        PointArray::UInt32(name, values) => {
-            begin_array(w, "UInt32", name, 1, "")?;
-            for value in *values {
-                writeln!(w, "{value}")?;
-            }
-            end_array(w)
-        }
-        PointArray::Index(name) => {
-            begin_array(w, "Int64", name, 1, "")?;
-            for i in 0..n_points {
-                writeln!(w, "{i}")?;
-            }
-            end_array(w)
-        }
-    }
-}
-
-fn write_vectors(w: &mut dyn Write, name: &str, values: &[DVec3]) -> io::Result<()> {
-    begin_array(w, "Float64", name, 3, "")?;
-    for v in values {
-        write_row(w, v.to_array().iter().map(|x| Exact(*x)))?;
-    }
-    end_array(w)
-}
-
-fn write_row<T: std::fmt::Display>(
-    w: &mut dyn Write,
-    values: impl Iterator<Item = T>,
-) -> io::Result<()> {
-    for (i, value) in values.enumerate() {
-        if i > 0 {
-            w.write_all(b" ")?;
-        }
-        write!(w, "{value}")?;
-    }
-    w.write_all(b"\n")
-}
-
-fn begin_array(
-    w: &mut dyn Write,
-    type_name: &str,
-    name: &str,
-    components: usize,
-    extra_attributes: &str,
-) -> io::Result<()> {
-    writeln!(
-        w,
-        "<DataArray type=\"{type_name}\" Name=\"{}\" NumberOfComponents=\"{components}\"{extra_attributes} format=\"ascii\">",
-        escape_attribute(name)
-    )
-}
-
-fn end_array(w: &mut dyn Write) -> io::Result<()> {
-    writeln!(w, "</DataArray>")
+    writeln!(out.w, "</VTKFile>")
 }
 
 /// Escapes the characters that may not appear literally in a double-quoted XML attribute.
