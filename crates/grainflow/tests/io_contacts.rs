@@ -2,43 +2,10 @@
 //! LAMMPS local dump (`formats = ["contacts"]`), read back and checked against the
 //! spheres' positions and Newton's third law.
 
-use glam::DVec3;
-use grainflow::run::{execute, RunOptions};
-use grainflow::scenario::Scenario;
-use std::path::Path;
+mod common;
 
-/// A 4 × 4 × 5 column settled on the floor under gravity: sphere pairs and the floor touch.
-const COLUMN: &str = r#"
-[run]
-engine = "soft"
-timestep = 1e-4
-steps = 3000
-skin = 0.2
-seed = 3
-[output]
-thermo_every = 500
-snapshot_every = 3000
-formats = ["vtk", "dump", "contacts"]
-[domain]
-lo = [0.0, 0.0, 0.0]
-hi = [4.4, 4.4, 7.0]
-periodic = [true, true, false]
-gravity = [0.0, 0.0, -100.0]
-wall_material = "m"
-[[materials]]
-name = "m"
-density = 1.909859317102744
-[[interactions]]
-normal = { model = "linear", stiffness = 2e5, restitution = 0.3 }
-tangential = { model = "coulomb", stiffness = 57142.857, damping = 0.0, friction = 0.5 }
-[[particles]]
-kind = "lattice"
-lattice = "sc"
-spacing = 1.1
-diameter = 1.0
-region = { lo = [0.0, 0.0, 0.0], hi = [4.4, 4.4, 5.5] }
-material = "m"
-"#;
+use common::{run_into_temp, SETTLED_COLUMN};
+use glam::DVec3;
 
 fn numbers(l: &str) -> Vec<f64> {
     l.split_whitespace().map(|v| v.parse().unwrap()).collect()
@@ -46,15 +13,10 @@ fn numbers(l: &str) -> Vec<f64> {
 
 #[test]
 fn the_contact_network_and_per_sphere_counts_are_written() {
-    let scenario = Scenario::parse(COLUMN, Path::new("column.toml")).unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    let options = RunOptions {
-        out_dir: dir.path().into(),
-        resume: false,
-        interrupt: None,
-        on_progress: None,
-    };
-    execute(scenario.build().unwrap(), 1, options).unwrap();
+    let dir = run_into_temp(&SETTLED_COLUMN.replace(
+        "{output}",
+        "thermo_every = 500\nsnapshot_every = 3000\nformats = [\"vtk\", \"dump\", \"contacts\"]",
+    ));
     let local = std::fs::read_to_string(dir.path().join("contacts.000003000.lammpstrj")).unwrap();
     let lines: Vec<&str> = local.lines().collect();
     assert_eq!(lines[2], "ITEM: NUMBER OF ENTRIES");

@@ -2,11 +2,12 @@
 //! spheres inside the tilted cell, a whole strain written as tilt 0, and the cell outline
 //! written with every snapshot of a sheared run.
 
+mod common;
+
+use common::run_into_temp;
 use glam::DVec3;
 use grainflow::domain::LeesEdwards;
 use grainflow::io::dump::write_lammps_dump;
-use grainflow::run::{execute, RunOptions};
-use grainflow::scenario::Scenario;
 use grainflow::{Domain, Particles};
 use std::path::Path;
 
@@ -121,15 +122,7 @@ spacing = 1.1
 diameter = 1.0
 material = "m"
 "#;
-    let scenario = Scenario::parse(text, Path::new("shear.toml")).unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    let options = RunOptions {
-        out_dir: dir.path().into(),
-        resume: false,
-        interrupt: None,
-        on_progress: None,
-    };
-    execute(scenario.build().unwrap(), 1, options).unwrap();
+    let dir = run_into_temp(text);
     let pvd = std::fs::read_to_string(dir.path().join("box.pvd")).unwrap();
     assert_eq!(pvd.matches("<DataSet").count(), 4, "{pvd}");
     assert!(pvd.contains("file=\"box.000000003.vtu\""));

@@ -2,10 +2,12 @@
 //! lattice at rest is flat and equal to the box's, a linear velocity field comes back
 //! slab by slab, and the line-split contact stress sums to the box's contact stress.
 
+mod common;
+
+use common::{run_into_temp, SETTLED_COLUMN};
 use glam::DVec3;
 use grainflow::measure::profile::{ProfileFrame, Slabs};
 use grainflow::measure::stress::entry;
-use grainflow::run::{execute, RunOptions};
 use grainflow::scenario::Scenario;
 use grainflow::{Domain, Particles, Simulation};
 use std::path::Path;
@@ -68,41 +70,16 @@ fn a_linear_velocity_profile_comes_back_slab_by_slab() {
     }
 }
 
-const COLUMN: &str = r#"
-[run]
-engine = "soft"
-timestep = 1e-4
-steps = 3000
-skin = 0.2
-seed = 3
-[output]
-thermo_every = 500
-snapshot_every = 0
-profile = { axis = "z", bins = 7, every = 500 }
-[domain]
-lo = [0.0, 0.0, 0.0]
-hi = [4.4, 4.4, 7.0]
-periodic = [true, true, false]
-gravity = [0.0, 0.0, -100.0]
-wall_material = "m"
-[[materials]]
-name = "m"
-density = 1.909859317102744
-[[interactions]]
-normal = { model = "linear", stiffness = 2e5, restitution = 0.3 }
-tangential = { model = "coulomb", stiffness = 57142.857, damping = 0.0, friction = 0.5 }
-[[particles]]
-kind = "lattice"
-lattice = "sc"
-spacing = 1.1
-diameter = 1.0
-region = { lo = [0.0, 0.0, 0.0], hi = [4.4, 4.4, 5.5] }
-material = "m"
-"#;
+fn column() -> String {
+    SETTLED_COLUMN.replace(
+        "{output}",
+        "thermo_every = 500\nsnapshot_every = 0\nprofile = { axis = \"z\", bins = 7, every = 500 }",
+    )
+}
 
 #[test]
 fn the_line_split_contact_stress_sums_to_the_box_contact_stress() {
-    let scenario = Scenario::parse(COLUMN, Path::new("column.toml")).unwrap();
+    let scenario = Scenario::parse(&column(), Path::new("column.toml")).unwrap();
     let mut sim = Simulation::new(scenario.build().unwrap()).unwrap();
     sim.run();
     assert!(!sim.contacts().is_empty(), "the column is compressed");
@@ -132,15 +109,7 @@ fn the_line_split_contact_stress_sums_to_the_box_contact_stress() {
 
 #[test]
 fn a_run_writes_the_profile_table_and_its_figure() {
-    let scenario = Scenario::parse(COLUMN, Path::new("column.toml")).unwrap();
-    let dir = tempfile::tempdir().unwrap();
-    let options = RunOptions {
-        out_dir: dir.path().into(),
-        resume: false,
-        interrupt: None,
-        on_progress: None,
-    };
-    execute(scenario.build().unwrap(), 1, options).unwrap();
+    let dir = run_into_temp(&column());
     let csv = std::fs::read_to_string(dir.path().join("profile.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 1 + 7);

@@ -167,8 +167,7 @@ impl ProfileFrame {
             .collect();
         let mut fluctuation = vec![0.0; n];
         let mut kinetic = vec![DMat3::ZERO; n];
-        for i in 0..p.len() {
-            let b = home[i];
+        for (i, &b) in home.iter().enumerate() {
             let c = p.vel[i] - velocity[b];
             fluctuation[b] += p.mass[i] * c.length_squared();
             kinetic[b] += outer(c, p.mass[i] * c);

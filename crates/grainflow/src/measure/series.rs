@@ -573,7 +573,6 @@ mod tests {
             offset: 0.0,
         });
         // Ten spheres (enough for statistics), still of σ = 2, ρ_s = 2.
-        let mut p = p;
         for k in 0..4 {
             p.push(DVec3::splat(2.0 + k as f64), DVec3::ZERO, 0.5, 2.0, 0);
             p.push(DVec3::splat(2.5 + k as f64), DVec3::ZERO, 1.5, 2.0, 0);

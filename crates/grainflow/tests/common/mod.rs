@@ -92,3 +92,51 @@ pub fn run_impact(
     }
     panic!("impact did not end within {max_steps} steps");
 }
+
+/// A 4 × 4 × 5 simple-cubic column (diameter 1, spacing 1.1) falling under g = 100 onto the
+/// floor of a box periodic in x and y, settled after its 3000 steps; `{output}` is replaced
+/// by the `[output]` keys.
+pub const SETTLED_COLUMN: &str = r#"
+[run]
+engine = "soft"
+timestep = 1e-4
+steps = 3000
+skin = 0.2
+seed = 3
+[output]
+{output}
+[domain]
+lo = [0.0, 0.0, 0.0]
+hi = [4.4, 4.4, 7.0]
+periodic = [true, true, false]
+gravity = [0.0, 0.0, -100.0]
+wall_material = "m"
+[[materials]]
+name = "m"
+density = 1.909859317102744
+[[interactions]]
+normal = { model = "linear", stiffness = 2e5, restitution = 0.3 }
+tangential = { model = "coulomb", stiffness = 57142.857, damping = 0.0, friction = 0.5 }
+[[particles]]
+kind = "lattice"
+lattice = "sc"
+spacing = 1.1
+diameter = 1.0
+region = { lo = [0.0, 0.0, 0.0], hi = [4.4, 4.4, 5.5] }
+material = "m"
+"#;
+
+/// Runs the scenario `text` by `run::execute` into a fresh temporary directory.
+pub fn run_into_temp(text: &str) -> tempfile::TempDir {
+    let scenario =
+        grainflow::scenario::Scenario::parse(text, std::path::Path::new("test.toml")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let options = grainflow::run::RunOptions {
+        out_dir: dir.path().into(),
+        resume: false,
+        interrupt: None,
+        on_progress: None,
+    };
+    grainflow::run::execute(scenario.build().unwrap(), 1, options).unwrap();
+    dir
+}
