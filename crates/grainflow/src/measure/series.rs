@@ -383,9 +383,10 @@ pub struct Statistics {
 impl Measured {
     /// The summary of `samples` (in time order) over their steady part, ρ_s being the
     /// spheres' mass over their volume and σ their mean diameter; `None` without samples.
-    /// With fewer than [`MIN_SPHERES`] spheres, or too few samples for a steady-state
-    /// search ([`super::steady::detect`]), the steady state is not detected, the reason
-    /// says so, and no averages are given.
+    /// With fewer than [`MIN_SPHERES`] spheres the steady state is not detected, the
+    /// reason says so, and no averages are given. With too few samples for a steady-state
+    /// search ([`super::steady::detect`]) it is not detected either, the reason says so,
+    /// and the averages are over the second half, to be read as such.
     pub fn of(samples: &[Sample], particles: &Particles, domain: &Domain) -> Option<Self> {
         if samples.is_empty() {
             return None;
@@ -394,7 +395,6 @@ impl Measured {
         let mut steady = steady_state(samples);
         let window = &samples[steady.start..];
         let first = window[0];
-        let too_few_samples = samples.len() < super::steady::BATCH * super::steady::MIN_BATCHES;
         let too_few_spheres = particles.len() < MIN_SPHERES;
         if too_few_spheres {
             steady.detected = false;
@@ -410,7 +410,7 @@ impl Measured {
             from_time: first.time - first.span,
             samples: window.len(),
         };
-        if too_few_samples || too_few_spheres {
+        if too_few_spheres {
             return Some(Measured {
                 steady_state,
                 statistics: None,
@@ -508,7 +508,7 @@ mod tests {
     }
 
     #[test]
-    fn too_few_spheres_or_samples_get_no_steady_statistics() {
+    fn too_few_spheres_get_no_steady_statistics_and_too_few_samples_say_so() {
         let samples: Vec<Sample> = (0..200).map(|k| sample(k as f64, -1.0)).collect();
         let d = Domain::new(DVec3::ZERO, DVec3::splat(10.0), [true; 3], 0);
         let mut p = Particles::default();
@@ -519,6 +519,7 @@ mod tests {
         assert!(two
             .steady_state
             .reason
+            .clone()
             .unwrap()
             .contains("2 spheres are too few"));
         assert!(two.statistics.is_none());
@@ -539,8 +540,8 @@ mod tests {
             .clone()
             .unwrap()
             .contains("too few"));
-        assert!(short.statistics.is_none());
-        let json = serde_json::to_value(&short).unwrap();
+        assert!(short.statistics.is_some());
+        let json = serde_json::to_value(&two).unwrap();
         assert!(json.get("pressure_tensor").is_none());
     }
 
