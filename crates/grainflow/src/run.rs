@@ -9,11 +9,16 @@
 //! checkpoint left off and reaches the same state, bit for bit, as a straight run.
 //!
 //! Files in OUT/ (all written atomically): `summary.json`, `thermo.csv`, `checkpoint.bin`,
-//! `snapshots.pvd` + `snapshot.*.vtu` + `box.vtu` (ParaView), `dump.*.lammpstrj` (OVITO).
+//! `snapshots.pvd` + `snapshot.*.vtu` + `box.vtu` (ParaView; sheared, also `box.pvd` +
+//! `box.*.vtu`, the moving cell), `dump.*.lammpstrj` (OVITO), `contacts.*.lammpstrj` (the contact network),
+//! `profile.csv` + `profile.png` with `[output.profile]` (its frames are kept in memory
+//! only: a resumed run averages the frames taken since it resumed).
 
 use crate::error::{Error, Result};
 use crate::io::vtk::PvdCollection;
-use crate::io::{checkpoint, dump, numbered_file_name, summary, vtk};
+use crate::io::{checkpoint, contact_dump, dump, numbered_file_name, profile, summary, vtk};
+use crate::measure::network::{contact_counts, contact_records};
+use crate::measure::profile::{ProfileSeries, Slabs};
 use crate::scenario::{Built, Interval, OutputSettings, SnapshotFormat};
 use crate::simulation::{Simulation, Summary, Trigger};
 use serde::{Deserialize, Serialize};
@@ -83,6 +88,8 @@ struct Outputs<'a> {
     settings: &'a OutputSettings,
     snapshot: Trigger,
     checkpoint: Trigger,
+    profile: Trigger,
+    profiles: Option<ProfileSeries>,
     fingerprint: u64,
     thermo_written: Instant,
     checkpoint_written: Instant,
@@ -93,22 +100,62 @@ impl Outputs<'_> {
     fn snapshot(&self, state: &mut RunState) -> Result<()> {
         let e = state.simulation.engine();
         let index = state.snapshots.entries().len() as u64;
+        let counts = contact_counts(&state.simulation);
         for format in &self.settings.formats {
             match format {
-                SnapshotFormat::Vtk => {
-                    if index == 0 {
+                SnapshotFormat::Vtk | SnapshotFormat::VtkBinary => {
+                    let encoding = if *format == SnapshotFormat::VtkBinary {
+                        vtk::VtkEncoding::Raw
+                    } else {
+                        vtk::VtkEncoding::Ascii
+                    };
+                    let sheared = e.domain().lees_edwards.is_some();
+                    if index == 0 || sheared {
                         vtk::write_box_vtu(&self.dir.join("box.vtu"), e.domain())?;
                     }
                     let name = numbered_file_name("snapshot", index, "vtu");
-                    vtk::write_vtu(&self.dir.join(&name), e.particles(), e.domain(), e.time())?;
+                    vtk::write_vtu_encoded(
+                        &self.dir.join(&name),
+                        e.particles(),
+                        e.domain(),
+                        e.time(),
+                        &counts,
+                        encoding,
+                    )?;
                     state
                         .snapshots
                         .add(&self.dir.join("snapshots.pvd"), e.time(), &name)?;
+                    if sheared {
+                        // The sheared cell moves: one outline per snapshot, as a series.
+                        let box_name = numbered_file_name("box", index, "vtu");
+                        vtk::write_box_vtu(&self.dir.join(&box_name), e.domain())?;
+                        state
+                            .snapshots
+                            .renamed(|f| f.replacen("snapshot.", "box.", 1))
+                            .write(&self.dir.join("box.pvd"))?;
+                    }
                 }
                 SnapshotFormat::Dump => {
                     let step = e.step_count();
                     let name = numbered_file_name("dump", step, "lammpstrj");
-                    dump::write_lammps_dump(&self.dir.join(name), e.particles(), e.domain(), step)?;
+                    dump::write_lammps_dump(
+                        &self.dir.join(name),
+                        e.particles(),
+                        e.domain(),
+                        step,
+                        &counts,
+                    )?;
+                }
+                SnapshotFormat::Contacts => {
+                    let step = e.step_count();
+                    let name = numbered_file_name("contacts", step, "lammpstrj");
+                    let records = contact_records(&state.simulation);
+                    contact_dump::write_contact_dump(
+                        &self.dir.join(name),
+                        &records,
+                        e.domain(),
+                        step,
+                    )?;
                 }
             }
         }
@@ -156,6 +203,8 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
         settings: &settings,
         snapshot: Trigger::every(interval_time(settings.snapshot_every, dt)),
         checkpoint: Trigger::every(interval_time(settings.checkpoint_every, dt)),
+        profile: Trigger::every(settings.profile.and_then(|p| interval_time(p.every, dt))),
+        profiles: None,
         fingerprint,
         thermo_written: Instant::now(),
         checkpoint_written: Instant::now(),
@@ -176,6 +225,9 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
         }
         state
     };
+    outputs.profiles = settings
+        .profile
+        .map(|p| ProfileSeries::new(Slabs::of(state.simulation.domain(), p.axis, p.bins)));
     let end = state.simulation.schedule().end_time;
     let chunk = state.simulation.engine().progress_interval(end);
     let mut on_progress = options.on_progress;
@@ -192,6 +244,7 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
             .next_after(sim.engine(), t)
             .min(outputs.snapshot.next_after(sim.engine(), t))
             .min(outputs.checkpoint.next_after(sim.engine(), t))
+            .min(outputs.profile.next_after(sim.engine(), t))
             .min(t + chunk)
             .min(end);
         sim.run_to(target);
@@ -201,6 +254,11 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
             outputs.snapshot.fired_since(engine, t),
             outputs.checkpoint.fired_since(engine, t),
         );
+        if outputs.profile.fired_since(engine, t) {
+            if let Some(series) = outputs.profiles.as_mut() {
+                series.sample(&state.simulation);
+            }
+        }
         if snapshot {
             outputs.snapshot(&mut state)?;
         }
@@ -225,6 +283,10 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
     let mut summary = state.simulation.summary();
     summary.interrupted = interrupted;
     summary::write_json(&out.join("summary.json"), &summary)?;
+    if let Some(series) = &outputs.profiles {
+        profile::write_profile_csv(&out.join("profile.csv"), series)?;
+        profile::write_profile_png(&out.join("profile.png"), series)?;
+    }
     Ok(RunReport {
         summary,
         interrupted,

@@ -17,7 +17,7 @@
 //! xlo_bound xhi_bound xy
 //! ylo_bound yhi_bound xz
 //! zlo_bound zhi_bound yz
-//! ITEM: ATOMS id type radius x y z vx vy vz omegax omegay omegaz fx fy fz
+//! ITEM: ATOMS id type radius x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz contacts
 //! 1 1 0.5 …
 //! ```
 //!
@@ -25,8 +25,10 @@
 //! For a triclinic cell LAMMPS writes the bounding box of the tilted cell, not the
 //! rectangle: xlo_bound = xlo + min(0, xy, xz, xy + xz), xhi_bound = xhi + max(0, xy, xz,
 //! xy + xz), ylo_bound = ylo + min(0, yz), yhi_bound = yhi + max(0, yz); readers recover
-//! xlo, xhi by undoing this. The tilt is the Lees–Edwards offset (xz = yz = 0), the cell
-//! convention shared with `box.vtu`. Ids are 1-based (LAMMPS has no atom 0) and
+//! xlo, xhi by undoing this. The tilt is the Lees–Edwards offset reduced to LAMMPS's range
+//! [−L_x/2, L_x/2] (xz = yz = 0; a whole strain is 0), and the positions are shifted by
+//! whole periods into that cell ([`crate::io::cell`], the convention shared with
+//! `box.vtu`). Ids are 1-based (LAMMPS has no atom 0) and
 //! `type` is the material index plus one for the same reason.
 
 use std::io::Write;
@@ -35,19 +37,25 @@ use std::path::Path;
 use crate::domain::Domain;
 use crate::error::Result;
 use crate::io::atomic::write_atomic_with;
-use crate::io::cell::cell_edges;
+use crate::io::cell::{cell_edges, into_cell};
 use crate::io::number::Exact;
 use crate::particles::Particles;
 
 /// The per-atom columns, in the order of every atom line.
-pub const ATOM_COLUMNS: &str = "id type radius x y z vx vy vz omegax omegay omegaz fx fy fz";
+/// `tqx tqy tqz` is the torque, `contacts` the number of spheres and walls the sphere
+/// touches (measure::network::contact_counts; 0 for the event engine).
+pub const ATOM_COLUMNS: &str =
+    "id type radius x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz contacts";
 
-/// Writes the spheres at time step `step` to `path` atomically as one LAMMPS dump frame.
+/// Writes the spheres at time step `step` to `path` atomically as one LAMMPS dump frame,
+/// `contacts[i]` being sphere i's contact count (0 for every sphere when `contacts` is
+/// shorter).
 pub fn write_lammps_dump(
     path: &Path,
     particles: &Particles,
     domain: &Domain,
     step: u64,
+    contacts: &[u32],
 ) -> Result<()> {
     write_atomic_with(path, |w| {
         writeln!(w, "ITEM: TIMESTEP\n{step}")?;
@@ -63,20 +71,22 @@ pub fn write_lammps_dump(
                 Exact(particles.radius[i])
             )?;
             for v in [
-                particles.pos[i],
+                into_cell(domain, particles.pos[i]),
                 particles.vel[i],
                 particles.omega[i],
                 particles.force[i],
+                particles.torque[i],
             ] {
                 write!(w, " {} {} {}", Exact(v.x), Exact(v.y), Exact(v.z))?;
             }
-            writeln!(w)?;
+            writeln!(w, " {}", contacts.get(i).copied().unwrap_or(0))?;
         }
         Ok(())
     })
 }
 
-fn write_box(w: &mut dyn Write, domain: &Domain) -> std::io::Result<()> {
+/// The `ITEM: BOX BOUNDS` lines of `domain` (shared with the local contact dump).
+pub(crate) fn write_box(w: &mut dyn Write, domain: &Domain) -> std::io::Result<()> {
     let flags: Vec<&str> = domain
         .periodic
         .iter()
