@@ -65,6 +65,15 @@ pub enum Error {
         /// Key, value, allowed range.
         invalid: InvalidParameter,
     },
+    /// The run stopped because its state can no longer be advanced (non-finite numbers,
+    /// a stalled event engine); the last checkpoint written before is kept.
+    #[error("{}: {message}", path.display())]
+    Stopped {
+        /// The output directory.
+        path: PathBuf,
+        /// What happened, where and when.
+        message: String,
+    },
     /// A checkpoint does not belong to this scenario or is damaged.
     #[error("{}: {message}", path.display())]
     Checkpoint {
@@ -97,7 +106,11 @@ pub fn check_range(
     if value.is_finite() && range.contains(value) {
         Ok(value)
     } else {
-        Err(InvalidParameter::new(key, value, range.describe()))
+        Err(InvalidParameter::new(
+            key,
+            crate::io::number::Exact(value),
+            range.describe(),
+        ))
     }
 }
 
@@ -135,5 +148,34 @@ impl Range {
             Range::Closed(lo, hi) => format!("must satisfy {lo} ≤ value ≤ {hi}"),
             Range::ClosedOpen(lo, hi) => format!("must satisfy {lo} ≤ value < {hi}"),
         }
+    }
+}
+
+/// The most spheres a scenario may ask for (docs/limits.md). A sphere costs a few hundred
+/// bytes across the particle arrays, neighbour list and event calendar, so this keeps a
+/// run within a few tens of GB however its counts are written.
+pub const MAX_SPHERES: u64 = 20_000_000;
+
+/// The most entries any other scenario-controlled table may have (sweep points, collide
+/// impacts, …), see docs/limits.md.
+pub const MAX_ENTRIES: u64 = 10_000_000;
+
+/// Checks, before anything is allocated, that `requested` items of `what` (a count that may
+/// not even fit an integer, hence `f64`) stay within `limit`; the error names `key`, the
+/// size it would need and the limit.
+pub fn check_size(
+    key: &str,
+    requested: f64,
+    limit: u64,
+    what: &str,
+) -> std::result::Result<usize, InvalidParameter> {
+    if requested.is_finite() && requested >= 0.0 && requested <= limit as f64 {
+        Ok(requested as usize)
+    } else {
+        Err(InvalidParameter::new(
+            key,
+            format!("{} {what}", crate::io::number::Exact(requested.round())),
+            format!("at most {limit} {what} are allowed (docs/limits.md)"),
+        ))
     }
 }

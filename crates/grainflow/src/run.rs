@@ -180,6 +180,12 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
             .min(t + chunk)
             .min(end);
         sim.run_to(target);
+        if let Some(message) = sim.failure() {
+            return Err(Error::Stopped {
+                path: out.to_path_buf(),
+                message,
+            });
+        }
         let engine = sim.engine();
         let new_rows = sim.thermo().rows.len() > rows;
         let (snapshot, checkpoint) = (

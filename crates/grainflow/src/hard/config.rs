@@ -167,6 +167,14 @@ impl HardConfig {
         let inelastic = std::iter::once(self.restitution)
             .chain(self.pairs.iter().filter_map(|p| p.restitution))
             .any(|e| e < 1.0);
+        if self.collapse == CollapseKind::Tc && inelastic && self.collapse_time == 0.0 {
+            return Err(InvalidParameter::new(
+                "collapse_time",
+                0,
+                "must be > 0 with collapse = \"tc\" and inelastic spheres: 0 switches the \
+                 guard off, and an inelastic collapse then stalls the engine",
+            ));
+        }
         if self.collapse == CollapseKind::None && inelastic {
             return Err(InvalidParameter::new(
                 "collapse",

@@ -141,9 +141,62 @@ pub struct HardEngine {
     best_pair: Vec<Event>,
     counters: Counters,
     interval: Interval,
+    /// Set when the event loop stopped because simulated time no longer advances (see
+    /// [`HardEngine::stalled`]); not part of the state, a resumed run meets it again.
+    #[serde(skip)]
+    stall: Option<Stall>,
+}
+
+/// Events the loop may process per sphere (plus [`STALL_EVENTS_FLOOR`]) while simulated
+/// time advances by less than [`STALL_TIME_FRACTION`] of what is left of the request.
+pub const STALL_EVENTS_PER_SPHERE: u64 = 10_000;
+/// See [`STALL_EVENTS_PER_SPHERE`].
+pub const STALL_EVENTS_FLOOR: u64 = 1_000_000;
+/// See [`STALL_EVENTS_PER_SPHERE`].
+pub const STALL_TIME_FRACTION: f64 = 1e-9;
+
+/// Where the event loop stalled: at this time, the sphere of the last event, and how many
+/// events it processed without time advancing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stall {
+    /// Simulated time.
+    pub time: f64,
+    /// Index of the sphere of the last event.
+    pub sphere: usize,
+    /// Its id.
+    pub id: u64,
+    /// Events processed in the window.
+    pub events: u64,
+}
+
+impl std::fmt::Display for Stall {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the event engine stalled at t = {}: {} events without simulated time advancing \
+             (last at sphere {} with id {}). Spheres pressed into a chain that spans a periodic \
+             or sheared box (a lattice at rest under shear), or an inelastic collapse, need \
+             infinitely many collisions here: start from random velocities, a looser packing, \
+             or set `hard.collapse_time` > 0",
+            crate::io::number::Exact(self.time),
+            self.events,
+            self.sphere,
+            self.id
+        )
+    }
 }
 
 impl HardEngine {
+    /// Why the event loop stopped short of the time asked for, if it did: more than
+    /// [`STALL_EVENTS_PER_SPHERE`] × N + [`STALL_EVENTS_FLOOR`] events while simulated time
+    /// advanced by less than [`STALL_TIME_FRACTION`] of the span left. Collisions of spheres
+    /// wedged into a chain across the Lees–Edwards faces (a closed loop of touching
+    /// spheres that the shear keeps compressing) come ever faster and pump energy in
+    /// without bound: no sequence of binary collisions resolves it (docs/limits.md).
+    pub fn stalled(&self) -> Option<Stall> {
+        self.stall
+    }
+
     /// An engine at time 0 for `particles` (positions inside the box, no overlaps) in
     /// `domain` with the `[hard]` settings `config`: its operator table
     /// ([`HardConfig::operators`], which the engine takes out of the config it keeps), or
@@ -208,6 +261,7 @@ impl HardEngine {
             best_pair: Vec::new(),
             counters: Counters::default(),
             interval: Interval::default(),
+            stall: None,
             particles,
             domain,
             config,
@@ -618,7 +672,27 @@ impl HardEngine {
     }
 
     fn run(&mut self, t_end: f64, stop: impl Fn(&Self) -> bool) {
+        if self.stall.is_some() {
+            return;
+        }
+        let window = STALL_EVENTS_PER_SPHERE * self.flight.len() as u64 + STALL_EVENTS_FLOOR;
+        let (mut window_time, mut window_events) = (self.time, self.counters.events());
         while !stop(self) {
+            let events = self.counters.events();
+            if events - window_events >= window {
+                let left = if t_end.is_finite() { t_end - window_time } else { window_time.abs() };
+                if self.time - window_time <= STALL_TIME_FRACTION * left {
+                    let i = self.calendar.first().map_or(0, |(i, _)| i);
+                    self.stall = Some(Stall {
+                        time: self.time,
+                        sphere: i,
+                        id: self.particles.id[i],
+                        events: events - window_events,
+                    });
+                    break;
+                }
+                (window_time, window_events) = (self.time, events);
+            }
             let (i, ev) = self.calendar.first().unwrap_or((0, Event::NEVER));
             if ev.time > t_end {
                 self.set_time(t_end);

@@ -21,7 +21,7 @@ pub mod checkpoint;
 mod checkpoint_layout;
 pub mod dump;
 mod naming;
-mod number;
+pub(crate) mod number;
 pub mod plot;
 pub mod summary;
 pub mod thermo;

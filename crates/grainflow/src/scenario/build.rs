@@ -21,7 +21,7 @@ use super::velocity::VelocitySpec;
 use super::{laws, timestep, validate};
 use crate::contact::PairTable;
 use crate::domain::Domain;
-use crate::error::{check_range, InvalidParameter, Range};
+use crate::error::{check_range, check_size, InvalidParameter, Range, MAX_SPHERES};
 use crate::hard::config::HardConfig;
 use crate::material::Material;
 use crate::particles::Particles;
@@ -133,6 +133,14 @@ fn resolve<'a>(
                     ))
                 }
             };
+            let size = region.hi - region.lo;
+            let points = size
+                .to_array()
+                .iter()
+                .map(|l| (l / a).round().max(1.0))
+                .product::<f64>()
+                * lattice.points_per_cell() as f64;
+            check_size(&sub(spacing_key), points, MAX_SPHERES, "lattice points")?;
             let fitted = Lattice::fit(*lattice, &region, a);
             let nearest = lattice.nearest_distance(fitted.cell);
             if nearest < d * (1.0 - 1e-9) {
@@ -158,6 +166,7 @@ fn resolve<'a>(
             if *count == 0 {
                 return Err(InvalidParameter::new(sub("count"), 0, "must be ≥ 1"));
             }
+            check_size(&sub("count"), *count as f64, MAX_SPHERES, "spheres")?;
             let sampler = diameter.sampler().map_err(|e| e.within(&sub("diameter")))?;
             let region = validate::region(&key, *region, domain)?;
             (
@@ -412,6 +421,11 @@ pub fn build(spec: &ScenarioSpec) -> Result<Built, InvalidParameter> {
         None => {
             let hard = &spec.hard;
             hard.validate().map_err(|e| e.within("hard"))?;
+            super::settings::check_output_interval(
+                "hard.sample_interval",
+                hard.sample_interval,
+                &run,
+            )?;
             let operators = laws::operator_table(&materials, hard).map_err(|e| e.within("hard"))?;
             EngineSetup::Hard(HardConfig {
                 operators: Some(operators),

@@ -2,6 +2,7 @@
 
 use super::schema::{EngineKind, OutputSpec, RunSpec, SnapshotFormat, TimestepSpec};
 use crate::error::{check_range, InvalidParameter, Range};
+use crate::io::number::Exact;
 
 /// How long a run lasts.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -95,7 +96,20 @@ impl RunSpec {
             }
             (Some(0), None) => return Err(InvalidParameter::new("steps", 0, "must be ≥ 1")),
             (Some(n), None) => RunLength::Steps(n),
-            (None, Some(t)) => RunLength::Time(check_range("time", t, Range::Positive)?),
+            (None, Some(t)) => {
+                let t = check_range("time", t, Range::Positive)?;
+                if self.engine.has_steps() && timestep > 0.0 && t < timestep {
+                    return Err(InvalidParameter::new(
+                        "time",
+                        Exact(t),
+                        format!(
+                            "must be at least one time step ({}): a shorter run takes no step",
+                            Exact(timestep)
+                        ),
+                    ));
+                }
+                RunLength::Time(t)
+            }
             (Some(n), Some(_)) => {
                 return Err(InvalidParameter::new(
                     "steps",
@@ -184,14 +198,49 @@ fn no_steps(key: &str, n: u64, instead: &str) -> InvalidParameter {
     )
 }
 
+/// The most outputs of one kind (thermo rows, snapshots, checkpoints, hard-engine stress
+/// samples) a run may ask for (docs/limits.md).
+pub const MAX_OUTPUTS: u64 = 10_000_000;
+
+/// Refuses an output interval `t` (at `key`) shorter than the soft engine's time step or
+/// giving more than [`MAX_OUTPUTS`] outputs over the run: either would spin without
+/// advancing or grow a table without bound.
+pub fn check_output_interval(key: &str, t: f64, run: &RunSettings) -> Result<(), InvalidParameter> {
+    if run.engine.has_steps() && t < run.timestep {
+        return Err(InvalidParameter::new(
+            key,
+            Exact(t),
+            format!(
+                "must be at least one time step ({}), or use the `…_every` count of steps",
+                Exact(run.timestep)
+            ),
+        ));
+    }
+    let outputs = run.end_time() / t;
+    if !(outputs <= MAX_OUTPUTS as f64) {
+        return Err(InvalidParameter::new(
+            key,
+            Exact(t),
+            format!(
+                "gives {} outputs over the run of {}: at most {MAX_OUTPUTS} are allowed \
+                 (docs/limits.md)",
+                Exact(outputs.round()),
+                Exact(run.end_time())
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// One output's `…_every` / `…_interval` pair.
 fn interval(
     name: &str,
     every: Option<u64>,
     time: Option<f64>,
-    engine: EngineKind,
+    run: &RunSettings,
     default: Interval,
 ) -> Result<Interval, InvalidParameter> {
+    let engine = run.engine;
     match (every, time) {
         (Some(n), Some(_)) => Err(InvalidParameter::new(
             format!("{name}_every"),
@@ -206,12 +255,13 @@ fn interval(
         )),
         (Some(n), None) => Ok(Interval::Steps(n)),
         (None, Some(t)) => {
-            let t = check_range(&format!("{name}_interval"), t, Range::NonNegative)?;
-            Ok(if t == 0.0 {
-                Interval::Off
-            } else {
-                Interval::Time(t)
-            })
+            let key = format!("{name}_interval");
+            let t = check_range(&key, t, Range::NonNegative)?;
+            if t == 0.0 {
+                return Ok(Interval::Off);
+            }
+            check_output_interval(&key, t, run)?;
+            Ok(Interval::Time(t))
         }
         (None, None) => Ok(default),
     }
@@ -241,7 +291,7 @@ impl OutputSpec {
             "thermo",
             self.thermo_every,
             self.thermo_interval,
-            run.engine,
+            run,
             thermo_default,
         )?;
         if run.until_steady.is_some()
@@ -269,14 +319,14 @@ impl OutputSpec {
                 "snapshot",
                 self.snapshot_every,
                 self.snapshot_interval,
-                run.engine,
+                run,
                 Interval::Off,
             )?,
             checkpoint_every: interval(
                 "checkpoint",
                 self.checkpoint_every,
                 self.checkpoint_interval,
-                run.engine,
+                run,
                 Interval::Off,
             )?,
             formats,

@@ -466,6 +466,32 @@ impl Simulation {
         Ok(before - self.particles().len())
     }
 
+    /// Why the simulation cannot go on, if it cannot: the first sphere (index order) whose
+    /// position, velocity or angular velocity is no longer finite, or the event engine's
+    /// stall ([`HardEngine::stalled`]). Checked before every segment of advancing, so an
+    /// advancing method stops at the first thermo row (or call) after it happens, and
+    /// `run::execute` returns it as [`Error::Stopped`] without writing the bad state.
+    pub fn failure(&self) -> Option<String> {
+        if let Some(stall) = self.hard().and_then(HardEngine::stalled) {
+            return Some(stall.to_string());
+        }
+        let p = self.particles();
+        let bad = (0..p.len())
+            .find(|&i| !(p.pos[i].is_finite() && p.vel[i].is_finite() && p.omega[i].is_finite()))?;
+        Some(format!(
+            "the state became non-finite by t = {} (step {}): sphere {} (id {}) has position {}, \
+             velocity {}, angular velocity {}; the time step or the inputs are out of range \
+             (docs/limits.md)",
+            crate::io::number::Exact(self.time()),
+            self.engine().step_count(),
+            bad,
+            p.id[bad],
+            p.pos[bad],
+            p.vel[bad],
+            p.omega[bad]
+        ))
+    }
+
     /// The summary of the run so far (throughput over the present session).
     pub fn summary(&self) -> Summary {
         Summary::of(self)
@@ -528,6 +554,9 @@ impl Simulation {
     /// to go on: false once `target` (or the step count) is reached, or, with
     /// `stop_when_steady`, the run is finished.
     fn advance_segment(&mut self, target: f64, steps: Option<u64>, stop_when_steady: bool) -> bool {
+        if self.failure().is_some() {
+            return false;
+        }
         let t = self.time();
         if self.engine().time_reached_by(target) <= t || (stop_when_steady && self.finished()) {
             return false;

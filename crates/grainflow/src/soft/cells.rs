@@ -4,6 +4,13 @@
 use crate::Domain;
 use glam::DVec3;
 
+/// Most cells per sphere of a grid (above [`MIN_CELLS`]), see [`CellGrid::build`].
+pub const CELLS_PER_SPHERE: f64 = 8.0;
+/// Cells any grid may have, whatever its sphere count.
+pub const MIN_CELLS: f64 = 4096.0;
+/// Most cells along one axis.
+const MAX_DIM: f64 = 1024.0;
+
 /// Particles binned into cells no smaller than the interaction range.
 pub struct CellGrid {
     /// Cells per axis.
@@ -22,10 +29,20 @@ impl CellGrid {
     /// Bins `positions` into cells of edge at least `range`.
     pub fn build(domain: &Domain, positions: &[DVec3], range: f64) -> Self {
         let l = domain.lengths();
-        let mut dims = [1usize; 3];
-        for (axis, dim) in dims.iter_mut().enumerate() {
-            *dim = ((l[axis] / range).floor() as usize).clamp(1, 1 << 10);
+        // Memory follows the sphere count, not the box volume: a dilute gas in a huge box
+        // gets wider cells, so the grid holds at most about CELLS_PER_SPHERE cells per
+        // sphere (plus a floor). Wider cells only add candidates: the lists are the same.
+        let cap = CELLS_PER_SPHERE * positions.len() as f64 + MIN_CELLS;
+        let per_axis = |width: f64| l.to_array().map(|l| (l / width).floor().clamp(1.0, MAX_DIM));
+        let mut width = range;
+        let volume_cells: f64 = per_axis(width).iter().product();
+        if volume_cells > cap {
+            width *= (volume_cells / cap).cbrt();
+            while per_axis(width).iter().product::<f64>() > cap {
+                width *= 1.01;
+            }
         }
+        let dims = per_axis(width).map(|n| n as usize);
         let width = DVec3::new(
             l.x / dims[0] as f64,
             l.y / dims[1] as f64,

@@ -39,7 +39,16 @@ impl VerletList {
         let n = particles.len();
         let range = 2.0 * particles.max_radius() + skin;
         let grid = CellGrid::build(domain, &particles.pos, range);
-        let stencils: Vec<Vec<usize>> = (0..grid.len()).map(|c| grid.stencil(domain, c)).collect();
+        // Stencils of occupied cells only: empty cells cost no list.
+        let stencils: Vec<Vec<usize>> = (0..grid.len())
+            .map(|c| {
+                if grid.members(c).is_empty() {
+                    Vec::new()
+                } else {
+                    grid.stencil(domain, c)
+                }
+            })
+            .collect();
         let chunks: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .map(|chunk| {
