@@ -25,20 +25,103 @@ pub fn read<T: DeserializeOwned>(path: &Path) -> Result<T> {
 
 /// Parses `text` into `T`, reporting errors against `path` as [`Error::Parse`] with the
 /// line, column and key path where the parser knows them.
+///
+/// A file that parses is then checked as a whole (see [`check_values`]): no non-finite
+/// number (except where infinity is a documented setting, [`INFINITY_ALLOWED`]) and no
+/// fixed-length array with extra elements ([`FIXED_LENGTHS`]).
 pub fn parse<T: DeserializeOwned>(text: &str, path: &Path) -> Result<T> {
     let deserializer = toml::Deserializer::new(text);
-    serde_path_to_error::deserialize(deserializer).map_err(|e| Error::Parse {
+    let typed = serde_path_to_error::deserialize(deserializer).map_err(|e| Error::Parse {
         path: path.to_path_buf(),
         message: message(text, &e),
-    })
+    })?;
+    if let Ok(table) = text.parse::<toml::Table>() {
+        check_values(&table, "").map_err(|message| Error::Parse {
+            path: path.to_path_buf(),
+            message,
+        })?;
+    }
+    Ok(typed)
+}
+
+/// Keys whose array has a fixed length (vectors, material pairs, the `[angle, beta0]`
+/// points of a table, named `key[]`): the typed parser would ignore extra elements.
+pub const FIXED_LENGTHS: [(&str, usize); 9] = [
+    ("lo", 3),
+    ("hi", 3),
+    ("periodic", 3),
+    ("gravity", 3),
+    ("pos", 3),
+    ("vel", 3),
+    ("omega", 3),
+    ("materials", 2),
+    ("beta0_table[]", 2),
+];
+
+/// Keys where infinity is a documented value (`hard.alarm_ratio = inf` switches the alarm off).
+pub const INFINITY_ALLOWED: [&str; 1] = ["alarm_ratio"];
+
+/// Checks every value of `table` (at key path `prefix`): numbers finite, fixed-length arrays
+/// ([`FIXED_LENGTHS`]) as long as they must be. The message names the key path.
+pub fn check_values(table: &toml::Table, prefix: &str) -> std::result::Result<(), String> {
+    for (key, value) in table {
+        let path = if prefix.is_empty() {
+            key.clone()
+        } else {
+            format!("{prefix}.{key}")
+        };
+        check_value(value, key, &path)?;
+    }
+    Ok(())
+}
+
+fn check_value(value: &toml::Value, key: &str, path: &str) -> std::result::Result<(), String> {
+    use toml::Value;
+    match value {
+        Value::Float(x) if !x.is_finite() && !(INFINITY_ALLOWED.contains(&key) && *x > 0.0) => {
+            Err(format!(
+                "in `{}`: {x} is not a finite number; every number must be finite",
+                excerpt(path)
+            ))
+        }
+        Value::Table(t) => check_values(t, path),
+        Value::Array(items) => {
+            // An array of tables (`[[materials]]`) is a list, whatever its key.
+            let tables = items.iter().any(toml::Value::is_table);
+            let fixed = FIXED_LENGTHS.iter().find(|(k, _)| *k == key && !tables);
+            if let Some((_, n)) = fixed.filter(|(_, n)| items.len() != *n) {
+                return Err(format!(
+                    "in `{}`: {} elements, where exactly {n} are needed",
+                    excerpt(path),
+                    items.len()
+                ));
+            }
+            let inner = format!("{key}[]");
+            for (k, item) in items.iter().enumerate() {
+                check_value(item, &inner, &format!("{path}[{k}]"))?;
+            }
+            Ok(())
+        }
+        _ => Ok(()),
+    }
 }
 
 /// "line L, column C, in `key.path`: message" from a toml error and the path to it.
 fn message(text: &str, e: &serde_path_to_error::Error<toml::de::Error>) -> String {
-    let key = e.path().to_string();
-    let message = e.inner().message().trim_end();
+    let mut key = e.path().to_string();
+    let mut message = e.inner().message().trim_end();
+    if message.is_empty() {
+        message = "a value is missing here (is the file cut short?)";
+    }
     let mut out = String::new();
     if let Some(span) = e.inner().span() {
+        if key == "." {
+            // The lexer (an integer too large, a bad number) knows no key: name the one
+            // written on the line, under the nearest table header.
+            if let Some(written) = key_at(text, span.start.min(text.len())) {
+                key = written;
+            }
+        }
         let start = refine_start(text, span.start.min(text.len()), &key, message);
         let before = &text[..start];
         let line = before.matches('\n').count() + 1;
@@ -98,6 +181,36 @@ fn refine_start(text: &str, start: usize, key: &str, message: &str) -> usize {
         .take_while(|(_, line)| !line.trim_start().starts_with('['))
         .find_map(|(at, line)| key_column(line, field).map(|c| at + c))
         .unwrap_or(element)
+}
+
+/// The key path written at byte `at` of `text`: the `key =` of its line, under the
+/// nearest `[table]` or `[[array]]` header above (an array element named `name[k]`).
+fn key_at(text: &str, at: usize) -> Option<String> {
+    let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+    let line = &text[line_start..];
+    let line = &line[..line.find('\n').unwrap_or(line.len())];
+    let (name, _) = line.split_once('=')?;
+    let name = name.trim();
+    if name.is_empty() || name.starts_with('[') || name.starts_with('#') {
+        return None;
+    }
+    let mut header: Option<String> = None;
+    let mut counts: std::collections::HashMap<String, usize> = Default::default();
+    for l in text[..line_start].lines() {
+        let l = l.trim();
+        if let Some(h) = l.strip_prefix("[[").and_then(|h| h.split("]]").next()) {
+            let h = h.trim().to_string();
+            let k = counts.entry(h.clone()).or_insert(0);
+            header = Some(format!("{h}[{k}]"));
+            *k += 1;
+        } else if let Some(h) = l.strip_prefix('[').and_then(|h| h.split(']').next()) {
+            header = Some(h.trim().to_string());
+        }
+    }
+    Some(match header {
+        Some(h) => format!("{h}.{name}"),
+        None => name.to_string(),
+    })
 }
 
 /// Byte offset in `line` of `field` written as a key (`field =`), if it is.

@@ -397,6 +397,9 @@ pub fn build(spec: &ScenarioSpec) -> Result<Built, InvalidParameter> {
         }
     }
     let max_diameter = 2.0 * particles.max_radius();
+    if let Some(laws) = &laws {
+        timestep::check_impact_speed(&particles, &domain, laws, &materials)?;
+    }
     let run = spec
         .run
         .settings(max_diameter, || {

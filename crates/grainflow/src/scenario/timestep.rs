@@ -137,7 +137,7 @@ pub fn check(
     if dt > dt_max {
         return Err(InvalidParameter::new(
             "timestep",
-            dt,
+            crate::io::number::Exact(dt),
             format!(
                 "must be ≤ {dt_max:.4e}, a tenth of the shortest contact time t_c = {tc:.4e} \
                  ({what}, impact speed {speed:.4e}); set `run.force_timestep = true` to run anyway"
@@ -145,4 +145,52 @@ pub fn check(
         ));
     }
     Ok(())
+}
+
+/// Refuses a scenario whose estimated impact speed (see [`impact_speed`]) is not finite or
+/// gives a contact time that is not a positive number, blaming the input that sets it: the
+/// fastest sphere (`particles`), `domain.gravity` or `domain.shear.rate`, whichever term
+/// is largest. Keys are full paths. No time step can resolve such a contact, and the
+/// time-step check would otherwise blame `run.timestep`.
+pub fn check_impact_speed(
+    particles: &Particles,
+    domain: &Domain,
+    laws: &PairTable,
+    materials: &[Material],
+) -> Result<(), InvalidParameter> {
+    let speed = impact_speed(particles, domain, f64::INFINITY);
+    let (tc, what) = shortest_contact_time(particles, domain, laws, materials, speed);
+    if speed.is_finite() && (tc > 0.0 || speed == 0.0) {
+        return Ok(());
+    }
+    let l = domain.lengths();
+    // Each term scaled down first, so that none overflows while being compared.
+    let fastest = (0..particles.len())
+        .map(|i| (i, (particles.vel[i] * 1e-150).length()))
+        .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+    let gravity = ((domain.gravity * 1e-150).length() * l.max_element() * 1e-150).sqrt();
+    let shear = (domain.shear_rate() * 1e-150).abs() * l.y;
+    let (key, value) = if fastest.1 >= gravity && fastest.1 >= shear {
+        (
+            format!("particles (sphere {} with id {})", fastest.0, particles.id[fastest.0]),
+            format!("velocity {}", super::validate::vector(particles.vel[fastest.0])),
+        )
+    } else if gravity >= shear {
+        ("domain.gravity".to_string(), super::validate::vector(domain.gravity))
+    } else {
+        (
+            "domain.shear.rate".to_string(),
+            crate::io::number::Exact(domain.shear_rate()).to_string(),
+        )
+    };
+    Err(InvalidParameter::new(
+        key,
+        value,
+        format!(
+            "gives an impact speed of {} and a contact time of {} ({what}): no time step can \
+             resolve such a contact (docs/limits.md)",
+            crate::io::number::Exact(speed),
+            crate::io::number::Exact(tc)
+        ),
+    ))
 }

@@ -44,7 +44,8 @@ pub fn check_materials(materials: &[Material]) -> Result<(), InvalidParameter> {
 
 /// A vector as a scenario file writes it.
 pub(super) fn vector(v: DVec3) -> String {
-    format!("[{}, {}, {}]", v.x, v.y, v.z)
+    use crate::io::number::Exact;
+    format!("[{}, {}, {}]", Exact(v.x), Exact(v.y), Exact(v.z))
 }
 
 /// The box, walls, gravity and shear of `[domain]` (keys are full paths).

@@ -205,6 +205,16 @@ impl Factor {
         let values = match (&v.values, v.range) {
             (Some(list), None) if !list.is_empty() => list.clone(),
             (None, Some(r)) if r.steps >= 1 => {
+                crate::error::check_size(
+                    &at(".range.steps"),
+                    r.steps as f64,
+                    crate::error::MAX_ENTRIES,
+                    "values",
+                )
+                .map_err(|invalid| crate::Error::Invalid {
+                    path: path.to_path_buf(),
+                    invalid,
+                })?;
                 r.linear().into_iter().map(toml::Value::Float).collect()
             }
             _ => {

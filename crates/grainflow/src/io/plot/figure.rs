@@ -245,6 +245,9 @@ fn draw_error_bar<DB: DrawingBackend, X: Ranged<ValueType = f64>, Y: Ranged<Valu
     Ok(())
 }
 
+/// The most decades a logarithmic axis spans; values further below the top are cut off.
+pub const LOG_DECADES: f64 = 200.0;
+
 /// The range of an axis covering `values` with a 5 % margin each side (in log space for a
 /// logarithmic axis, where only positive values count).
 fn axis_range(values: impl Iterator<Item = f64>, log: bool) -> Range<f64> {
@@ -262,7 +265,11 @@ fn axis_range(values: impl Iterator<Item = f64>, log: bool) -> Range<f64> {
             (lo, hi)
         };
         let pad = 0.05 * (hi - lo);
-        10f64.powf(lo - pad)..10f64.powf(hi + pad)
+        // The axis keeps its ends' ratio finite (plotters' ticks divide them) and normal:
+        // at most LOG_DECADES decades, the upper end kept, within 1e±300.
+        let top = (hi + pad).min(300.0);
+        let bottom = (lo - pad).max(top - LOG_DECADES).max(-300.0);
+        10f64.powf(bottom)..10f64.powf(top)
     } else {
         let (lo, hi) = if lo > hi { (0.0, 1.0) } else { (lo, hi) };
         let (lo, hi) = if hi - lo <= 1e-12 * hi.abs().max(lo.abs()) {

@@ -2,7 +2,7 @@
 
 use super::schema::{Experiment, Study};
 use crate::contact::ContactLaw;
-use crate::error::{check_range, InvalidParameter, Range};
+use crate::error::{check_range, check_size, InvalidParameter, Range, MAX_ENTRIES};
 use crate::lab::collide::Collider;
 use crate::sweep::Steps;
 
@@ -37,6 +37,7 @@ fn check_sweep(
             "must be ≥ 1",
         ));
     }
+    check_size(&format!("{key}.count"), s.steps as f64, MAX_ENTRIES, "impacts")?;
     if log {
         check_range(&format!("{key}.from"), s.from, Range::Positive)?;
         check_range(&format!("{key}.to"), s.to, Range::Positive)?;
@@ -100,6 +101,7 @@ impl Study {
                 if self.loop_steps == 0 {
                     return Err(InvalidParameter::new("loop_steps", 0, "must be ≥ 1"));
                 }
+                check_size("loop_steps", self.loop_steps as f64, MAX_ENTRIES, "steps")?;
             }
         }
         let colliders = self
