@@ -83,6 +83,8 @@ struct Outputs<'a> {
     settings: &'a OutputSettings,
     snapshot: Trigger,
     checkpoint: Trigger,
+    /// Simulated time between snapshots.
+    every: Option<f64>,
     fingerprint: u64,
     thermo_written: Instant,
 }
@@ -106,7 +108,13 @@ impl Outputs<'_> {
                 }
                 SnapshotFormat::Dump => {
                     let step = e.step_count();
-                    let name = numbered_file_name("dump", step, "lammpstrj");
+                    // The event engine's step is its collision count, which can stay the
+                    // same over several snapshots: its dumps are numbered by frame.
+                    let number = match (state.simulation.hard(), self.every) {
+                        (Some(_), Some(every)) => (e.time() / every).round() as u64,
+                        _ => step,
+                    };
+                    let name = numbered_file_name("dump", number, "lammpstrj");
                     dump::write_lammps_dump(&self.dir.join(name), e.particles(), e.domain(), step)?;
                 }
             }
@@ -146,11 +154,17 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
         settings: &settings,
         snapshot: Trigger::every(interval_time(settings.snapshot_every, dt)),
         checkpoint: Trigger::every(interval_time(settings.checkpoint_every, dt)),
+        every: interval_time(settings.snapshot_every, dt),
         fingerprint,
         thermo_written: Instant::now(),
     };
     let mut state = if options.resume {
-        checkpoint::load::<RunState>(&out.join(CHECKPOINT_FILE), fingerprint)?
+        let path = out.join(CHECKPOINT_FILE);
+        let state = checkpoint::load::<RunState>(&path, fingerprint)?;
+        let e = state.simulation.engine();
+        checkpoint::check_particles(e.particles(), e.domain(), Some(built.particles.len()))
+            .map_err(|message| Error::Checkpoint { path, message })?;
+        state
     } else {
         let mut state = RunState {
             simulation: Simulation::new(built)?,
@@ -161,6 +175,10 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
         }
         state
     };
+    // A resumed run that had already finished keeps the summary.json it finished with:
+    // a summary taken now would count no contacts (forces are recomputed by a step) and
+    // no throughput (no work in this session).
+    let finished_before = options.resume && state.simulation.finished();
     let end = state.simulation.schedule().end_time;
     let chunk = state.simulation.engine().progress_interval(end);
     let mut on_progress = options.on_progress;
@@ -212,10 +230,12 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
             break;
         }
     }
-    outputs.checkpoint(&state)?;
     let mut summary = state.simulation.summary();
     summary.interrupted = interrupted;
-    summary::write_json(&out.join("summary.json"), &summary)?;
+    if !(finished_before && out.join("summary.json").exists()) {
+        outputs.checkpoint(&state)?;
+        summary::write_json(&out.join("summary.json"), &summary)?;
+    }
     Ok(RunReport {
         summary,
         interrupted,

@@ -183,3 +183,60 @@ pub fn decode<T: DeserializeOwned>(bytes: &[u8], fingerprint: u64, origin: &Path
         ))
     })
 }
+
+/// Checks a decoded particle state before it is used (a checkpoint whose checksum holds
+/// may still have been edited by hand): every array as long as the positions, every
+/// number finite, radii, masses and inertias > 0, positions within a box length of
+/// `domain`, ids below `next_id`, and, when `expected` is given, that many spheres (the
+/// scenario's). The message names the first failure.
+pub fn check_particles(
+    p: &crate::Particles,
+    domain: &crate::Domain,
+    expected: Option<usize>,
+) -> std::result::Result<(), String> {
+    let n = p.pos.len();
+    let lengths = [
+        ("vel", p.vel.len()),
+        ("omega", p.omega.len()),
+        ("force", p.force.len()),
+        ("torque", p.torque.len()),
+        ("radius", p.radius.len()),
+        ("mass", p.mass.len()),
+        ("inertia", p.inertia.len()),
+        ("material", p.material.len()),
+        ("id", p.id.len()),
+    ];
+    if let Some((name, len)) = lengths.iter().find(|(_, len)| *len != n) {
+        return Err(format!("inconsistent state: {len} {name} entries for {n} spheres"));
+    }
+    if let Some(want) = expected.filter(|&want| want != n) {
+        return Err(format!(
+            "holds {n} spheres where the scenario builds {want}: not this scenario's checkpoint"
+        ));
+    }
+    let (lo, l) = (domain.lo, domain.lengths());
+    if !(lo.is_finite() && l.is_finite() && l.min_element() > 0.0) {
+        return Err("inconsistent state: the box is not finite".into());
+    }
+    for i in 0..n {
+        let finite = p.pos[i].is_finite()
+            && p.vel[i].is_finite()
+            && p.omega[i].is_finite()
+            && p.force[i].is_finite()
+            && p.torque[i].is_finite();
+        let positive = [p.radius[i], p.mass[i], p.inertia[i]]
+            .iter()
+            .all(|v| v.is_finite() && *v > 0.0);
+        let inside = (0..3).all(|a| {
+            let x = p.pos[i][a];
+            x >= lo[a] - l[a] && x <= lo[a] + 2.0 * l[a]
+        });
+        if !(finite && positive && inside) || p.id[i] >= p.next_id {
+            return Err(format!(
+                "inconsistent state: sphere {i} (id {}) has position {}, radius {}, mass {}",
+                p.id[i], p.pos[i], p.radius[i], p.mass[i]
+            ));
+        }
+    }
+    Ok(())
+}

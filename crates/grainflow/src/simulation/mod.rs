@@ -505,7 +505,14 @@ impl Simulation {
 
     /// The simulation saved by [`Simulation::to_bytes`].
     pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
-        checkpoint::decode(bytes, 0, "(bytes)".as_ref())
+        let sim: Self = checkpoint::decode(bytes, 0, "(bytes)".as_ref())?;
+        checkpoint::check_particles(sim.particles(), sim.domain(), None).map_err(|message| {
+            Error::Checkpoint {
+                path: "(bytes)".into(),
+                message,
+            }
+        })?;
+        Ok(sim)
     }
 
     /// Wall-clock seconds spent advancing, over all sessions.
