@@ -78,7 +78,7 @@ pub fn check_values(table: &toml::Table, prefix: &str) -> std::result::Result<()
 fn check_value(value: &toml::Value, key: &str, path: &str) -> std::result::Result<(), String> {
     use toml::Value;
     match value {
-        Value::Float(x) if !x.is_finite() && !(INFINITY_ALLOWED.contains(&key) && *x > 0.0) => {
+        Value::Float(x) if !(x.is_finite() || INFINITY_ALLOWED.contains(&key) && *x > 0.0) => {
             Err(format!(
                 "in `{}`: {x} is not a finite number; every number must be finite",
                 excerpt(path)

@@ -9,31 +9,13 @@ use grainflow::scenario::Scenario;
 use grainflow::Simulation;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-struct Counting;
-static LIVE: AtomicUsize = AtomicUsize::new(0);
-static PEAK: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let p = System.alloc(layout);
-        if !p.is_null() {
-            let live = LIVE.fetch_add(layout.size(), Ordering::Relaxed) + layout.size();
-            PEAK.fetch_max(live, Ordering::Relaxed);
-        }
-        p
-    }
-    unsafe fn dealloc(&self, p: *mut u8, layout: Layout) {
-        System.dealloc(p, layout);
-        LIVE.fetch_sub(layout.size(), Ordering::Relaxed);
-    }
-}
+#[path = "common/alloc.rs"]
+mod alloc;
 
 #[global_allocator]
-static ALLOCATOR: Counting = Counting;
+static ALLOCATOR: alloc::Counting = alloc::Counting;
 
 /// Small examples (the large benchmarks would spend the budget building).
 const BASES: [&str; 4] = [
@@ -45,8 +27,22 @@ const BASES: [&str; 4] = [
 
 /// Values a number may be replaced by.
 const EXTREMES: [&str; 16] = [
-    "0", "-1", "1e308", "-1e308", "1e-300", "5e-324", "nan", "inf", "-inf", "\"nan\"",
-    "9223372036854775807", "99999999999999999999", "1000000000000", "0.5", "1e6", "[]",
+    "0",
+    "-1",
+    "1e308",
+    "-1e308",
+    "1e-300",
+    "5e-324",
+    "nan",
+    "inf",
+    "-inf",
+    "\"nan\"",
+    "9223372036854775807",
+    "99999999999999999999",
+    "1000000000000",
+    "0.5",
+    "1e6",
+    "[]",
 ];
 
 /// Budget per case: steps taken after building, and wall seconds per case.
@@ -94,11 +90,20 @@ fn numbers(text: &str) -> Vec<(usize, usize)> {
         let mut i = eq + 1;
         while i < bytes.len() {
             let c = bytes[i] as char;
-            let starts = c.is_ascii_digit() || (c == '-' && i + 1 < bytes.len() && (bytes[i + 1] as char).is_ascii_digit());
-            let in_word = i > 0 && ((bytes[i - 1] as char).is_alphanumeric() || bytes[i - 1] == b'_' || bytes[i - 1] == b'"');
+            let starts = c.is_ascii_digit()
+                || (c == '-' && i + 1 < bytes.len() && (bytes[i + 1] as char).is_ascii_digit());
+            let in_word = i > 0
+                && ((bytes[i - 1] as char).is_alphanumeric()
+                    || bytes[i - 1] == b'_'
+                    || bytes[i - 1] == b'"');
             if starts && !in_word {
                 let mut j = i + 1;
-                while j < bytes.len() && matches!(bytes[j] as char, '0'..='9' | '.' | 'e' | 'E' | '-' | '+' | '_') {
+                while j < bytes.len()
+                    && matches!(
+                        bytes[j] as char,
+                        '0'..='9' | '.' | 'e' | 'E' | '-' | '+' | '_'
+                    )
+                {
                     j += 1;
                 }
                 out.push((offset + i, offset + j));
@@ -165,8 +170,7 @@ struct Tally {
 
 fn run_case(text: &str, tally: &mut Tally) -> Result<(), TestCaseError> {
     let started = Instant::now();
-    let before = LIVE.load(Ordering::Relaxed);
-    PEAK.store(before, Ordering::Relaxed);
+    let before = alloc::reset_peak();
     let built = match Scenario::parse(text, "fuzz.toml".as_ref()).and_then(|s| s.build()) {
         Ok(b) => b,
         Err(e) => {
@@ -219,7 +223,7 @@ fn run_case(text: &str, tally: &mut Tally) -> Result<(), TestCaseError> {
         elapsed < 2.0 * CASE_SECONDS,
         "case took {elapsed} s:\n{text}"
     );
-    let peak = PEAK.load(Ordering::Relaxed).saturating_sub(before);
+    let peak = alloc::peak_since(before);
     prop_assert!(
         peak <= BYTES_FLOOR + BYTES_PER_SPHERE * spheres,
         "{} MB for {spheres} spheres:\n{text}",
@@ -239,7 +243,10 @@ fn run_case(text: &str, tally: &mut Tally) -> Result<(), TestCaseError> {
         }
     }
     let summary = serde_json::to_string(&sim.summary().to_json()).unwrap();
-    prop_assert!(!summary.contains("NaN") && !summary.contains("inf"), "{summary}");
+    prop_assert!(
+        !summary.contains("NaN") && !summary.contains("inf"),
+        "{summary}"
+    );
     Ok(())
 }
 

@@ -5,34 +5,15 @@
 use grainflow::run::{execute, RunOptions};
 use grainflow::scenario::Scenario;
 use grainflow::{Error, Simulation};
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
 
-/// Counts the bytes live and the peak, to check memory bounded by the sphere count.
-struct Counting;
-static LIVE: AtomicUsize = AtomicUsize::new(0);
-static PEAK: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let p = System.alloc(layout);
-        if !p.is_null() {
-            let live = LIVE.fetch_add(layout.size(), Ordering::Relaxed) + layout.size();
-            PEAK.fetch_max(live, Ordering::Relaxed);
-        }
-        p
-    }
-    unsafe fn dealloc(&self, p: *mut u8, layout: Layout) {
-        System.dealloc(p, layout);
-        LIVE.fetch_sub(layout.size(), Ordering::Relaxed);
-    }
-}
+#[path = "common/alloc.rs"]
+mod alloc;
 
 #[global_allocator]
-static ALLOCATOR: Counting = Counting;
+static ALLOCATOR: alloc::Counting = alloc::Counting;
 
 const HEAD_ON: &str = include_str!("../../../examples/head-on.toml");
 const HARD_SHEAR: &str = include_str!("../../../examples/studies/hard-shear-108.toml");
@@ -98,7 +79,10 @@ fn hard_shear_from_a_lattice_at_rest_stops_with_a_stall_error() {
 #[test]
 fn a_run_shorter_than_a_step_is_refused() {
     let e = refusal(&replace_line(HEAD_ON, "time = ", "time = 0.9e-7"));
-    assert!(e.contains("`run.time`") && e.contains("one time step"), "{e}");
+    assert!(
+        e.contains("`run.time`") && e.contains("one time step"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -115,7 +99,11 @@ fn output_intervals_that_would_spin_are_refused() {
     }
     // Longer than a step but too many outputs over a long run.
     let text = replace_line(HEAD_ON, "time = ", "time = 1e6");
-    let e = refusal(&replace_line(&text, "thermo_every", "thermo_interval = 1e-6"));
+    let e = refusal(&replace_line(
+        &text,
+        "thermo_every",
+        "thermo_interval = 1e-6",
+    ));
     assert!(e.contains("outputs over the run"), "{e}");
 }
 
@@ -146,50 +134,66 @@ material = "g"
             "{e}"
         );
     }
-    let random = lattice
-        .replace("HI", "10.0")
-        .replace(
-            "kind = \"lattice\"\nlattice = \"fcc\"\nsolid_fraction = 0.5\ndiameter = D",
-            "kind = \"random\"\ncount = 1000000000000\ndiameter = 1.0",
-        );
+    let random = lattice.replace("HI", "10.0").replace(
+        "kind = \"lattice\"\nlattice = \"fcc\"\nsolid_fraction = 0.5\ndiameter = D",
+        "kind = \"random\"\ncount = 1000000000000\ndiameter = 1.0",
+    );
     let e = refusal(&random);
-    assert!(e.contains("particles[0].count") && e.contains("spheres"), "{e}");
+    assert!(
+        e.contains("particles[0].count") && e.contains("spheres"),
+        "{e}"
+    );
 }
 
 #[test]
 fn soft_memory_follows_the_sphere_count_not_the_box_volume() {
     // Two spheres in a 0.3 m box took 0.82 GB (1 m: 24 GB): a neighbour-cell list per cell.
     let text = replace_line(HEAD_ON, "hi = ", "hi = [0.3, 0.3, 0.3]");
-    let text = text.replace("pos = [0.003, 0.005, 0.005]", "pos = [0.003, 0.005, 0.005]");
     let built = Scenario::parse(&text, "h.toml".as_ref())
         .unwrap()
         .build()
         .unwrap();
-    let before = LIVE.load(Ordering::Relaxed);
-    PEAK.store(before, Ordering::Relaxed);
+    let before = alloc::reset_peak();
     let mut sim = Simulation::new(built).unwrap();
     sim.advance_steps(20);
-    let peak = PEAK.load(Ordering::Relaxed) - before;
+    let peak = alloc::peak_since(before);
     assert!(peak < 64 << 20, "peak {} MB for two spheres", peak >> 20);
 }
 
 #[test]
 fn non_finite_numbers_and_extra_vector_elements_are_refused() {
     let e = refusal(&HEAD_ON.replace("density = 2500.0", "density = nan"));
-    assert!(e.contains("materials[0].density") && e.contains("finite"), "{e}");
-    let e = refusal(&replace_line(HEAD_ON, "lo = ", "lo = [0, 0, 0, \"junk\", true]"));
+    assert!(
+        e.contains("materials[0].density") && e.contains("finite"),
+        "{e}"
+    );
+    let e = refusal(&replace_line(
+        HEAD_ON,
+        "lo = ",
+        "lo = [0, 0, 0, \"junk\", true]",
+    ));
     assert!(e.contains("domain.lo") && e.contains("5 elements"), "{e}");
 }
 
 #[test]
 fn messages_name_the_key_and_stay_short() {
-    let e = refusal(&replace_line(HEAD_ON, "seed = ", "seed = 99999999999999999999"));
+    let e = refusal(&replace_line(
+        HEAD_ON,
+        "seed = ",
+        "seed = 99999999999999999999",
+    ));
     assert!(e.contains("`run.seed`"), "{e}");
     let cut = &HEAD_ON[..HEAD_ON.rfind("material = \"glass\"").unwrap()];
     let e = refusal(&format!("{cut}material =\n"));
-    assert!(e.contains("particles[0].material") && !e.trim_end().ends_with(':'), "{e}");
+    assert!(
+        e.contains("particles[0].material") && !e.trim_end().ends_with(':'),
+        "{e}"
+    );
     let e = refusal(&HEAD_ON.replace("vel = [0.5, 0.0, 0.0]", "vel = [1e200, 0.0, 0.0]"));
-    assert!(e.contains("particles") && !e.contains("run.timestep"), "{e}");
+    assert!(
+        e.contains("particles") && !e.contains("run.timestep"),
+        "{e}"
+    );
     let e = refusal(&replace_line(HEAD_ON, "timestep = ", "timestep = 1e308"));
     assert!(e.len() < 300, "{e}");
 }
@@ -302,10 +306,16 @@ velocity = { distribution = "gaussian", std = 100.0, zero_momentum = true }
     let dir = tempfile::tempdir().unwrap();
     match run_dir(text, dir.path(), false, 1) {
         Err(Error::Stopped { message, .. }) => {
-            assert!(message.contains("non-finite") && message.contains("sphere"), "{message}")
+            assert!(
+                message.contains("non-finite") && message.contains("sphere"),
+                "{message}"
+            )
         }
         other => panic!("{other:?}"),
     }
     let thermo = std::fs::read_to_string(dir.path().join("thermo.csv")).unwrap_or_default();
-    assert!(!thermo.contains("NaN") && !thermo.contains("inf"), "{thermo}");
+    assert!(
+        !thermo.contains("NaN") && !thermo.contains("inf"),
+        "{thermo}"
+    );
 }

@@ -395,7 +395,7 @@ fn run_length_and_timestep() {
         assert_invalid(
             &edit("timestep = 1e-5", &format!("timestep = {dt}")),
             "run.timestep",
-            &dt.parse::<f64>().unwrap().to_string(),
+            dt,
             "> 0",
         );
     }
@@ -423,7 +423,7 @@ fn timestep_above_a_tenth_of_the_contact_time_is_refused_unless_forced() {
         panic!("{message}")
     };
     assert_eq!(invalid.key, "run.timestep", "{message}");
-    assert_eq!(invalid.value, "0.00005");
+    assert_eq!(invalid.value, "5e-5");
     assert!(
         invalid
             .allowed

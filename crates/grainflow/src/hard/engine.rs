@@ -680,7 +680,11 @@ impl HardEngine {
         while !stop(self) {
             let events = self.counters.events();
             if events - window_events >= window {
-                let left = if t_end.is_finite() { t_end - window_time } else { window_time.abs() };
+                let left = if t_end.is_finite() {
+                    t_end - window_time
+                } else {
+                    window_time.abs()
+                };
                 if self.time - window_time <= STALL_TIME_FRACTION * left {
                     let i = self.calendar.first().map_or(0, |(i, _)| i);
                     self.stall = Some(Stall {

@@ -207,7 +207,9 @@ pub fn check_particles(
         ("id", p.id.len()),
     ];
     if let Some((name, len)) = lengths.iter().find(|(_, len)| *len != n) {
-        return Err(format!("inconsistent state: {len} {name} entries for {n} spheres"));
+        return Err(format!(
+            "inconsistent state: {len} {name} entries for {n} spheres"
+        ));
     }
     if let Some(want) = expected.filter(|&want| want != n) {
         return Err(format!(

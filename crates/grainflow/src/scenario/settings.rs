@@ -217,7 +217,7 @@ pub fn check_output_interval(key: &str, t: f64, run: &RunSettings) -> Result<(),
         ));
     }
     let outputs = run.end_time() / t;
-    if !(outputs <= MAX_OUTPUTS as f64) {
+    if outputs.is_nan() || outputs > MAX_OUTPUTS as f64 {
         return Err(InvalidParameter::new(
             key,
             Exact(t),

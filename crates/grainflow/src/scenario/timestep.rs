@@ -172,11 +172,20 @@ pub fn check_impact_speed(
     let shear = (domain.shear_rate() * 1e-150).abs() * l.y;
     let (key, value) = if fastest.1 >= gravity && fastest.1 >= shear {
         (
-            format!("particles (sphere {} with id {})", fastest.0, particles.id[fastest.0]),
-            format!("velocity {}", super::validate::vector(particles.vel[fastest.0])),
+            format!(
+                "particles (sphere {} with id {})",
+                fastest.0, particles.id[fastest.0]
+            ),
+            format!(
+                "velocity {}",
+                super::validate::vector(particles.vel[fastest.0])
+            ),
         )
     } else if gravity >= shear {
-        ("domain.gravity".to_string(), super::validate::vector(domain.gravity))
+        (
+            "domain.gravity".to_string(),
+            super::validate::vector(domain.gravity),
+        )
     } else {
         (
             "domain.shear.rate".to_string(),

@@ -33,7 +33,10 @@ impl CellGrid {
         // gets wider cells, so the grid holds at most about CELLS_PER_SPHERE cells per
         // sphere (plus a floor). Wider cells only add candidates: the lists are the same.
         let cap = CELLS_PER_SPHERE * positions.len() as f64 + MIN_CELLS;
-        let per_axis = |width: f64| l.to_array().map(|l| (l / width).floor().clamp(1.0, MAX_DIM));
+        let per_axis = |width: f64| {
+            l.to_array()
+                .map(|l| (l / width).floor().clamp(1.0, MAX_DIM))
+        };
         let mut width = range;
         let volume_cells: f64 = per_axis(width).iter().product();
         if volume_cells > cap {

@@ -37,7 +37,12 @@ fn check_sweep(
             "must be ≥ 1",
         ));
     }
-    check_size(&format!("{key}.count"), s.steps as f64, MAX_ENTRIES, "impacts")?;
+    check_size(
+        &format!("{key}.count"),
+        s.steps as f64,
+        MAX_ENTRIES,
+        "impacts",
+    )?;
     if log {
         check_range(&format!("{key}.from"), s.from, Range::Positive)?;
         check_range(&format!("{key}.to"), s.to, Range::Positive)?;
