@@ -90,6 +90,8 @@ struct Outputs<'a> {
     checkpoint: Trigger,
     profile: Trigger,
     profiles: Option<ProfileSeries>,
+    /// Simulated time between snapshots.
+    every: Option<f64>,
     fingerprint: u64,
     thermo_written: Instant,
     checkpoint_written: Instant,
@@ -137,7 +139,13 @@ impl Outputs<'_> {
                 }
                 SnapshotFormat::Dump => {
                     let step = e.step_count();
-                    let name = numbered_file_name("dump", step, "lammpstrj");
+                    // The event engine's step is its collision count, which can stay the
+                    // same over several snapshots: its dumps are numbered by frame.
+                    let number = match (state.simulation.hard(), self.every) {
+                        (Some(_), Some(every)) => (e.time() / every).round() as u64,
+                        _ => step,
+                    };
+                    let name = numbered_file_name("dump", number, "lammpstrj");
                     dump::write_lammps_dump(
                         &self.dir.join(name),
                         e.particles(),
@@ -205,13 +213,18 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
         checkpoint: Trigger::every(interval_time(settings.checkpoint_every, dt)),
         profile: Trigger::every(settings.profile.and_then(|p| interval_time(p.every, dt))),
         profiles: None,
+        every: interval_time(settings.snapshot_every, dt),
         fingerprint,
         thermo_written: Instant::now(),
         checkpoint_written: Instant::now(),
     };
     let end_time = built.run.end_time();
     let mut state = if options.resume {
-        let mut state = checkpoint::load::<RunState>(&out.join(CHECKPOINT_FILE), fingerprint)?;
+        let path = out.join(CHECKPOINT_FILE);
+        let mut state = checkpoint::load::<RunState>(&path, fingerprint)?;
+        let e = state.simulation.engine();
+        checkpoint::check_particles(e.particles(), e.domain(), Some(built.particles.len()))
+            .map_err(|message| Error::Checkpoint { path, message })?;
         // The scenario may ask for a longer (or shorter) run than the one checkpointed.
         state.simulation.set_end_time(end_time);
         state
@@ -228,6 +241,10 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
     outputs.profiles = settings
         .profile
         .map(|p| ProfileSeries::new(Slabs::of(state.simulation.domain(), p.axis, p.bins)));
+    // A resumed run that had already finished keeps the summary.json it finished with:
+    // a summary taken now would count no contacts (forces are recomputed by a step) and
+    // no throughput (no work in this session).
+    let finished_before = options.resume && state.simulation.finished();
     let end = state.simulation.schedule().end_time;
     let chunk = state.simulation.engine().progress_interval(end);
     let mut on_progress = options.on_progress;
@@ -248,6 +265,12 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
             .min(t + chunk)
             .min(end);
         sim.run_to(target);
+        if let Some(message) = sim.failure() {
+            return Err(Error::Stopped {
+                path: out.to_path_buf(),
+                message,
+            });
+        }
         let engine = sim.engine();
         let new_rows = sim.thermo().rows.len() > rows;
         let (snapshot, checkpoint) = (
@@ -279,13 +302,15 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
             break;
         }
     }
-    outputs.checkpoint(&state)?;
     let mut summary = state.simulation.summary();
     summary.interrupted = interrupted;
-    summary::write_json(&out.join("summary.json"), &summary)?;
-    if let Some(series) = &outputs.profiles {
-        profile::write_profile_csv(&out.join("profile.csv"), series)?;
-        profile::write_profile_png(&out.join("profile.png"), series)?;
+    if !(finished_before && out.join("summary.json").exists()) {
+        outputs.checkpoint(&state)?;
+        summary::write_json(&out.join("summary.json"), &summary)?;
+        if let Some(series) = &outputs.profiles {
+            profile::write_profile_csv(&out.join("profile.csv"), series)?;
+            profile::write_profile_png(&out.join("profile.png"), series)?;
+        }
     }
     Ok(RunReport {
         summary,

@@ -24,7 +24,7 @@ mod checkpoint_layout;
 pub mod contact_dump;
 pub mod dump;
 mod naming;
-mod number;
+pub(crate) mod number;
 pub mod plot;
 pub mod profile;
 pub mod summary;

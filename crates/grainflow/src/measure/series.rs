@@ -64,6 +64,11 @@ impl Sample {
                 Some(2.0 * touching_pairs as f64 / n),
                 None,
             ),
+            // No time since the previous measurement: no collision either, so no
+            // momentum transferred (0 rather than the 0/0 of the rate).
+            ContactVirial::Impulses { span, .. } if span <= 0.0 => {
+                (DMat3::ZERO, 0.0, None, Some(0.0))
+            }
             ContactVirial::Impulses {
                 sum,
                 span,
