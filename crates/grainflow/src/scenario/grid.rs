@@ -20,6 +20,8 @@ pub struct OverlapGrid {
     lo: DVec3,
     max_radius: f64,
     cells: HashMap<[i64; 3], Vec<(DVec3, f64)>>,
+    /// Lowest and highest cell key stored along each axis (an empty range when none).
+    stored: [(i64, i64); 3],
 }
 
 impl OverlapGrid {
@@ -34,6 +36,7 @@ impl OverlapGrid {
             lo: domain.lo,
             max_radius: 0.0,
             cells: HashMap::new(),
+            stored: [(i64::MAX, i64::MIN); 3],
         }
     }
 
@@ -54,20 +57,33 @@ impl OverlapGrid {
     pub fn insert(&mut self, x: DVec3, radius: f64) {
         self.max_radius = self.max_radius.max(radius);
         let key = self.index(x);
+        for (axis, range) in self.stored.iter_mut().enumerate() {
+            *range = (range.0.min(key[axis]), range.1.max(key[axis]));
+        }
         self.cells.entry(key).or_default().push((x, radius));
     }
 
     /// True when a sphere at `x` of radius `radius` would overlap a stored one.
     pub fn overlaps(&self, domain: &Domain, x: DVec3, radius: f64) -> bool {
         let reach = radius + self.max_radius;
+        // (A huge reach saturates rather than overflows; the ranges are then cut to the
+        // cells that hold spheres.)
         let span = (reach / self.cell).ceil() as i64;
         let centre = self.index(x);
         let mut ranges = [(0, 0); 3];
         for axis in 0..3 {
-            ranges[axis] = if self.periodic[axis] && 2 * span + 1 >= self.counts[axis] {
-                (0, self.counts[axis] - 1)
+            let (lo, hi) = (
+                centre[axis].saturating_sub(span),
+                centre[axis].saturating_add(span),
+            );
+            ranges[axis] = if self.periodic[axis] {
+                if span.saturating_mul(2).saturating_add(1) >= self.counts[axis] {
+                    (0, self.counts[axis] - 1)
+                } else {
+                    (lo, hi)
+                }
             } else {
-                (centre[axis] - span, centre[axis] + span)
+                (lo.max(self.stored[axis].0), hi.min(self.stored[axis].1))
             };
         }
         for i in ranges[0].0..=ranges[0].1 {
