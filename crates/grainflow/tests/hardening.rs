@@ -262,7 +262,8 @@ fn hard_engine_dumps_do_not_overwrite_each_other() {
             .unwrap()
             .filter(|e| {
                 let name = e.as_ref().unwrap().file_name().into_string().unwrap();
-                name.ends_with(ext) && name != "box.vtu"
+                // (A sheared run also writes its moving cell outline, box.*.vtu.)
+                name.ends_with(ext) && !name.starts_with("box")
             })
             .count()
     };
