@@ -125,7 +125,7 @@ fn too_large_a_time_step_is_refused_unless_forced() {
     std::fs::write(dir.path().join("dt.toml"), &text).unwrap();
     assert_user_error(
         &grainflow(&["run", "dt.toml"], dir.path()),
-        &["dt.toml", "run.timestep", "0.000002", "force_timestep"],
+        &["dt.toml", "run.timestep", "2e-6", "force_timestep"],
     );
     std::fs::write(
         dir.path().join("forced.toml"),

@@ -81,8 +81,10 @@ fn sigterm_and_sighup_stop_a_run_like_ctrl_c_and_resume_finishes() {
 #[test]
 fn sigterm_stops_a_sweep_keeping_finished_points_and_rerun_completes() {
     let dir = tempfile::tempdir().unwrap();
-    // Three points of a long settling bed, one at a time: SIGTERM catches the first.
-    settling_bed(dir.path(), "bed.toml", "0.05", "");
+    // Two points of a long settling bed (the full 0.2 s, seconds per point, so the first
+    // cannot finish in the half second before the signal), one at a time: SIGTERM catches
+    // the first.
+    settling_bed(dir.path(), "bed.toml", "0.2", "");
     std::fs::write(
         dir.path().join("study.toml"),
         "base = \"bed.toml\"\n\n[[vary]]\nkey = \"run.seed\"\nvalues = [1, 2]\n\n\
