@@ -221,7 +221,7 @@ def test_outputs(tmp_path):
 
 
 def test_run_releases_the_gil():
-    sim = grainflow.Simulation.from_toml(SOFT.replace("steps = 400 ", "steps = 6000 "))
+    sim = grainflow.Simulation.from_toml(SOFT.replace("steps = 400 ", "steps = 60000 "))
     count = 0
     stop = threading.Event()
 
@@ -241,7 +241,7 @@ def test_run_releases_the_gil():
     during = count - before
     stop.set()
     thread.join()
-    assert sim.step_count == 6000
+    assert sim.step_count == 60000
     # Holding the GIL through run() would freeze the counter (at most a couple of ticks at
     # the chunk boundaries); released, it ticks about every 0.5 ms.
     assert elapsed > 0.05, "the run is too short to tell"

@@ -9,6 +9,7 @@
 use crate::convert::{dict_to_toml_text, from_vectors, matrix, vectors};
 use crate::{invalid, py_err};
 use grainflow::io::{dump::write_lammps_dump, vtk::write_vtu, write_atomic};
+use grainflow::measure::network::contact_counts;
 use grainflow::scenario::Scenario;
 use grainflow::Simulation;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
@@ -326,6 +327,7 @@ impl PySimulation {
             self.sim.particles(),
             self.sim.domain(),
             self.sim.time(),
+            &contact_counts(&self.sim),
         )
         .map_err(py_err)
     }
@@ -338,6 +340,7 @@ impl PySimulation {
             self.sim.particles(),
             self.sim.domain(),
             self.sim.engine().step_count(),
+            &contact_counts(&self.sim),
         )
         .map_err(py_err)
     }
