@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# The whole test suite, as CI runs it: the Rust workspace, then the Python package
-# (crates/grainflow-py + python/) built in release into a virtual environment and its
-# pytest tests, which compare it against the `grainflow` binary the Rust tests built.
+# The Python half of the test suite (the README's test command runs it after
+# `cargo test --workspace`): the Python package (crates/grainflow-py + python/) built in
+# release into a virtual environment and its pytest tests, which compare it against the
+# `grainflow` binary that `cargo test --workspace` built.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo test --workspace
 venv="${GRAINFLOW_VENV:-target/python-venv}"
 # System site packages: maturin, pytest and numpy installed for the machine are reused.
 [ -x "$venv/bin/python" ] || python3 -m venv --system-site-packages "$venv"
