@@ -19,7 +19,7 @@ use crate::io::vtk::PvdCollection;
 use crate::io::{checkpoint, contact_dump, dump, numbered_file_name, profile, summary, vtk};
 use crate::measure::network::{contact_counts, contact_records};
 use crate::measure::profile::{ProfileSeries, Slabs};
-use crate::scenario::{Built, Interval, OutputSettings, SnapshotFormat};
+use crate::scenario::{Built, OutputSettings, SnapshotFormat};
 use crate::simulation::{Simulation, Summary, Trigger};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -90,8 +90,6 @@ struct Outputs<'a> {
     checkpoint: Trigger,
     profile: Trigger,
     profiles: Option<ProfileSeries>,
-    /// Simulated time between snapshots.
-    every: Option<f64>,
     fingerprint: u64,
     thermo_written: Instant,
     checkpoint_written: Instant,
@@ -141,7 +139,7 @@ impl Outputs<'_> {
                     let step = e.step_count();
                     // The event engine's step is its collision count, which can stay the
                     // same over several snapshots: its dumps are numbered by frame.
-                    let number = match (state.simulation.hard(), self.every) {
+                    let number = match (state.simulation.hard(), self.snapshot.period()) {
                         (Some(_), Some(every)) => (e.time() / every).round() as u64,
                         _ => step,
                     };
@@ -191,15 +189,6 @@ impl Outputs<'_> {
     }
 }
 
-/// Simulated time of an output interval (steps counted in time steps of `dt`).
-fn interval_time(interval: Interval, dt: f64) -> Option<f64> {
-    match interval {
-        Interval::Off => None,
-        Interval::Steps(n) => Some(n as f64 * dt),
-        Interval::Time(t) => Some(t),
-    }
-}
-
 /// Runs the scenario `built` (whose file text hashes to `fingerprint`) into `options.out_dir`.
 pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<RunReport> {
     let out = options.out_dir.as_path();
@@ -209,11 +198,10 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
     let mut outputs = Outputs {
         dir: out,
         settings: &settings,
-        snapshot: Trigger::every(interval_time(settings.snapshot_every, dt)),
-        checkpoint: Trigger::every(interval_time(settings.checkpoint_every, dt)),
-        profile: Trigger::every(settings.profile.and_then(|p| interval_time(p.every, dt))),
+        snapshot: Trigger::every(settings.snapshot_every.time(dt)),
+        checkpoint: Trigger::every(settings.checkpoint_every.time(dt)),
+        profile: Trigger::every(settings.profile.and_then(|p| p.every.time(dt))),
         profiles: None,
-        every: interval_time(settings.snapshot_every, dt),
         fingerprint,
         thermo_written: Instant::now(),
         checkpoint_written: Instant::now(),

@@ -62,6 +62,17 @@ pub enum Interval {
     Time(f64),
 }
 
+impl Interval {
+    /// The simulated time between outputs for time step `dt` (`None`: never).
+    pub fn time(self, dt: f64) -> Option<f64> {
+        match self {
+            Interval::Off => None,
+            Interval::Steps(n) => Some(n as f64 * dt),
+            Interval::Time(t) => Some(t),
+        }
+    }
+}
+
 /// `[output]`, checked.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OutputSettings {

@@ -24,7 +24,7 @@ use crate::hard::HardEngine;
 use crate::io::checkpoint;
 use crate::io::thermo::ThermoTable;
 use crate::measure::{series, Averages, Sample, SampleSum};
-use crate::scenario::{Built, EngineSetup, Interval};
+use crate::scenario::{Built, EngineSetup};
 use crate::soft::{PairContact, SoftEngine};
 use crate::{Domain, Engine, Particles};
 use glam::DVec3;
@@ -154,12 +154,7 @@ impl Simulation {
     /// The simulation a scenario describes, at time 0, with its first thermo row.
     pub fn new(built: Built) -> Result<Self> {
         let dt = built.run.timestep;
-        let time_of = |i: Interval| match i {
-            Interval::Off => None,
-            Interval::Steps(n) => Some(n as f64 * dt),
-            Interval::Time(t) => Some(t),
-        };
-        let thermo = time_of(built.output.thermo_every);
+        let thermo = built.output.thermo_every.time(dt);
         let fail = |invalid: InvalidParameter| Error::Invalid {
             path: built.source.clone(),
             invalid,

@@ -20,6 +20,11 @@ impl Trigger {
         Trigger { every }
     }
 
+    /// The simulated time between firings (`None`: never).
+    pub fn period(&self) -> Option<f64> {
+        self.every
+    }
+
     /// Whether it ever fires.
     pub fn is_on(&self) -> bool {
         self.every.is_some()
