@@ -109,25 +109,32 @@ fn threads(requested: usize) -> Result<usize, String> {
     }
 }
 
+/// Stack of each worker thread; the command runs on one of them.
+const WORKER_STACK_BYTES: usize = 16 << 20;
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    let mut pool = rayon::ThreadPoolBuilder::new().stack_size(WORKER_STACK_BYTES);
     if let Some(requested) = cli.threads {
-        let n = match threads(requested) {
-            Ok(n) => n,
+        match threads(requested) {
+            Ok(n) => pool = pool.num_threads(n),
             Err(message) => {
                 say!("error: {message}");
                 return ExitCode::from(2);
             }
-        };
-        if let Err(e) = rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global()
-        {
-            say!("error: cannot start {n} threads: {e}");
-            return ExitCode::from(2);
         }
     }
-    let outcome = match &cli.command {
+    let pool = match pool.build() {
+        Ok(pool) => pool,
+        Err(e) => {
+            say!("error: cannot start the worker threads: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    // The whole command runs on a worker of the pool, so a parallel loop starts its work
+    // there instead of handing it over from the main thread and sleeping until it is done:
+    // with one thread a loop then runs inline, without waking or parking any thread.
+    let outcome = pool.install(|| match &cli.command {
         Command::Run(args) => run::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Collide(args) => collide::run(args).map(|()| ExitCode::SUCCESS),
@@ -142,7 +149,7 @@ fn main() -> ExitCode {
             );
             Ok(ExitCode::SUCCESS)
         }
-    };
+    });
     match outcome {
         Ok(code) => code,
         Err(e) => {
