@@ -189,6 +189,21 @@ fn every_example_study_loads_and_its_points_build() {
 }
 
 #[test]
+fn a_grid_of_too_many_points_is_refused_before_any_point_is_written() {
+    // Three ranges of 10⁶ values: 10¹⁸ points, more than a usize product check would
+    // survive in debug builds, refused against the grid as a whole.
+    let range = "range = { from = 0.2, to = 1.0, steps = 1000000 }";
+    let mut text = STUDY.replace("values = [0.5, 0.7, 0.9]", range);
+    for key in ["interactions.0.normal.stiffness", "run.seed"] {
+        text.push_str(&format!("[[vary]]\nkey = \"{key}\"\n{range}\n"));
+    }
+    let (key, value, allowed) = refusal(&text);
+    assert_eq!(key, "vary");
+    assert!(value.contains("grid points"), "{value}");
+    assert!(allowed.contains("at most 10000000 grid points"), "{allowed}");
+}
+
+#[test]
 fn a_two_key_grid_is_their_product_first_key_slowest() {
     let dir = tempfile::tempdir().unwrap();
     let text = r#"

@@ -99,10 +99,42 @@ pub fn save<T: Serialize + ?Sized>(path: &Path, state: &T, fingerprint: u64) -> 
         w.write_all(&fingerprint.to_le_bytes())?;
         w.write_all(&digest.length.to_le_bytes())?;
         w.write_all(&digest.hash.to_le_bytes())?;
-        postcard::to_io(state, w)
-            .map(|_| ())
-            .map_err(std::io::Error::other)
+        encode_into(state, w)
     })
+}
+
+/// Streams the postcard encoding of `state` into `w`. postcard reports any failed write as
+/// "the serialize buffer is full"; the writer's own error (a full disk, a closed pipe) is
+/// kept and returned instead, so the message says what went wrong.
+fn encode_into<T: Serialize + ?Sized>(state: &T, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+    let mut w = KeepFirstError {
+        inner: w,
+        error: None,
+    };
+    match postcard::to_io(state, &mut w) {
+        Ok(_) => Ok(()),
+        Err(e) => Err(w.error.take().unwrap_or_else(|| std::io::Error::other(e))),
+    }
+}
+
+/// A writer that remembers the first error of the writer it wraps.
+struct KeepFirstError<'a> {
+    inner: &'a mut dyn std::io::Write,
+    error: Option<std::io::Error>,
+}
+
+impl std::io::Write for KeepFirstError<'_> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.inner.write(buf).map_err(|e| {
+            let kind = e.kind();
+            self.error.get_or_insert(e);
+            kind.into()
+        })
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush()
+    }
 }
 
 /// The checkpoint of `state` in memory: the same header and payload as [`save`] writes.
@@ -255,4 +287,37 @@ pub fn check_particles(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A disk that fills after `room` bytes.
+    struct FullDisk {
+        room: usize,
+    }
+
+    impl std::io::Write for FullDisk {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            if self.room == 0 {
+                return Err(std::io::Error::from_raw_os_error(28)); // ENOSPC
+            }
+            let n = buf.len().min(self.room);
+            self.room -= n;
+            Ok(n)
+        }
+
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_full_disk_is_reported_as_such() {
+        let state = vec![1.0f64; 10_000];
+        let e = encode_into(&state, &mut FullDisk { room: 1000 }).unwrap_err();
+        assert_eq!(e.raw_os_error(), Some(28), "{e}");
+        assert!(encode_into(&state, &mut FullDisk { room: 1 << 20 }).is_ok());
+    }
 }

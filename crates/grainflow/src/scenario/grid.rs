@@ -2,11 +2,13 @@
 //!
 //! Cells have a fixed edge; a query for a sphere of radius r searches every cell within
 //! r + (largest radius stored) of its centre, so spheres of any size mix. Distances are
-//! nearest-image distances of the [`Domain`] (periodic axes wrap).
+//! nearest-image distances of the [`Domain`] (periodic axes wrap). The cell keys are hashed
+//! with FxHash: placing 10⁶ spheres does millions of lookups, and the keys are our own
+//! integers, so the standard library's attack-resistant SipHash buys nothing here.
 
 use crate::domain::Domain;
 use glam::DVec3;
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 /// Relative tolerance on contact: spheres that just touch do not overlap.
 const TOUCH_TOLERANCE: f64 = 1e-9;
@@ -19,7 +21,7 @@ pub struct OverlapGrid {
     periodic: [bool; 3],
     lo: DVec3,
     max_radius: f64,
-    cells: HashMap<[i64; 3], Vec<(DVec3, f64)>>,
+    cells: FxHashMap<[i64; 3], Vec<(DVec3, f64)>>,
     /// Lowest and highest cell key stored along each axis (an empty range when none).
     stored: [(i64, i64); 3],
 }
@@ -35,7 +37,7 @@ impl OverlapGrid {
             periodic: domain.periodic,
             lo: domain.lo,
             max_radius: 0.0,
-            cells: HashMap::new(),
+            cells: FxHashMap::default(),
             stored: [(i64::MAX, i64::MIN); 3],
         }
     }

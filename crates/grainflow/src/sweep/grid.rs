@@ -63,6 +63,7 @@ impl Study {
         };
         study.check_names()?;
         study.check_plots()?;
+        study.check_point_count()?;
         for point in 0..study.points() {
             let mut table = base.clone();
             for (i, f) in study.factors.iter().enumerate() {
@@ -82,6 +83,19 @@ impl Study {
             study.texts.push(text);
         }
         Ok(study)
+    }
+
+    /// Refuses a grid of more points than [`crate::error::MAX_ENTRIES`], counted before
+    /// any point's scenario is written (the product of a few long `range`s does not even
+    /// fit an integer).
+    fn check_point_count(&self) -> Result<()> {
+        let points: f64 = self.factors.iter().map(|f| f.rows.len() as f64).product();
+        crate::error::check_size("vary", points, crate::error::MAX_ENTRIES, "grid points")
+            .map(|_| ())
+            .map_err(|invalid| Error::Invalid {
+                path: self.path.clone(),
+                invalid,
+            })
     }
 
     /// Refuses a key or linked-table name that appears in more than one place.
