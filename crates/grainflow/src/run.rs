@@ -253,10 +253,10 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
             .min(t + chunk)
             .min(end);
         sim.run_to(target);
-        if let Some(message) = sim.failure() {
+        if let Some(message) = sim.failure_found() {
             return Err(Error::Stopped {
                 path: out.to_path_buf(),
-                message,
+                message: message.to_string(),
             });
         }
         let engine = sim.engine();

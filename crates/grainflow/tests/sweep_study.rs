@@ -200,7 +200,10 @@ fn a_grid_of_too_many_points_is_refused_before_any_point_is_written() {
     let (key, value, allowed) = refusal(&text);
     assert_eq!(key, "vary");
     assert!(value.contains("grid points"), "{value}");
-    assert!(allowed.contains("at most 10000000 grid points"), "{allowed}");
+    assert!(
+        allowed.contains("at most 10000000 grid points"),
+        "{allowed}"
+    );
 }
 
 #[test]

@@ -106,7 +106,10 @@ pub fn save<T: Serialize + ?Sized>(path: &Path, state: &T, fingerprint: u64) -> 
 /// Streams the postcard encoding of `state` into `w`. postcard reports any failed write as
 /// "the serialize buffer is full"; the writer's own error (a full disk, a closed pipe) is
 /// kept and returned instead, so the message says what went wrong.
-fn encode_into<T: Serialize + ?Sized>(state: &T, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+fn encode_into<T: Serialize + ?Sized>(
+    state: &T,
+    w: &mut dyn std::io::Write,
+) -> std::io::Result<()> {
     let mut w = KeepFirstError {
         inner: w,
         error: None,

@@ -148,6 +148,10 @@ pub struct Simulation {
     wall_seconds: f64,
     #[serde(skip)]
     session: Option<Session>,
+    /// [`Simulation::failure`] as found at the end of the last segment of advancing (one
+    /// scan of the spheres per segment; recomputed, not stored, in a checkpoint).
+    #[serde(skip)]
+    failed: Option<String>,
 }
 
 impl Simulation {
@@ -201,6 +205,7 @@ impl Simulation {
             thermo: ThermoTable::new(),
             wall_seconds: 0.0,
             session: None,
+            failed: None,
             schedule,
             engine,
         };
@@ -455,16 +460,25 @@ impl Simulation {
 
     /// Why the simulation cannot go on, if it cannot: the first sphere (index order) whose
     /// position, velocity or angular velocity is no longer finite, or the event engine's
-    /// stall ([`HardEngine::stalled`]). Checked before every segment of advancing, so an
-    /// advancing method stops at the first thermo row (or call) after it happens, and
-    /// `run::execute` returns it as [`Error::Stopped`] without writing the bad state.
+    /// stall ([`HardEngine::stalled`]). Looked for at the end of every segment of
+    /// advancing, so an advancing method stops at the first thermo row (or call) after it
+    /// happens, and `run::execute` returns it as [`Error::Stopped`] without writing the
+    /// bad state. This method scans the present state (after [`Simulation::engine_mut`]
+    /// too).
     pub fn failure(&self) -> Option<String> {
         if let Some(stall) = self.hard().and_then(HardEngine::stalled) {
             return Some(stall.to_string());
         }
         let p = self.particles();
-        let bad = (0..p.len())
-            .find(|&i| !(p.pos[i].is_finite() && p.vel[i].is_finite() && p.omega[i].is_finite()))?;
+        let finite = |((x, v), w): ((&DVec3, &DVec3), &DVec3)| {
+            x.is_finite() && v.is_finite() && w.is_finite()
+        };
+        let bad = p
+            .pos
+            .iter()
+            .zip(&p.vel)
+            .zip(&p.omega)
+            .position(|s| !finite(s))?;
         Some(format!(
             "the state became non-finite by t = {} (step {}): sphere {} (id {}) has position {}, \
              velocity {}, angular velocity {}; the time step or the inputs are out of range \
@@ -548,7 +562,7 @@ impl Simulation {
     /// to go on: false once `target` (or the step count) is reached, or, with
     /// `stop_when_steady`, the run is finished.
     fn advance_segment(&mut self, target: f64, steps: Option<u64>, stop_when_steady: bool) -> bool {
-        if self.failure().is_some() {
+        if self.failed.is_some() {
             return false;
         }
         let t = self.time();
@@ -585,7 +599,14 @@ impl Simulation {
         if row_due {
             self.record_row();
         }
-        left(self) > 0 && self.engine().time_reached_by(target) > now
+        self.failed = self.failure();
+        self.failed.is_none() && left(self) > 0 && self.engine().time_reached_by(target) > now
+    }
+
+    /// The failure found at the end of the last segment of advancing (what
+    /// [`Simulation::failure`] said then), without scanning the spheres again.
+    pub(crate) fn failure_found(&self) -> Option<&str> {
+        self.failed.as_deref()
     }
 
     /// Advances the engine to `target` (at most `steps` native steps), adding the state to
