@@ -110,14 +110,19 @@ fn encode_into<T: Serialize + ?Sized>(
     state: &T,
     w: &mut dyn std::io::Write,
 ) -> std::io::Result<()> {
-    let mut w = KeepFirstError {
+    let mut keep = KeepFirstError {
         inner: w,
         error: None,
     };
-    match postcard::to_io(state, &mut w) {
-        Ok(_) => Ok(()),
-        Err(e) => Err(w.error.take().unwrap_or_else(|| std::io::Error::other(e))),
-    }
+    // postcard writes a few bytes at a time: buffered here, they reach the two writers
+    // behind (this one and `w`, both called through `dyn`) in large blocks.
+    let mut buffered = std::io::BufWriter::with_capacity(1 << 16, &mut keep);
+    let result = match postcard::to_io(state, &mut buffered) {
+        Ok(_) => std::io::Write::flush(&mut buffered),
+        Err(e) => Err(std::io::Error::other(e)),
+    };
+    drop(buffered);
+    result.map_err(|e| keep.error.take().unwrap_or(e))
 }
 
 /// A writer that remembers the first error of the writer it wraps.
