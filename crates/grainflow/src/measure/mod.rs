@@ -13,15 +13,18 @@ pub mod average;
 pub mod network;
 pub mod profile;
 pub mod series;
+pub mod sheared_frame;
 pub mod steady;
 pub mod stress;
 pub mod structure;
+pub mod structure_factor;
 pub mod temperature;
 
 pub use average::{block_average, BlockAverage, Estimate};
 pub use series::{Averages, MeasurementSeries, Sample, SampleSum};
 pub use steady::SteadyState;
 pub use stress::PressureTensor;
+pub use structure_factor::{RadialStructureFactor, StructureFactor};
 pub use temperature::Temperature;
 
 use crate::{Domain, Particles};
