@@ -57,7 +57,7 @@ fn a_poisson_gas_has_s_equal_to_one_at_every_k() {
         "mean S = {mean} over {modes} modes"
     );
     // No excess over the Poisson level, so no correlation length (most seeds; this one).
-    assert_eq!(radial.correlation_length(), None);
+    assert_eq!(radial.correlation_length(f64::INFINITY), None);
 }
 
 #[test]
@@ -182,7 +182,7 @@ fn compact_clusters_give_their_form_factor_and_a_length_of_their_size() {
     let excess = |k: f64| (per - 1) as f64 * form(k * r).powi(2);
     let expected = std::f64::consts::TAU * radial.k.iter().map(|&k| excess(k)).sum::<f64>()
         / radial.k.iter().map(|&k| k * excess(k)).sum::<f64>();
-    let length = radial.correlation_length().unwrap();
+    let length = radial.correlation_length(f64::INFINITY).unwrap();
     assert!(
         (length / expected - 1.0).abs() < 0.1,
         "ℓ = {length}, expected {expected}"

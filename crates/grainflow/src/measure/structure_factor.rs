@@ -164,24 +164,33 @@ impl StructureFactor {
         radial
     }
 
-    /// The correlation length of the density fluctuations, from S averaged over shells
-    /// of width `dk` ([`RadialStructureFactor::correlation_length`]).
-    pub fn correlation_length(&self, dk: f64) -> Option<f64> {
-        self.radial(dk).correlation_length()
+    /// The correlation length of the density fluctuations from S averaged over shells
+    /// of width `dk`, over the shells with k ≤ `k_cut`
+    /// ([`RadialStructureFactor::correlation_length`]).
+    pub fn correlation_length(&self, dk: f64, k_cut: f64) -> Option<f64> {
+        self.radial(dk).correlation_length(k_cut)
     }
 }
 
 impl RadialStructureFactor {
     /// The correlation length ℓ = 2π / ⟨k⟩ of the excess S − 1 over a gas without
-    /// correlations, ⟨k⟩ = Σ k (S − 1) / Σ (S − 1) over the shells (the characteristic
-    /// length of coarsening studies, with the Poisson level removed). Clusters of size
-    /// ξ ≪ L give ℓ ∝ ξ whatever the box; clusters as large as the box give ℓ ≈ L.
-    /// `None` unless Σ (S − 1) exceeds three of its standard errors (a gas without
-    /// clusters has no length to measure).
-    pub fn correlation_length(&self) -> Option<f64> {
-        let excess: f64 = self.s.iter().map(|s| s - 1.0).sum();
-        let error = self.error.iter().map(|e| e * e).sum::<f64>().sqrt();
-        let moment: f64 = self.k.iter().zip(&self.s).map(|(k, s)| k * (s - 1.0)).sum();
+    /// correlations, ⟨k⟩ = Σ k (S − 1) / Σ (S − 1) over the shells with k ≤ `k_cut` (the
+    /// characteristic length of coarsening studies, with the Poisson level removed).
+    /// Clusters of size ξ ≪ L give ℓ ∝ ξ whatever the box; clusters as large as the box
+    /// give ℓ ≈ L. The cut keeps the short-range order of spheres in contact (k ≳ 2π/d)
+    /// out, and makes ℓ independent of the grid as long as the grid reaches it.
+    /// `None` unless Σ (S − 1) is above what a gas without correlations gives by
+    /// chance, three of its standard deviations √(Σ 2/modes) (S of one mode of a Poisson
+    /// gas is exponentially distributed about 1, with S(−k) = S(k)): such a gas has no
+    /// length to measure.
+    pub fn correlation_length(&self, k_cut: f64) -> Option<f64> {
+        let kept = || (0..self.k.len()).filter(|&i| self.k[i] <= k_cut);
+        let excess: f64 = kept().map(|i| self.s[i] - 1.0).sum();
+        let error = kept()
+            .map(|i| 2.0 / self.modes[i] as f64)
+            .sum::<f64>()
+            .sqrt();
+        let moment: f64 = kept().map(|i| self.k[i] * (self.s[i] - 1.0)).sum();
         (excess > 3.0 * error && moment > 0.0).then(|| std::f64::consts::TAU * excess / moment)
     }
 }

@@ -1,0 +1,90 @@
+//! The cluster-size question of §25.7: Fig. 25-10's gas (smooth spheres, e = 0.01,
+//! ν = 0.1, γ̇ = 1, TC guard t_c) at any size, with the correlation length of its density
+//! fluctuations measured against strain (docs/clustering.md).
+//!
+//! `cargo run --release -p grainflow --example hard_clusters -- OUT SIDE [STRAIN [T_C]]`
+//! runs SIDE³ spheres (16 is the chapter's 4,096) from a simple cubic lattice to STRAIN
+//! (default 90) with collapse time T_C (default 1e-5) and writes `OUT/clusters.csv`: at
+//! every strain 2.5, the correlation length ℓ (wavelengths ≥ 2π/K_CUT) measured on two
+//! grids (spacing ≈ 0.83 d and twice that, which must agree), ℓ over the box side, S of the
+//! longest waves, the variance of the solid fraction on a 4³ grid, the temperature, the
+//! collisions and the fraction the guard made elastic.
+
+use std::io::Write;
+
+use grainflow::hard::bench::simple_cubic;
+use grainflow::hard::config::HardConfig;
+use grainflow::hard::HardEngine;
+use grainflow::measure::structure::solid_fraction_variance;
+use grainflow::measure::StructureFactor;
+use grainflow::Engine;
+
+/// Largest wave number counted in the correlation length (in 1/d): clusters, not the
+/// contact order of neighbours.
+const K_CUT: f64 = 0.8;
+
+/// Smallest even grid size with spacing at most `spacing` over `length`.
+fn grid(length: f64, spacing: f64) -> usize {
+    let m = (length / spacing).ceil() as usize;
+    m + m % 2
+}
+
+fn main() -> std::io::Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let (Some(out), Some(side)) = (args.first(), args.get(1)) else {
+        eprintln!("usage: hard_clusters OUT SIDE [STRAIN [T_C]]");
+        std::process::exit(2);
+    };
+    let out = std::path::PathBuf::from(out);
+    let side: usize = side.parse().expect("SIDE: a whole number");
+    let strain: f64 = args.get(2).map_or(90.0, |s| s.parse().expect("STRAIN"));
+    let collapse_time: f64 = args.get(3).map_or(1e-5, |s| s.parse().expect("T_C"));
+    std::fs::create_dir_all(&out)?;
+    let (p, d) = simple_cubic(side, 0.1, 0.5f64.sqrt(), 1.0, 2);
+    let length = d.lengths().x;
+    let (fine, coarse) = (grid(length, 0.83), grid(length, 1.66));
+    let dk = std::f64::consts::TAU / length;
+    let cfg = HardConfig {
+        collapse_time,
+        ..HardConfig::smooth(0.01)
+    };
+    let mut e = HardEngine::new(p, d, cfg).expect("valid start");
+    let mut f = std::fs::File::create(out.join("clusters.csv"))?;
+    writeln!(
+        f,
+        "strain,length_fine,length_coarse,length_over_box,s_longest,solid_fraction_variance,\
+         temperature,collisions,guarded_fraction"
+    )?;
+    let started = std::time::Instant::now();
+    let rows = (strain / 2.5).round() as usize;
+    for k in 0..=rows {
+        let t = strain * k as f64 / rows as f64;
+        e.advance_to(t);
+        let measure = |m| {
+            let sf = StructureFactor::measure(e.particles(), e.domain(), m).expect("periodic");
+            sf.radial(dk)
+        };
+        let (radial, radial_coarse) = (measure(fine), measure(coarse));
+        let length_fine = radial.correlation_length(K_CUT).unwrap_or(f64::NAN);
+        let length_coarse = radial_coarse.correlation_length(K_CUT).unwrap_or(f64::NAN);
+        let c = e.counters();
+        writeln!(
+            f,
+            "{t},{length_fine},{length_coarse},{},{},{},{},{},{}",
+            length_fine / length,
+            radial.s[0],
+            solid_fraction_variance(e.particles(), e.domain(), 4),
+            e.temperatures().0,
+            c.collisions,
+            c.guarded as f64 / c.collisions.max(1) as f64
+        )?;
+        f.flush()?;
+        eprintln!(
+            "{} spheres, strain {t:.1}: ℓ = {length_fine:.3} ({length_coarse:.3} coarse), \
+             L = {length:.2}, {:.0} s",
+            e.particles().len(),
+            started.elapsed().as_secs_f64()
+        );
+    }
+    Ok(())
+}
