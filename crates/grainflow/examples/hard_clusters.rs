@@ -9,12 +9,16 @@
 //! grids (spacing ≈ 0.83 d and twice that, which must agree), ℓ over the box side, S of the
 //! longest waves, the variance of the solid fraction on a 4³ grid, the temperature, the
 //! collisions and the fraction the guard made elastic.
+//!
+//! `… --example hard_clusters -- plot FIGURE.png LABEL=DIR …` draws ℓ against strain for
+//! the runs in the DIRs, one line each.
 
 use std::io::Write;
 
 use grainflow::hard::bench::simple_cubic;
 use grainflow::hard::config::HardConfig;
 use grainflow::hard::HardEngine;
+use grainflow::io::plot::{Figure, Series, SeriesStyle};
 use grainflow::measure::structure::solid_fraction_variance;
 use grainflow::measure::StructureFactor;
 use grainflow::Engine;
@@ -29,10 +33,43 @@ fn grid(length: f64, spacing: f64) -> usize {
     m + m % 2
 }
 
+/// The (strain, ℓ) points of `dir/clusters.csv`, rows without a length left out.
+fn lengths(dir: &str) -> std::io::Result<Vec<(f64, f64)>> {
+    let text = std::fs::read_to_string(std::path::Path::new(dir).join("clusters.csv"))?;
+    Ok(text
+        .lines()
+        .skip(1)
+        .filter_map(|row| {
+            let mut fields = row.split(',').map(|f| f.parse::<f64>().unwrap_or(f64::NAN));
+            let (strain, length) = (fields.next()?, fields.next()?);
+            length.is_finite().then_some((strain, length))
+        })
+        .collect())
+}
+
+/// Draws ℓ against strain for each `LABEL=DIR` into `figure`.
+fn plot(figure: &str, runs: &[String]) -> std::io::Result<()> {
+    let mut fig = Figure::new(
+        "Correlation length of the density, e = 0.01, ν = 0.1",
+        "strain γ̇t",
+        "ℓ = 2π/⟨k⟩ of S(k) − 1 (diameters)",
+    );
+    for run in runs {
+        let (label, dir) = run.split_once('=').unwrap_or((run, run));
+        fig.series
+            .push(Series::new(label, lengths(dir)?, SeriesStyle::LineAndMarkers));
+    }
+    fig.save_png(std::path::Path::new(figure), 900, 600)
+        .map_err(std::io::Error::other)
+}
+
 fn main() -> std::io::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.first().map(String::as_str) == Some("plot") && args.len() >= 3 {
+        return plot(&args[1], &args[2..]);
+    }
     let (Some(out), Some(side)) = (args.first(), args.get(1)) else {
-        eprintln!("usage: hard_clusters OUT SIDE [STRAIN [T_C]]");
+        eprintln!("usage: hard_clusters OUT SIDE [STRAIN [T_C]] | plot FIGURE.png LABEL=DIR …");
         std::process::exit(2);
     };
     let out = std::path::PathBuf::from(out);
