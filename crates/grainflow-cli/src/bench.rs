@@ -15,6 +15,14 @@ const CASES: &[(&str, &str)] = &[
         include_str!("../../../examples/bench/gas-32k.toml"),
     ),
     (
+        "gas-32k-hertz",
+        include_str!("../../../examples/bench/gas-32k-hertz.toml"),
+    ),
+    (
+        "gas-32k-walton",
+        include_str!("../../../examples/bench/gas-32k-walton.toml"),
+    ),
+    (
         "shear-32k",
         include_str!("../../../examples/bench/shear-32k.toml"),
     ),
@@ -32,6 +40,14 @@ const DESCRIPTIONS: &[(&str, &str)] = &[
     (
         "gas-32k",
         "soft: 32,768 spheres, periodic homogeneous cooling gas, 2000 steps",
+    ),
+    (
+        "gas-32k-hertz",
+        "soft: gas-32k with Hertz normal and Mindlin tangential laws",
+    ),
+    (
+        "gas-32k-walton",
+        "soft: gas-32k with Walton–Braun normal and Walton's incremental-slip friction",
     ),
     (
         "shear-32k",

@@ -157,6 +157,8 @@ fn bad_flags_are_refused_and_too_many_threads_capped() {
         assert!(list.status.success(), "{}", stderr(&list));
         for case in [
             "gas-32k",
+            "gas-32k-hertz",
+            "gas-32k-walton",
             "shear-32k",
             "shear-1m",
             "hard-gas-1m",

@@ -56,8 +56,11 @@ fn plot(figure: &str, runs: &[String]) -> std::io::Result<()> {
     );
     for run in runs {
         let (label, dir) = run.split_once('=').unwrap_or((run, run));
-        fig.series
-            .push(Series::new(label, lengths(dir)?, SeriesStyle::LineAndMarkers));
+        fig.series.push(Series::new(
+            label,
+            lengths(dir)?,
+            SeriesStyle::LineAndMarkers,
+        ));
     }
     fig.save_png(std::path::Path::new(figure), 900, 600)
         .map_err(std::io::Error::other)
