@@ -4,6 +4,13 @@
 //! loops (force evaluation, integration) stream through the few arrays they need, and the
 //! whole state serialises as-is into a checkpoint. A sphere's index may change (spheres
 //! removed before it); its [`Particles::id`] never does, and contact histories follow ids.
+//!
+//! A sphere may be *frozen* ([`Particles::fixed`]): glued in place, never integrated, of
+//! infinite mass for its contacts (docs/boundaries.md, "Frozen spheres"). Its position,
+//! velocity and spin stay as given; the velocity and spin only enter the relative velocity
+//! of its contacts, as a wall's surface velocity does. The kinetic sums here
+//! ([`Particles::kinetic_energy`], [`Particles::momentum`], …) run over the free spheres
+//! only: a body of infinite mass has no finite momentum to count.
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -32,6 +39,8 @@ pub struct Particles {
     pub inertia: Vec<f64>,
     /// Index of the material of each sphere in the scenario's material table.
     pub material: Vec<u16>,
+    /// Frozen spheres: not integrated, infinite mass for their contacts.
+    pub fixed: Vec<bool>,
     /// Identity of each sphere: unique, never reused, kept through removals and sorting.
     pub id: Vec<u64>,
     /// The id the next sphere pushed gets.
@@ -62,6 +71,7 @@ impl Particles {
         self.inertia
             .push(SPHERE_INERTIA_FACTOR * mass * radius * radius);
         self.material.push(material);
+        self.fixed.push(false);
         self.id.push(self.next_id);
         self.next_id += 1;
     }
@@ -82,6 +92,7 @@ impl Particles {
         filter(&mut self.mass, &kept);
         filter(&mut self.inertia, &kept);
         filter(&mut self.material, &kept);
+        filter(&mut self.fixed, &kept);
         filter(&mut self.id, &kept);
     }
 
@@ -103,6 +114,7 @@ impl Particles {
             self.mass.len(),
             self.inertia.len(),
             self.material.len(),
+            self.fixed.len(),
             self.id.len(),
         ];
         let mut ids = self.id.clone();
@@ -112,39 +124,50 @@ impl Particles {
             && ids.last().is_none_or(|&last| last < self.next_id)
     }
 
-    /// Translational kinetic energy Σ m v²/2.
+    /// Indices of the free (not frozen) spheres, in order.
+    pub fn free(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.len()).filter(|&i| !self.fixed[i])
+    }
+
+    /// Whether any sphere is frozen.
+    pub fn has_fixed(&self) -> bool {
+        self.fixed.iter().any(|&f| f)
+    }
+
+    /// Translational kinetic energy Σ m v²/2 of the free spheres.
     pub fn kinetic_energy(&self) -> f64 {
-        self.mass
-            .iter()
-            .zip(&self.vel)
-            .map(|(m, v)| 0.5 * m * v.length_squared())
+        self.free()
+            .map(|i| 0.5 * self.mass[i] * self.vel[i].length_squared())
             .sum()
     }
 
-    /// Rotational kinetic energy Σ I ω²/2.
+    /// Rotational kinetic energy Σ I ω²/2 of the free spheres.
     pub fn rotational_energy(&self) -> f64 {
-        self.inertia
-            .iter()
-            .zip(&self.omega)
-            .map(|(i, w)| 0.5 * i * w.length_squared())
+        self.free()
+            .map(|i| 0.5 * self.inertia[i] * self.omega[i].length_squared())
             .sum()
     }
 
-    /// Total linear momentum Σ m v.
+    /// Linear momentum Σ m v of the free spheres.
     pub fn momentum(&self) -> DVec3 {
-        self.mass.iter().zip(&self.vel).map(|(m, v)| *m * *v).sum()
+        self.free().map(|i| self.mass[i] * self.vel[i]).sum()
     }
 
-    /// Total angular momentum about the origin, Σ (x × m v + I ω).
+    /// Angular momentum of the free spheres about the origin, Σ (x × m v + I ω).
     pub fn angular_momentum(&self) -> DVec3 {
-        (0..self.len())
+        self.free()
             .map(|i| {
                 self.pos[i].cross(self.mass[i] * self.vel[i]) + self.inertia[i] * self.omega[i]
             })
             .sum()
     }
 
-    /// Total mass.
+    /// Mass of the free spheres (the denominator of the mean flow and the temperature).
+    pub fn free_mass(&self) -> f64 {
+        self.free().map(|i| self.mass[i]).sum()
+    }
+
+    /// Total mass, frozen spheres included.
     pub fn total_mass(&self) -> f64 {
         self.mass.iter().sum()
     }

@@ -55,17 +55,20 @@ impl MeanFlow {
     }
 
     /// The mean flow of `particles` in `domain`: the streaming profile under Lees–Edwards
-    /// shear, the mass-weighted mean velocity otherwise (zero for no spheres).
+    /// shear, the mass-weighted mean velocity of the free spheres otherwise (zero for none;
+    /// frozen spheres are left out).
     pub fn of(particles: &Particles, domain: &Domain) -> Self {
         if domain.lees_edwards.is_some() {
             return MeanFlow::Streaming;
         }
         let p = particles;
-        let mass = p.total_mass();
+        let mass = p.free_mass();
         if mass <= 0.0 {
             return MeanFlow::Uniform(DVec3::ZERO);
         }
-        let momentum = (0..p.len()).fold(DVec3::ZERO, |acc, i| acc + p.mass[i] * p.vel[i]);
+        let momentum = p
+            .free()
+            .fold(DVec3::ZERO, |acc, i| acc + p.mass[i] * p.vel[i]);
         MeanFlow::Uniform(momentum / mass)
     }
 

@@ -134,6 +134,8 @@ pub struct ProfileFrame {
 
 impl ProfileFrame {
     /// The profile of `particles` in `domain` over `slabs`, with the contacts `contacts`.
+    /// Frozen spheres count in the solid fraction (they fill space) but not in the mean
+    /// velocity, the temperature or the kinetic stress.
     pub fn measure(
         particles: &Particles,
         domain: &Domain,
@@ -153,8 +155,10 @@ impl ProfileFrame {
             slabs.split(s - r, s + r, |b, u0, u1| {
                 solid[b] += segment_volume(r, u0 - s, u1 - s);
             });
-            mass[home[i]] += p.mass[i];
-            momentum[home[i]] += p.mass[i] * p.vel[i];
+            if !p.fixed[i] {
+                mass[home[i]] += p.mass[i];
+                momentum[home[i]] += p.mass[i] * p.vel[i];
+            }
         }
         let velocity: Vec<DVec3> = (0..n)
             .map(|b| {
@@ -167,7 +171,7 @@ impl ProfileFrame {
             .collect();
         let mut fluctuation = vec![0.0; n];
         let mut kinetic = vec![DMat3::ZERO; n];
-        for (i, &b) in home.iter().enumerate() {
+        for (i, &b) in home.iter().enumerate().filter(|&(i, _)| !p.fixed[i]) {
             let c = p.vel[i] - velocity[b];
             fluctuation[b] += p.mass[i] * c.length_squared();
             kinetic[b] += outer(c, p.mass[i] * c);

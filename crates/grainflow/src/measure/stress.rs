@@ -54,11 +54,11 @@ impl PressureTensor {
 
     /// Kinetic part (1/V) Σ m c ⊗ c, with c measured against the mean flow of
     /// [`MeanFlow::of`]: the streaming profile under shear, the box's mass-weighted mean
-    /// velocity otherwise.
+    /// velocity otherwise. Frozen spheres carry no kinetic stress (they are left out).
     pub fn kinetic_part(particles: &Particles, domain: &Domain) -> DMat3 {
         let p = particles;
         let flow = MeanFlow::of(p, domain);
-        let sum = (0..p.len()).fold(DMat3::ZERO, |acc, i| {
+        let sum = p.free().fold(DMat3::ZERO, |acc, i| {
             let c = flow.peculiar(domain, p.pos[i], p.vel[i]);
             acc + outer(c, p.mass[i] * c)
         });

@@ -20,15 +20,16 @@ pub struct Temperature {
 }
 
 impl Temperature {
-    /// Measures both temperatures of `particles` in `domain` (zero for no spheres).
+    /// Measures both temperatures of the free spheres of `particles` in `domain` (zero for
+    /// none): frozen spheres are left out of the sums and of the mass.
     pub fn measure(particles: &Particles, domain: &Domain) -> Self {
-        let total_mass = particles.total_mass();
+        let total_mass = particles.free_mass();
         if total_mass <= 0.0 {
             return Self::default();
         }
         let p = particles;
         let flow = MeanFlow::of(p, domain);
-        let (trans, rot) = (0..p.len()).fold((0.0, 0.0), |(t, r), i| {
+        let (trans, rot) = p.free().fold((0.0, 0.0), |(t, r), i| {
             let c = flow.peculiar(domain, p.pos[i], p.vel[i]);
             (
                 t + p.mass[i] * c.length_squared(),

@@ -74,6 +74,7 @@ enum Placement<'a> {
 struct Set<'a> {
     key: String,
     material: u16,
+    fixed: bool,
     placement: Placement<'a>,
     velocity: Option<&'a VelocitySpec>,
 }
@@ -92,7 +93,7 @@ fn resolve<'a>(
 ) -> Result<Set<'a>, InvalidParameter> {
     let key = format!("particles[{i}]");
     let sub = |k: &str| format!("{key}.{k}");
-    let (material, placement, velocity) = match spec {
+    let (material, placement, velocity, fixed) = match spec {
         ParticleSetSpec::Lattice {
             lattice,
             region,
@@ -101,6 +102,7 @@ fn resolve<'a>(
             diameter,
             material,
             velocity,
+            fixed,
         } => {
             let d = check_range(&sub("diameter"), *diameter, Range::Positive)?;
             let region = validate::region(&key, *region, domain)?;
@@ -154,7 +156,12 @@ fn resolve<'a>(
                     ),
                 ));
             }
-            (material, Placement::Lattice(fitted, d), Some(velocity))
+            (
+                material,
+                Placement::Lattice(fitted, d),
+                Some(velocity),
+                *fixed,
+            )
         }
         ParticleSetSpec::Random {
             count,
@@ -162,6 +169,7 @@ fn resolve<'a>(
             diameter,
             material,
             velocity,
+            fixed,
         } => {
             if *count == 0 {
                 return Err(InvalidParameter::new(sub("count"), 0, "must be ≥ 1"));
@@ -173,9 +181,14 @@ fn resolve<'a>(
                 material,
                 Placement::Random(region, *count, sampler),
                 Some(velocity),
+                *fixed,
             )
         }
-        ParticleSetSpec::List { material, spheres } => {
+        ParticleSetSpec::List {
+            material,
+            spheres,
+            fixed,
+        } => {
             if spheres.is_empty() {
                 return Err(InvalidParameter::new(
                     sub("spheres"),
@@ -196,7 +209,7 @@ fn resolve<'a>(
                     }
                 }
             }
-            (material, Placement::List(spheres), None)
+            (material, Placement::List(spheres), None, *fixed)
         }
     };
     if let Some(v) = velocity {
@@ -205,6 +218,7 @@ fn resolve<'a>(
     Ok(Set {
         material: laws::material_index(materials, &sub("material"), material)?,
         key,
+        fixed,
         placement,
         velocity,
     })
@@ -248,6 +262,7 @@ impl Set<'_> {
             let v = spec.sample(&t.particles.mass[start..], &mut rng);
             t.particles.vel[start..].copy_from_slice(&v);
         }
+        t.particles.fixed[start..].fill(self.fixed);
         Ok(())
     }
 
@@ -379,6 +394,14 @@ pub fn build(spec: &ScenarioSpec) -> Result<Built, InvalidParameter> {
         .enumerate()
         .map(|(i, s)| resolve(i, s, &materials, &domain))
         .collect::<Result<Vec<_>, _>>()?;
+    if let (EngineKind::Hard, Some(set)) = (spec.run.engine, sets.iter().find(|s| s.fixed)) {
+        return Err(InvalidParameter::new(
+            format!("{}.fixed", set.key),
+            true,
+            "frozen spheres need the soft engine (`run.engine = \"soft\"`); the event-driven \
+             engine has no infinite-mass spheres",
+        ));
+    }
     let cell = sets.iter().map(nominal_diameter).fold(0.0, f64::max);
     let mut grid = OverlapGrid::new(&domain, cell);
     let mut particles = Particles::default();
@@ -392,8 +415,10 @@ pub fn build(spec: &ScenarioSpec) -> Result<Built, InvalidParameter> {
         set.place(i, spec.run.seed, density, &mut target)?;
     }
     if domain.lees_edwards.is_some() {
-        for (x, v) in particles.pos.iter().zip(particles.vel.iter_mut()) {
-            *v += domain.streaming_velocity(*x);
+        for i in 0..particles.len() {
+            if !particles.fixed[i] {
+                particles.vel[i] += domain.streaming_velocity(particles.pos[i]);
+            }
         }
     }
     let max_diameter = 2.0 * particles.max_radius();

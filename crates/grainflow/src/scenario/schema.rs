@@ -261,6 +261,9 @@ pub enum ParticleSetSpec {
         /// Initial velocities (default: at rest).
         #[serde(default)]
         velocity: VelocitySpec,
+        /// Frozen spheres (soft engine only): glued where placed, of infinite mass.
+        #[serde(default)]
+        fixed: bool,
     },
     /// Spheres at random, non-overlapping positions in a region.
     Random {
@@ -275,6 +278,9 @@ pub enum ParticleSetSpec {
         /// Initial velocities (default: at rest).
         #[serde(default)]
         velocity: VelocitySpec,
+        /// Frozen spheres (soft engine only): glued where placed, of infinite mass.
+        #[serde(default)]
+        fixed: bool,
     },
     /// Spheres given one by one.
     List {
@@ -282,6 +288,9 @@ pub enum ParticleSetSpec {
         material: String,
         /// The spheres.
         spheres: Vec<SphereSpec>,
+        /// Frozen spheres (soft engine only): glued where given, of infinite mass.
+        #[serde(default)]
+        fixed: bool,
     },
 }
 

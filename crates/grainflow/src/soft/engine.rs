@@ -177,7 +177,8 @@ impl SoftEngine {
     /// displacements P advanced by (v − u(x)) Δt at the positions before the drift. Returns
     /// the largest |P|² after the drift and the largest |P_y| before it. Runs over chunks
     /// of [`PARTICLES_PER_TASK`] spheres with a plain loop inside, which the compiler keeps
-    /// free of bounds checks and closure calls.
+    /// free of bounds checks and closure calls. Frozen spheres are skipped: they neither
+    /// kick nor drift.
     fn kick_and_drift(&mut self, dt: f64) -> (f64, f64) {
         let h = 0.5 * dt;
         let wrapping = self.domain.wrapping();
@@ -193,16 +194,22 @@ impl SoftEngine {
             p.torque.par_chunks(c),
             p.mass.par_chunks(c),
             p.inertia.par_chunks(c),
+            p.fixed.par_chunks(c),
         )
             .into_par_iter()
             .map(
-                move |(pos, vel, omega, pec, force, torque, mass, inertia)| {
+                move |(pos, vel, omega, pec, force, torque, mass, inertia, fixed)| {
                     let n = pos.len();
                     let (vel, omega, pec) = (&mut vel[..n], &mut omega[..n], &mut pec[..n]);
                     let (force, torque) = (&force[..n], &torque[..n]);
-                    let (mass, inertia) = (&mass[..n], &inertia[..n]);
+                    let (mass, inertia, fixed) = (&mass[..n], &inertia[..n], &fixed[..n]);
                     let (mut most, mut most_y) = (0.0f64, 0.0f64);
                     for k in 0..n {
+                        if fixed[k] {
+                            // Frozen: glued where it was given, with the velocity and spin
+                            // it was given.
+                            continue;
+                        }
                         let (x, v) = (&mut pos[k], &mut vel[k]);
                         *v += force[k] * (h / mass[k]);
                         omega[k] += torque[k] * (h / inertia[k]);

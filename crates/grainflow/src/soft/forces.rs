@@ -59,7 +59,7 @@ pub fn pair_kinematics(
     let v_rel =
         p.vel[b] + sep.image_velocity - p.vel[a] - (la * p.omega[a] + lb * p.omega[b]).cross(n);
     let vn = v_rel.dot(n);
-    let (ma, mb) = (p.mass[a], p.mass[b]);
+    let mass = reduced_mass(p, a, b)?;
     Some((
         ContactKinematics {
             overlap: sum - d,
@@ -68,12 +68,26 @@ pub fn pair_kinematics(
             slip_velocity: v_rel - vn * n,
             relative_spin: p.omega[b] - p.omega[a],
             radius: ra * rb / sum,
-            mass: ma * mb / (ma + mb),
+            mass,
             dt,
         },
         la,
         lb,
     ))
+}
+
+/// Reduced mass m* = m_a m_b/(m_a + m_b) of a touching pair; a frozen sphere has infinite
+/// mass, so against it m* is the free partner's mass (as against a wall,
+/// docs/conventions.md §1). Two frozen spheres exert no force on each other: `None`.
+#[inline(always)]
+fn reduced_mass(p: &Particles, a: usize, b: usize) -> Option<f64> {
+    let (ma, mb) = (p.mass[a], p.mass[b]);
+    match (p.fixed[a], p.fixed[b]) {
+        (false, false) => Some(ma * mb / (ma + mb)),
+        (true, false) => Some(mb),
+        (false, true) => Some(ma),
+        (true, true) => None,
+    }
 }
 
 /// Pass 1 over pairs: fills `slots` (one per pair) and updates the pairs' histories.
@@ -139,7 +153,8 @@ pub fn pair_forces(
 
 /// Kinematics of sphere `a` against wall `w` (the wall is partner b: infinite mass and
 /// radius, moving with its surface velocity, see [`crate::boundary`]), with the lever arm
-/// from the centre, or `None` when apart.
+/// from the centre, or `None` when apart or when the sphere is frozen (a frozen sphere and a
+/// wall, both of infinite mass, exert no force on each other).
 #[inline]
 pub fn wall_kinematics(
     p: &Particles,
@@ -150,7 +165,7 @@ pub fn wall_kinematics(
 ) -> Option<(ContactKinematics, f64)> {
     let c = domain.walls[w].contact(p.pos[a], p.radius[a]);
     let (gap, overlap) = (c.distance, c.overlap);
-    if overlap <= 0.0 {
+    if overlap <= 0.0 || p.fixed[a] {
         return None;
     }
     let n = c.normal;
@@ -219,7 +234,7 @@ pub fn wall_forces(
 /// 0 when the forces are only being evaluated) in the same pass. Only pairs marked in
 /// `active` by [`pair_forces`] are read: the slots of the others are zero, and most listed
 /// pairs are apart. Runs over chunks of [`PARTICLES_PER_TASK`] spheres with a plain loop
-/// inside.
+/// inside. Frozen spheres get their force and torque but no kick.
 pub fn gather_and_kick(
     p: &mut Particles,
     domain: &Domain,
@@ -239,49 +254,52 @@ pub fn gather_and_kick(
         p.omega.par_chunks_mut(c),
         p.mass.par_chunks(c),
         p.inertia.par_chunks(c),
+        p.fixed.par_chunks(c),
     )
         .into_par_iter()
         .enumerate()
-        .for_each(|(chunk, (force, torque, vel, omega, mass, inertia))| {
-            let (base, n) = (chunk * c, force.len());
-            let (torque, vel, omega) = (&mut torque[..n], &mut vel[..n], &mut omega[..n]);
-            let (mass, inertia) = (&mass[..n], &inertia[..n]);
-            let rows = list.row[base..=base + n].windows(2);
-            let reverse = list.rev_row[base..=base + n].windows(2);
-            for (k, (row, rev)) in rows.zip(reverse).enumerate() {
-                let mut fi = mass[k] * g;
-                let mut ti = DVec3::ZERO;
-                let row = row[0] as usize..row[1] as usize;
-                for (s, _) in pair_slots[row.clone()]
-                    .iter()
-                    .zip(&active[row])
-                    .filter(|(_, &on)| on)
-                {
-                    fi -= s.force;
-                    ti += s.torque_a;
-                }
-                for &j in &list.rev_pair[rev[0] as usize..rev[1] as usize] {
-                    let j = j as usize;
-                    if active[j] {
-                        fi += pair_slots[j].force;
-                        ti += pair_slots[j].torque_b;
-                    }
-                }
-                if nw != 0 {
-                    let i = base + k;
-                    for s in &wall_slots[i * nw..(i + 1) * nw] {
+        .for_each(
+            |(chunk, (force, torque, vel, omega, mass, inertia, fixed))| {
+                let (base, n) = (chunk * c, force.len());
+                let (torque, vel, omega) = (&mut torque[..n], &mut vel[..n], &mut omega[..n]);
+                let (mass, inertia, fixed) = (&mass[..n], &inertia[..n], &fixed[..n]);
+                let rows = list.row[base..=base + n].windows(2);
+                let reverse = list.rev_row[base..=base + n].windows(2);
+                for (k, (row, rev)) in rows.zip(reverse).enumerate() {
+                    let mut fi = mass[k] * g;
+                    let mut ti = DVec3::ZERO;
+                    let row = row[0] as usize..row[1] as usize;
+                    for (s, _) in pair_slots[row.clone()]
+                        .iter()
+                        .zip(&active[row])
+                        .filter(|(_, &on)| on)
+                    {
                         fi -= s.force;
                         ti += s.torque_a;
                     }
+                    for &j in &list.rev_pair[rev[0] as usize..rev[1] as usize] {
+                        let j = j as usize;
+                        if active[j] {
+                            fi += pair_slots[j].force;
+                            ti += pair_slots[j].torque_b;
+                        }
+                    }
+                    if nw != 0 {
+                        let i = base + k;
+                        for s in &wall_slots[i * nw..(i + 1) * nw] {
+                            fi -= s.force;
+                            ti += s.torque_a;
+                        }
+                    }
+                    force[k] = fi;
+                    torque[k] = ti;
+                    if h != 0.0 && !fixed[k] {
+                        vel[k] += fi * (h / mass[k]);
+                        omega[k] += ti * (h / inertia[k]);
+                    }
                 }
-                force[k] = fi;
-                torque[k] = ti;
-                if h != 0.0 {
-                    vel[k] += fi * (h / mass[k]);
-                    omega[k] += ti * (h / inertia[k]);
-                }
-            }
-        });
+            },
+        );
 }
 
 #[cfg(test)]
