@@ -134,6 +134,10 @@ pub struct Domain {
     pub gravity: DVec3,
     /// Simple shear through sliding images (requires x and y periodic).
     pub lees_edwards: Option<LeesEdwards>,
+    /// The walls whose loads are reported as thermo columns: (index into `walls`, column
+    /// prefix), e.g. `(4, "drum")` gives `drum_fx` … `drum_tz`. The scenario's `[[walls]]`,
+    /// not the box's face planes.
+    pub reported_walls: Vec<(usize, String)>,
 }
 
 impl Domain {
@@ -158,6 +162,7 @@ impl Domain {
             walls,
             gravity: DVec3::ZERO,
             lees_edwards: None,
+            reported_walls: Vec::new(),
         }
     }
 

@@ -108,6 +108,11 @@ pub trait Engine {
     fn thermo(&self) -> Vec<(&'static str, f64)>;
     /// The engine's counters for the summary.
     fn report(&self) -> EngineReport;
+    /// Force and torque the spheres exert on each wall now, in `Domain::walls` order
+    /// (soft engine; an engine without instantaneous contact forces gives none).
+    fn wall_loads(&self) -> Vec<crate::boundary::WallLoad> {
+        Vec::new()
+    }
     /// Applies `edit` to the spheres (positions, velocities, spins; spheres added or
     /// removed), then brings every derived structure — neighbour lists, cells, event
     /// calendars, forces — up to date, keeping the contact histories of the pairs that

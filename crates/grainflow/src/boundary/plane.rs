@@ -1,5 +1,6 @@
 //! An infinite plane wall.
 
+use super::motion::{parallel, Motion};
 use super::WallContact;
 use crate::hard::predict::gap_closing_time;
 use glam::DVec3;
@@ -7,17 +8,25 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// An infinite plane through `point` with unit `normal` pointing into the domain, moving
-/// along itself with `velocity`.
+/// rigidly (see [`Motion`]): translating with `velocity`, turning with `angular_velocity`
+/// about an axis through `pivot`. A plane sliding along itself or turning about its normal
+/// keeps its place and only reports its surface velocity; one moving along its normal (a
+/// piston) or tilting moves its geometry with time ([`super::Wall::contact_at`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plane {
-    /// A point on the plane.
+    /// A point on the plane (at time 0).
     pub point: DVec3,
-    /// Unit normal pointing into the domain.
+    /// Unit normal pointing into the domain (at time 0).
     pub normal: DVec3,
-    /// Velocity of the surface (along the plane; zero for every wall a scenario builds).
+    /// Translational velocity u (zero for the box's face walls).
     pub velocity: DVec3,
     /// Material index (into the scenario's material table).
     pub material: u16,
+    /// Angular velocity ω (zero for the box's face walls).
+    pub angular_velocity: DVec3,
+    /// A point of the rotation axis at time 0; also the point the wall's torque is taken
+    /// about. [`Plane::new`] puts it at `point`.
+    pub pivot: DVec3,
 }
 
 impl Plane {
@@ -29,19 +38,46 @@ impl Plane {
             normal: normal.normalize(),
             velocity: DVec3::ZERO,
             material,
+            angular_velocity: DVec3::ZERO,
+            pivot: point,
         }
     }
 
     /// See [`Wall::contact`](super::Wall::contact).
     #[inline]
     pub fn contact(&self, x: DVec3, r: f64) -> WallContact {
-        let distance = (x - self.point).dot(self.normal);
+        let (distance, normal) = self.nearest(x);
         WallContact {
             distance,
             overlap: r - distance,
-            normal: -self.normal,
-            velocity: self.velocity,
+            normal,
+            velocity: self.motion().velocity_at(x + distance * normal, 0.0),
         }
+    }
+
+    /// Signed distance from `x` (positive on the domain side) and the unit normal from `x`
+    /// towards the plane, at time 0.
+    #[inline]
+    pub(crate) fn nearest(&self, x: DVec3) -> (f64, DVec3) {
+        ((x - self.point).dot(self.normal), -self.normal)
+    }
+
+    /// The plane's rigid motion.
+    #[inline]
+    pub fn motion(&self) -> Motion {
+        Motion {
+            velocity: self.velocity,
+            angular_velocity: self.angular_velocity,
+            pivot: self.pivot,
+        }
+    }
+
+    /// Whether the motion carries the plane onto itself: u along the plane, ω along the
+    /// normal (or zero).
+    pub fn keeps_its_place(&self) -> bool {
+        let m = self.motion();
+        m.velocity.dot(self.normal).abs() <= 1e-12 * m.velocity.length()
+            && (m.angular_velocity == DVec3::ZERO || parallel(m.angular_velocity, self.normal))
     }
 
     /// See [`Wall::time_to_contact`](super::Wall::time_to_contact): the gap

@@ -18,7 +18,7 @@ use super::schema::{EngineKind, ParticleSetSpec, Region, ScenarioSpec, SphereSpe
 use super::settings::{OutputSettings, RunSettings};
 use super::validate::vector;
 use super::velocity::VelocitySpec;
-use super::{laws, timestep, validate};
+use super::{laws, timestep, validate, walls};
 use crate::contact::PairTable;
 use crate::domain::Domain;
 use crate::error::{check_range, check_size, InvalidParameter, Range, MAX_SPHERES};
@@ -380,7 +380,8 @@ pub fn build(spec: &ScenarioSpec) -> Result<Built, InvalidParameter> {
         EngineKind::Soft => Some(laws::pair_table(&materials, &spec.interactions)?),
         EngineKind::Hard => None,
     };
-    let domain = validate::domain(&spec.domain, &materials)?;
+    let mut domain = validate::domain(&spec.domain, &materials)?;
+    walls::add(&spec.walls, &materials, &mut domain, spec.run.engine)?;
     if spec.particles.is_empty() {
         return Err(InvalidParameter::new(
             "particles",

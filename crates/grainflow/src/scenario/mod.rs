@@ -49,6 +49,7 @@ mod settings;
 mod timestep;
 mod validate;
 mod velocity;
+mod walls;
 
 pub use build::{Built, EngineSetup};
 pub use diameter::{DiameterDistribution, DiameterSpec};
@@ -57,6 +58,7 @@ pub use lattice::Lattice;
 pub use schema::{
     DomainSpec, EngineKind, InteractionSpec, LatticeKind, OutputSpec, ParticleSetSpec, Region,
     RunSpec, ScenarioSpec, ShearSpec, SnapshotFormat, SphereSpec, TimestepSpec, UntilSteadySpec,
+    WallKind, WallSpec,
 };
 pub use settings::{Interval, OutputSettings, RunLength, RunSettings};
 pub use timestep::{impact_speed, shortest_contact_time, MIN_SPEED_PER_STEP, STEPS_PER_CONTACT};

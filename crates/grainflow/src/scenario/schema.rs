@@ -30,6 +30,9 @@ pub struct ScenarioSpec {
     pub interactions: Vec<InteractionSpec>,
     /// `[[particles]]`: the sets of spheres, built in order.
     pub particles: Vec<ParticleSetSpec>,
+    /// `[[walls]]`: walls besides the box's face planes.
+    #[serde(default)]
+    pub walls: Vec<WallSpec>,
     /// `[hard]`: settings of the event-driven engine.
     #[serde(default)]
     pub hard: HardConfig,
@@ -308,4 +311,62 @@ pub struct SphereSpec {
     pub omega: DVec3,
     /// Diameter.
     pub diameter: f64,
+}
+
+/// A wall type of `[[walls]]`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WallKind {
+    /// An infinite plane: `point`, `normal`.
+    Plane,
+    /// A finite plane: `centre`, `normal`, `edge`, `half_lengths`.
+    Rectangle,
+    /// A cylinder's lateral surface: `point`, `axis`, `radius`, `extent`, `inside`.
+    Cylinder,
+    /// A frustum's inner surface: `point`, `axis`, `radii`, `extent`.
+    Cone,
+}
+
+/// One `[[walls]]` entry. The geometry keys a type takes are listed at [`WallKind`]; the
+/// others must be absent (checked when built).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallSpec {
+    /// Wall type.
+    #[serde(rename = "type")]
+    pub kind: WallKind,
+    /// Prefix of the wall's load columns in thermo.csv (default `wallK`, K its index here).
+    pub name: Option<String>,
+    /// Material name.
+    pub material: String,
+    /// A point of the plane, or of the cylinder's or cone's axis.
+    pub point: Option<DVec3>,
+    /// Normal of a plane (pointing to the spheres' side) or rectangle.
+    pub normal: Option<DVec3>,
+    /// Centre of a rectangle.
+    pub centre: Option<DVec3>,
+    /// In-plane direction of a rectangle's first pair of edges.
+    pub edge: Option<DVec3>,
+    /// Half-lengths of a rectangle along `edge` and along `normal × edge`.
+    pub half_lengths: Option<[f64; 2]>,
+    /// Axis direction of a cylinder or cone.
+    pub axis: Option<DVec3>,
+    /// Radius of a cylinder.
+    pub radius: Option<f64>,
+    /// Radii of a cone at the two ends of its `extent`.
+    pub radii: Option<[f64; 2]>,
+    /// Axial coordinates of the ends, measured from `point` along `axis` (cylinder:
+    /// optional, infinite without; cone: required).
+    pub extent: Option<[f64; 2]>,
+    /// Cylinder: spheres inside (default `true`) or outside.
+    pub inside: Option<bool>,
+    /// Translational velocity of the wall (default at rest).
+    #[serde(default)]
+    pub velocity: DVec3,
+    /// Angular velocity of the wall (default none).
+    #[serde(default)]
+    pub angular_velocity: DVec3,
+    /// A point of the rotation axis, and the point the wall's torque is reported about
+    /// (default: `point`, or a rectangle's `centre`).
+    pub pivot: Option<DVec3>,
 }

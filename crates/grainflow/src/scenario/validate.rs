@@ -184,7 +184,10 @@ pub fn inside_walls(
             return Err(InvalidParameter::new(
                 key,
                 format!("sphere at {} of diameter {}", vector(x), 2.0 * radius),
-                format!("crosses the wall at {wall}; spheres must lie inside the box"),
+                format!(
+                    "crosses the wall at {wall}; spheres must lie inside the box, on the \
+                     spheres' side of every wall"
+                ),
             ));
         }
     }

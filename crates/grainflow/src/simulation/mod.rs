@@ -615,7 +615,7 @@ impl Simulation {
     /// the latest interval sample, or the kinetic part alone before the first).
     fn record_row(&mut self) {
         let time = self.time();
-        let mut row = self.engine().thermo();
+        let mut row: Vec<(&str, f64)> = self.engine().thermo();
         let sample = match self.schedule.sampling {
             Sampling::ThermoRows { .. } => {
                 let sample = self
@@ -630,6 +630,28 @@ impl Simulation {
             }),
         };
         row.extend(sample.thermo_columns());
+        let loads = wall_load_columns(self.engine());
+        row.extend(loads.iter().map(|(name, value)| (name.as_str(), *value)));
         self.thermo.push(&row);
     }
+}
+
+/// Thermo columns `NAME_fx`, `NAME_fy`, `NAME_fz`, `NAME_tx`, `NAME_ty`, `NAME_tz` of the
+/// load on each of the domain's reported walls (`Domain::reported_walls`), for an engine
+/// that measures wall loads (none otherwise).
+fn wall_load_columns(engine: &dyn Engine) -> Vec<(String, f64)> {
+    let loads = engine.wall_loads();
+    if loads.is_empty() {
+        return Vec::new();
+    }
+    let mut columns = Vec::new();
+    for (w, name) in &engine.domain().reported_walls {
+        let load = loads[*w];
+        for (part, v) in [("f", load.force), ("t", load.torque)] {
+            for (axis, value) in ["x", "y", "z"].iter().zip(v.to_array()) {
+                columns.push((format!("{name}_{part}{axis}"), value));
+            }
+        }
+    }
+    columns
 }

@@ -3,6 +3,7 @@
 use super::forces::{self, ContactSlot};
 use super::verlet::VerletList;
 use super::PARTICLES_PER_TASK;
+use crate::boundary::WallLoad;
 use crate::contact::{ContactHistory, PairTable};
 use crate::engine::{ContactVirial, EngineReport, Work};
 use crate::error::{check_range, InvalidParameter, Range};
@@ -119,7 +120,7 @@ impl SoftEngine {
             wall_slots: Vec::new(),
             pair_active: Vec::new(),
         };
-        engine.compute_forces(0.0);
+        engine.compute_forces(0.0, 0.0);
         Ok(engine)
     }
 
@@ -157,7 +158,8 @@ impl SoftEngine {
         if self.rebuild_requested || self.needs_rebuild(max_peculiar2) {
             self.rebuild();
         }
-        self.compute_forces(dt);
+        // The positions are those of the end of the step, and so are the walls.
+        self.compute_forces(dt, (self.step + 1) as f64 * dt);
         self.step += 1;
     }
 
@@ -322,13 +324,14 @@ impl SoftEngine {
         // passing still rounds a history (a spring re-projected onto its tangent plane),
         // and the edit must leave every carried history exactly as it was.
         let (pairs, walls) = (self.history.clone(), self.wall_history.clone());
-        self.compute_forces(0.0);
+        self.compute_forces(0.0, self.time());
         (self.history, self.wall_history) = (pairs, walls);
     }
 
-    /// Evaluates all contact forces; `dt` is the step over which histories advance, and
-    /// the second half kick (by dt/2) is applied as the forces are gathered.
-    fn compute_forces(&mut self, dt: f64) {
+    /// Evaluates all contact forces at time `t` (where the moving walls are); `dt` is the
+    /// step over which histories advance, and the second half kick (by dt/2) is applied as
+    /// the forces are gathered.
+    fn compute_forces(&mut self, dt: f64, t: f64) {
         self.resize_slots();
         let p = &self.particles;
         forces::pair_forces(
@@ -346,6 +349,7 @@ impl SoftEngine {
             &self.domain,
             &self.laws,
             dt,
+            t,
             &mut self.wall_history,
             &mut self.wall_slots,
         );
@@ -411,6 +415,7 @@ impl SoftEngine {
                 (images.separation(pos[a], pos[b]).delta, s.force)
             });
         let nw = self.domain.walls.len();
+        let (radius, time) = (&self.particles.radius, self.time());
         let walls = self
             .wall_slots
             .iter()
@@ -418,7 +423,7 @@ impl SoftEngine {
             .filter(|(_, s)| s.force != DVec3::ZERO)
             .map(move |(k, s)| {
                 let a = k / nw;
-                let c = self.domain.walls[k % nw].contact(pos[a], self.particles.radius[a]);
+                let c = self.domain.walls[k % nw].contact_at(pos[a], radius[a], time);
                 let r = -c.distance * c.normal;
                 // The slot holds the force on the wall; the sphere feels the opposite.
                 (r, -s.force)
@@ -434,6 +439,28 @@ impl SoftEngine {
             totals[k % nw] += s.force;
         }
         totals
+    }
+
+    /// Force and torque the spheres exert on each wall now (in `Domain::walls` order): Σ F
+    /// and Σ (p − a) × F over its contacts, F the contact's force on the wall, p the contact
+    /// point on the surface, a the wall's pivot at the current time. The couples of
+    /// rolling-resistance laws are not included.
+    pub fn wall_loads(&self) -> Vec<WallLoad> {
+        let nw = self.domain.walls.len();
+        let mut loads = vec![WallLoad::default(); nw];
+        let (p, t) = (&self.particles, self.time());
+        for (k, s) in self.wall_slots.iter().enumerate() {
+            if s.force == DVec3::ZERO {
+                continue;
+            }
+            let (a, w) = (k / nw, k % nw);
+            let wall = &self.domain.walls[w];
+            let contact = wall.contact_at(p.pos[a], p.radius[a], t);
+            let arm = contact.point(p.pos[a]) - wall.motion().pivot_at(t);
+            loads[w].force += s.force;
+            loads[w].torque += arm.cross(s.force);
+        }
+        loads
     }
 
     /// Number of touching sphere–sphere and sphere–wall contacts.
@@ -469,7 +496,7 @@ impl SoftEngine {
         let nw = self.domain.walls.len();
         let per_wall = (0..p.len() * nw).filter_map(|k| {
             let (a, w) = (k / nw, k % nw);
-            let (kin, _) = forces::wall_kinematics(p, &self.domain, a, w, 0.0)?;
+            let (kin, _) = forces::wall_kinematics(p, &self.domain, a, w, 0.0, self.time())?;
             let law = self
                 .laws
                 .get(p.material[a], self.domain.walls[w].material());
@@ -536,6 +563,10 @@ impl Engine for SoftEngine {
             sum: contact_sum(self.branch_forces()),
             touching_pairs: self.touching_pair_count(),
         }
+    }
+
+    fn wall_loads(&self) -> Vec<WallLoad> {
+        SoftEngine::wall_loads(self)
     }
 
     fn report(&self) -> EngineReport {

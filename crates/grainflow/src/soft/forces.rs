@@ -151,8 +151,9 @@ pub fn pair_forces(
         });
 }
 
-/// Kinematics of sphere `a` against wall `w` (the wall is partner b: infinite mass and
-/// radius, moving with its surface velocity, see [`crate::boundary`]), with the lever arm
+/// Kinematics of sphere `a` against wall `w` at time `t` (the wall is partner b: infinite
+/// mass and radius, moving with its surface velocity, see [`crate::boundary`]; a wall whose
+/// surface moves off itself is where its motion has carried it by `t`), with the lever arm
 /// from the centre, or `None` when apart or when the sphere is frozen (a frozen sphere and a
 /// wall, both of infinite mass, exert no force on each other).
 #[inline]
@@ -162,8 +163,9 @@ pub fn wall_kinematics(
     a: usize,
     w: usize,
     dt: f64,
+    t: f64,
 ) -> Option<(ContactKinematics, f64)> {
-    let c = domain.walls[w].contact(p.pos[a], p.radius[a]);
+    let c = domain.walls[w].contact_at(p.pos[a], p.radius[a], t);
     let (gap, overlap) = (c.distance, c.overlap);
     if overlap <= 0.0 || p.fixed[a] {
         return None;
@@ -186,12 +188,15 @@ pub fn wall_kinematics(
     ))
 }
 
-/// Pass 1 over sphere–wall contacts: slot `a * walls + w` for sphere a and wall w.
+/// Pass 1 over sphere–wall contacts at time `t`: slot `a * walls + w` for sphere a and
+/// wall w.
+#[allow(clippy::too_many_arguments)]
 pub fn wall_forces(
     p: &Particles,
     domain: &Domain,
     laws: &PairTable,
     dt: f64,
+    t: f64,
     history: &mut [ContactHistory],
     slots: &mut [ContactSlot],
 ) {
@@ -206,7 +211,7 @@ pub fn wall_forces(
         .with_min_len(PARTICLES_PER_TASK)
         .for_each(|(a, (slots, history))| {
             for (w, (slot, hist)) in slots.iter_mut().zip(history.iter_mut()).enumerate() {
-                match wall_kinematics(p, domain, a, w, dt) {
+                match wall_kinematics(p, domain, a, w, dt, t) {
                     None => {
                         *hist = ContactHistory::default();
                         *slot = ContactSlot::default();
