@@ -244,3 +244,30 @@ fn a_sphere_on_a_turning_drum_bottom_feels_coulomb_friction() {
         "the sphere must slide a while: {sliding} steps"
     );
 }
+
+#[test]
+fn a_piston_strikes_a_resting_sphere_at_the_right_time_and_speed() {
+    // A plane at z = 8 moving down at 1 towards a sphere of radius 0.5 resting at z = 5,
+    // no gravity: contact starts when the plane reaches z = 5.5, at t = 2.5, and the sphere
+    // leaves with −(1 + e) (the wall's infinite mass: the relative speed 1 reverses to e).
+    let (k, e, dt) = (1e4, 0.6, 1e-4);
+    let mut p = Particles::default();
+    p.push(DVec3::new(5.0, 5.0, 5.0), DVec3::ZERO, 0.5, UNIT_DENSITY, 0);
+    let mut d = Domain::new(DVec3::ZERO, DVec3::new(10.0, 10.0, 10.0), [true, true, false], 0);
+    let mut piston = Plane::new(DVec3::new(0.0, 0.0, 8.0), -DVec3::Z, 0);
+    piston.velocity = DVec3::new(0.0, 0.0, -1.0);
+    d.walls.push(Wall::Plane(piston));
+    let mut eng = engine(p, d, linear_law(k, e, 0.0), dt, 0.1);
+    let mut first = None;
+    while eng.time() < 2.9 {
+        eng.step();
+        if first.is_none() && eng.wall_loads()[2].force != DVec3::ZERO {
+            first = Some(eng.time());
+        }
+    }
+    let first = first.expect("the piston must reach the sphere");
+    assert!(first > 2.5 && first <= 2.5 + dt + 1e-9, "first contact at {first}");
+    let v = eng.particles().vel[0];
+    assert_eq!(eng.wall_loads()[2].force, DVec3::ZERO, "contact over by t = 2.9");
+    assert!((v.z + 1.0 + e).abs() < 2e-3 * (1.0 + e), "v = {v}, expected −(1 + {e})");
+}
