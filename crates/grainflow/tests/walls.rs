@@ -253,7 +253,12 @@ fn a_piston_strikes_a_resting_sphere_at_the_right_time_and_speed() {
     let (k, e, dt) = (1e4, 0.6, 1e-4);
     let mut p = Particles::default();
     p.push(DVec3::new(5.0, 5.0, 5.0), DVec3::ZERO, 0.5, UNIT_DENSITY, 0);
-    let mut d = Domain::new(DVec3::ZERO, DVec3::new(10.0, 10.0, 10.0), [true, true, false], 0);
+    let mut d = Domain::new(
+        DVec3::ZERO,
+        DVec3::new(10.0, 10.0, 10.0),
+        [true, true, false],
+        0,
+    );
     let mut piston = Plane::new(DVec3::new(0.0, 0.0, 8.0), -DVec3::Z, 0);
     piston.velocity = DVec3::new(0.0, 0.0, -1.0);
     d.walls.push(Wall::Plane(piston));
@@ -266,8 +271,18 @@ fn a_piston_strikes_a_resting_sphere_at_the_right_time_and_speed() {
         }
     }
     let first = first.expect("the piston must reach the sphere");
-    assert!(first > 2.5 && first <= 2.5 + dt + 1e-9, "first contact at {first}");
+    assert!(
+        first > 2.5 && first <= 2.5 + dt + 1e-9,
+        "first contact at {first}"
+    );
     let v = eng.particles().vel[0];
-    assert_eq!(eng.wall_loads()[2].force, DVec3::ZERO, "contact over by t = 2.9");
-    assert!((v.z + 1.0 + e).abs() < 2e-3 * (1.0 + e), "v = {v}, expected −(1 + {e})");
+    assert_eq!(
+        eng.wall_loads()[2].force,
+        DVec3::ZERO,
+        "contact over by t = 2.9"
+    );
+    assert!(
+        (v.z + 1.0 + e).abs() < 2e-3 * (1.0 + e),
+        "v = {v}, expected −(1 + {e})"
+    );
 }

@@ -140,6 +140,12 @@ impl Wall {
     /// normal back with R(ω t).
     #[inline]
     pub fn contact_at(&self, x: DVec3, r: f64, t: f64) -> WallContact {
+        if let Wall::Plane(p) = self {
+            if p.angular_velocity == DVec3::ZERO && p.velocity.dot(p.normal) == 0.0 {
+                // A plane at rest or sliding along itself (the face walls): as at time 0.
+                return p.contact(x, r);
+            }
+        }
         let motion = self.motion();
         let (distance, normal) = if t == 0.0 || motion.is_rest() || self.keeps_its_place() {
             self.nearest(x)
