@@ -128,7 +128,8 @@ pub struct Domain {
     pub hi: DVec3,
     /// Which axes wrap around.
     pub periodic: [bool; 3],
-    /// Walls: [`Domain::new`] puts a [`Plane`] on both faces of every non-periodic axis.
+    /// Walls: [`Domain::new`] puts a [`Plane`] on both faces of every non-periodic axis; a
+    /// scenario's `[[walls]]` follow.
     pub walls: Vec<Wall>,
     /// Gravitational acceleration.
     pub gravity: DVec3,

@@ -190,7 +190,6 @@ pub fn wall_kinematics(
 
 /// Pass 1 over sphere–wall contacts at time `t`: slot `a * walls + w` for sphere a and
 /// wall w.
-#[allow(clippy::too_many_arguments)]
 pub fn wall_forces(
     p: &Particles,
     domain: &Domain,
