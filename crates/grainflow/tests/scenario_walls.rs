@@ -240,12 +240,17 @@ velocity = [0.0, 0.0, -0.1]
     let (key, _, allowed, m) = invalid(&hard(piston));
     assert_eq!(key, "walls[0].velocity", "{m}");
     assert!(allowed.contains("fixed in time"), "{m}");
-    // Sliding along itself is fine.
+    // Sliding along itself is fine: the sphere falls onto the floor and stays below the
+    // belt plane at z = 9.
     let belt = piston.replace("velocity = [0.0, 0.0, -0.1]", "velocity = [0.3, 0.0, 0.0]");
-    Scenario::parse(&hard(&belt), Path::new("walls.toml"))
+    let built = Scenario::parse(&hard(&belt), Path::new("walls.toml"))
         .unwrap()
         .build()
         .unwrap();
+    let mut sim = Simulation::new(built).unwrap();
+    sim.run();
+    let z = sim.particles().pos[0].z;
+    assert!((0.5..1.6).contains(&z), "z = {z}");
 }
 
 #[test]

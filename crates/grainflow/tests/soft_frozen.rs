@@ -203,3 +203,47 @@ spheres = [{ pos = [1.0, 1.0, 2.0], diameter = 1.0 }]
     assert!(err.contains("particles[0].fixed"), "{err}");
     assert!(err.contains("soft engine"), "{err}");
 }
+
+#[test]
+fn measurements_leave_frozen_spheres_out() {
+    use grainflow::measure::{PressureTensor, Temperature};
+    // Two free spheres moving at ±v and a frozen one given a large velocity (a surface
+    // velocity only): the temperature, energies and momentum are those of the free pair.
+    let mut p = Particles::default();
+    p.push(
+        DVec3::new(2.0, 2.0, 2.0),
+        DVec3::new(0.3, 0.0, 0.0),
+        0.5,
+        UNIT_DENSITY,
+        0,
+    );
+    p.push(
+        DVec3::new(6.0, 6.0, 6.0),
+        DVec3::new(-0.3, 0.0, 0.0),
+        0.5,
+        UNIT_DENSITY,
+        0,
+    );
+    p.push(
+        DVec3::new(4.0, 8.0, 4.0),
+        DVec3::new(0.0, 5.0, 0.0),
+        0.5,
+        UNIT_DENSITY,
+        0,
+    );
+    p.omega[2] = DVec3::new(1.0, 2.0, 3.0);
+    p.fixed[2] = true;
+    let d = Domain::new(DVec3::ZERO, DVec3::splat(10.0), [true; 3], 0);
+    let m = p.mass[0];
+    // T = Σ m c²/(3 Σ m) about the free spheres' mean velocity (zero): 0.09/3.
+    let t = Temperature::measure(&p, &d);
+    assert!((t.translational - 0.09 / 3.0).abs() < 1e-15, "{t:?}");
+    assert_eq!(t.rotational, 0.0);
+    assert!((p.kinetic_energy() - m * 0.09).abs() < 1e-15);
+    assert_eq!(p.rotational_energy(), 0.0);
+    assert!(p.momentum().length() < 1e-15);
+    assert_eq!(p.free_mass(), 2.0 * m);
+    let kinetic = PressureTensor::kinetic_part(&p, &d);
+    assert!((kinetic.x_axis.x - 2.0 * m * 0.09 / 1000.0).abs() < 1e-15);
+    assert_eq!(kinetic.y_axis.y, 0.0);
+}
