@@ -1,13 +1,28 @@
-//! The event calendar: one pending event per sphere in an indexed binary heap.
+//! The event calendar: one pending event per sphere, in a calendar queue of linked
+//! lists in front of a small indexed binary heap (after Paul 2007 and Smallenburg 2022).
 //!
-//! Every sphere keeps only its earliest predicted event (after Paul 2007 and Smallenburg
-//! 2022): a pair collision, a wall collision, a cell crossing or a re-prediction horizon.
-//! A pair event stores the partner's collision counter at prediction time; when the event
-//! comes up and the partner has collided since, the event is stale and the sphere is simply
-//! predicted again. Re-predicting a sphere replaces its entry in place (sift up or down),
-//! so the heap always holds exactly N entries and memory stays O(N). Ties in time are
-//! broken by sphere index, which keeps runs deterministic. Keys compare with
-//! `f64::total_cmp`; "never" is `f64::INFINITY`.
+//! Every sphere keeps only its earliest predicted event (a pair collision, a wall
+//! collision, a cell crossing or a re-prediction horizon). A pair event stores the
+//! partner's collision counter at prediction time; when the event comes up and the partner
+//! has collided since, the event is stale and the sphere is simply predicted again.
+//!
+//! **Queue.** Time is cut into buckets of equal width w; bucket k holds the events with
+//! ⌊t/w⌋ = k. The events of the current bucket (and any earlier) are in a binary heap
+//! ordered by (time, sphere index); later ones wait unsorted in a ring of doubly linked
+//! lists, bucket k in list k mod (ring length), and events that never happen (t = ∞) in a
+//! list of their own. Every heap event is earlier than every list event, so the heap's
+//! first entry is the earliest event. When the heap runs empty, the next bucket's events
+//! (those of this round of the ring; later rounds stay) move into it. Filing an event
+//! into a later bucket is O(1), a heap operation O(log m) with m the few events of one
+//! bucket, instead of O(log N) in a heap of all N spheres (whose sifts miss the cache
+//! at 10⁶ spheres).
+//!
+//! **Same order as a heap.** Whatever the bucket width, the events come out in the one
+//! total order (time, then sphere index), so runs are deterministic and the width only
+//! changes the speed. The width is chosen from the pending events ([`Calendar::retune`]:
+//! about [`EVENTS_PER_BUCKET`] events per bucket) when the engine has predicted every
+//! sphere, and again when the buckets turn out much too full or empty over a round of the
+//! ring, or the heap much too full (the event rate changed: a cooling gas). Keys compare with `f64::total_cmp`; "never" is `f64::INFINITY`.
 
 use serde::{Deserialize, Serialize};
 
@@ -54,13 +69,46 @@ impl Event {
     };
 }
 
-/// Indexed min-heap of the spheres' pending events. The heap holds (time, sphere) pairs
-/// inline, so a sift walks one contiguous array; `slot` finds a sphere's heap position.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+/// Target mean number of events per bucket when the width is (re)chosen.
+pub const EVENTS_PER_BUCKET: f64 = 16.0;
+/// Buckets in the ring per sphere (at least [`MIN_BUCKETS`]): the ring spans about this
+/// × [`EVENTS_PER_BUCKET`] mean waiting times, so few events wait a whole round.
+const BUCKETS_PER_SPHERE: f64 = 0.25;
+/// See [`BUCKETS_PER_SPHERE`].
+const MIN_BUCKETS: usize = 16;
+/// The width is chosen again when the mean events moved per bucket, over a round of the
+/// ring, leaves [`EVENTS_PER_BUCKET`] / this … [`EVENTS_PER_BUCKET`] × this.
+const RETUNE_FACTOR: f64 = 8.0;
+
+const NONE: u32 = u32::MAX;
+/// `place` of a sphere whose event is in the heap.
+const IN_HEAP: u32 = u32::MAX;
+
+/// The spheres' pending events: heap of the current bucket, ring of later buckets, and
+/// the list of events that never happen.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Calendar {
     events: Vec<Event>,
+    /// (time, sphere) of the events of the current bucket (and earlier), a binary min-heap.
     heap: Vec<(f64, u32)>,
-    slot: Vec<u32>,
+    /// Where sphere i's event is: its heap position when `place[i]` is [`IN_HEAP`] (then
+    /// `link[i].0`), else the list index (ring bucket, or `ring` for "never").
+    place: Vec<u32>,
+    /// Heap position, or (next, prev) in its list.
+    link: Vec<(u32, u32)>,
+    /// First sphere of each list: the ring's buckets, then the "never" list.
+    head: Vec<u32>,
+    /// Bucket width w.
+    width: f64,
+    /// Number of the current bucket: heap events have ⌊t/w⌋ ≤ current, list events more.
+    current: u64,
+    /// Events in the ring's lists (not counting "never").
+    waiting: usize,
+    /// Buckets advanced and events moved into the heap since the last tuning check.
+    advanced: u64,
+    moved: u64,
+    /// Events filed since the heap's size was last checked.
+    filed: u64,
 }
 
 #[inline]
@@ -73,21 +121,49 @@ fn less(a: (f64, u32), b: (f64, u32)) -> bool {
 }
 
 impl Calendar {
-    /// A calendar for `n` spheres, every one with no event.
+    /// A calendar for `n` spheres, every one with no event, all buckets one of infinite
+    /// width (a plain heap) until [`Calendar::retune`].
     pub fn new(n: usize) -> Self {
-        Calendar {
+        let mut c = Calendar {
             events: vec![Event::NEVER; n],
-            heap: (0..n as u32).map(|i| (f64::INFINITY, i)).collect(),
-            slot: (0..n as u32).collect(),
+            heap: Vec::with_capacity(n),
+            place: vec![0; n],
+            link: vec![(NONE, NONE); n],
+            head: vec![NONE; 2],
+            width: f64::INFINITY,
+            current: 0,
+            waiting: 0,
+            advanced: 0,
+            moved: 0,
+            filed: 0,
+        };
+        for i in 0..n {
+            c.file(i);
         }
+        c
     }
 
-    /// The sphere with the earliest event and that event.
+    /// Number of ring buckets (the "never" list follows them in `head`).
     #[inline]
-    pub fn first(&self) -> Option<(usize, Event)> {
-        self.heap
-            .first()
-            .map(|&(_, i)| (i as usize, self.events[i as usize]))
+    fn ring(&self) -> usize {
+        self.head.len() - 1
+    }
+
+    /// Bucket number of time `t` (saturating; only finite times are asked for).
+    #[inline]
+    fn bucket(&self, t: f64) -> u64 {
+        (t / self.width).floor() as u64
+    }
+
+    /// The sphere with the earliest event and that event; `None` when no sphere has an
+    /// event that happens. Moves later buckets into the heap as it runs empty.
+    #[inline]
+    pub fn first(&mut self) -> Option<(usize, Event)> {
+        if self.heap.is_empty() && !self.refill() {
+            return None;
+        }
+        let i = self.heap[0].1 as usize;
+        Some((i, self.events[i]))
     }
 
     /// The pending event of sphere `i`.
@@ -99,21 +175,184 @@ impl Calendar {
     /// Replaces the pending event of sphere `i`.
     #[inline]
     pub fn set(&mut self, i: usize, ev: Event) {
-        let k = self.slot[i] as usize;
-        let old = self.heap[k];
+        self.unfile(i);
         self.events[i] = ev;
-        let new = (ev.time, i as u32);
-        if less(new, old) {
-            self.sift_up(k, new);
+        self.file(i);
+        self.filed += 1;
+        if self.filed >= self.events.len() as u64 {
+            // Once per N events: a heap far fuller than a bucket should be means the
+            // events now come much faster than the width was chosen for.
+            self.filed = 0;
+            if self.width.is_finite() && self.heap.len() as f64 > EVENTS_PER_BUCKET * RETUNE_FACTOR
+            {
+                self.retune(self.heap[0].0);
+            }
+        }
+    }
+
+    /// Files sphere i's event (in no structure yet).
+    #[inline]
+    fn file(&mut self, i: usize) {
+        let t = self.events[i].time;
+        // +∞ (and NaN, which no prediction gives) never happens.
+        if t == f64::INFINITY || t.is_nan() {
+            self.push_list(i, self.ring());
+            return;
+        }
+        let k = self.bucket(t);
+        if k <= self.current {
+            let pos = self.heap.len();
+            self.heap.push((t, i as u32));
+            self.place[i] = IN_HEAP;
+            self.sift_up(pos, (t, i as u32));
         } else {
-            self.sift_down(k, new);
+            self.push_list(i, (k % self.ring() as u64) as usize);
+            self.waiting += 1;
+        }
+    }
+
+    /// Takes sphere i's event out of the heap or its list.
+    #[inline]
+    fn unfile(&mut self, i: usize) {
+        let list = self.place[i];
+        if list == IN_HEAP {
+            let pos = self.link[i].0 as usize;
+            let last = self.heap.pop().expect("sphere i is in the heap");
+            if pos < self.heap.len() {
+                if less(last, self.heap[pos]) {
+                    self.sift_up(pos, last);
+                } else {
+                    self.sift_down(pos, last);
+                }
+            }
+        } else {
+            let (next, prev) = self.link[i];
+            if prev == NONE {
+                self.head[list as usize] = next;
+            } else {
+                self.link[prev as usize].0 = next;
+            }
+            if next != NONE {
+                self.link[next as usize].1 = prev;
+            }
+            if (list as usize) < self.ring() {
+                self.waiting -= 1;
+            }
         }
     }
 
     #[inline]
-    fn place(&mut self, k: usize, e: (f64, u32)) {
+    fn push_list(&mut self, i: usize, list: usize) {
+        let h = self.head[list];
+        self.link[i] = (h, NONE);
+        if h != NONE {
+            self.link[h as usize].1 = i as u32;
+        }
+        self.head[list] = i as u32;
+        self.place[i] = list as u32;
+    }
+
+    /// Advances the current bucket until the heap holds events; false when no sphere has
+    /// an event that happens.
+    fn refill(&mut self) -> bool {
+        let ring = self.ring() as u64;
+        let mut empty_round = 0;
+        while self.heap.is_empty() {
+            if self.waiting == 0 {
+                return false;
+            }
+            if empty_round == ring {
+                // A whole round without an event: jump to the earliest waiting one.
+                let earliest = (0..self.ring())
+                    .flat_map(|b| self.list(b))
+                    .map(|i| self.bucket(self.events[i].time))
+                    .min()
+                    .expect("events are waiting");
+                self.current = earliest - 1;
+                empty_round = 0;
+            }
+            self.current += 1;
+            self.advanced += 1;
+            empty_round += 1;
+            let b = (self.current % ring) as usize;
+            let mut j = self.head[b];
+            while j != NONE {
+                let i = j as usize;
+                j = self.link[i].0;
+                if self.bucket(self.events[i].time) <= self.current {
+                    self.unfile(i);
+                    self.file(i);
+                    self.moved += 1;
+                }
+            }
+        }
+        if self.advanced >= ring {
+            let per_bucket = self.moved as f64 / self.advanced as f64;
+            (self.advanced, self.moved) = (0, 0);
+            if !(EVENTS_PER_BUCKET / RETUNE_FACTOR..=EVENTS_PER_BUCKET * RETUNE_FACTOR)
+                .contains(&per_bucket)
+            {
+                let now = self.heap[0].0;
+                self.retune(now);
+            }
+        }
+        true
+    }
+
+    /// The spheres in list `b`.
+    fn list(&self, b: usize) -> impl Iterator<Item = usize> + '_ {
+        let mut j = self.head[b];
+        std::iter::from_fn(move || {
+            (j != NONE).then(|| {
+                let i = j as usize;
+                j = self.link[i].0;
+                i
+            })
+        })
+    }
+
+    /// Chooses the bucket width for the pending events at time `now` (about
+    /// [`EVENTS_PER_BUCKET`] per bucket: w = that × mean waiting time / number of events)
+    /// and files them all again. Changes no event and not the order they come out in.
+    pub fn retune(&mut self, now: f64) {
+        let (mut sum, mut count) = (0.0, 0usize);
+        for ev in &self.events {
+            if ev.time.is_finite() {
+                sum += (ev.time - now).max(0.0);
+                count += 1;
+            }
+        }
+        let mean = sum / count.max(1) as f64;
+        let width = EVENTS_PER_BUCKET * mean / count.max(1) as f64;
+        // A width a bucket number cannot resolve (or none at all) leaves one heap.
+        self.width = if width > 0.0 && (now.abs() / width) < 1e15 {
+            width
+        } else {
+            f64::INFINITY
+        };
+        let ring = if self.width.is_finite() {
+            ((BUCKETS_PER_SPHERE * count as f64) as usize).max(MIN_BUCKETS)
+        } else {
+            1
+        };
+        self.current = if self.width.is_finite() {
+            self.bucket(now)
+        } else {
+            0
+        };
+        self.head = vec![NONE; ring + 1];
+        self.heap.clear();
+        self.waiting = 0;
+        (self.advanced, self.moved, self.filed) = (0, 0, 0);
+        for i in 0..self.events.len() {
+            self.file(i);
+        }
+    }
+
+    #[inline]
+    fn place_heap(&mut self, k: usize, e: (f64, u32)) {
         self.heap[k] = e;
-        self.slot[e.1 as usize] = k as u32;
+        self.link[e.1 as usize].0 = k as u32;
     }
 
     fn sift_up(&mut self, mut k: usize, e: (f64, u32)) {
@@ -123,10 +362,10 @@ impl Calendar {
             if !less(e, parent) {
                 break;
             }
-            self.place(k, parent);
+            self.place_heap(k, parent);
             k = p;
         }
-        self.place(k, e);
+        self.place_heap(k, e);
     }
 
     fn sift_down(&mut self, mut k: usize, e: (f64, u32)) {
@@ -145,10 +384,10 @@ impl Calendar {
             if !less(self.heap[c], e) {
                 break;
             }
-            self.place(k, self.heap[c]);
+            self.place_heap(k, self.heap[c]);
             k = c;
         }
-        self.place(k, e);
+        self.place_heap(k, e);
     }
 }
 
@@ -186,6 +425,80 @@ mod tests {
             assert_eq!((j, ev.time), (i, t));
             c.set(j, Event::NEVER);
         }
-        assert_eq!(c.first().unwrap().1.time, f64::INFINITY);
+        assert!(c.first().is_none());
+    }
+
+    /// The earliest (time, sphere) by brute force.
+    fn earliest(c: &Calendar, n: usize) -> (f64, usize) {
+        (0..n)
+            .map(|i| (c.event(i).time, i))
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+            .unwrap()
+    }
+
+    #[test]
+    fn calendar_queue_gives_the_heap_order_while_the_engine_pops_and_refiles() {
+        // As the engine uses it: take the first event, file that sphere's next one later
+        // (sometimes within the current bucket, sometimes rounds of the ring ahead, sometimes
+        // never), and re-file other spheres' events (stale predictions). Every pop must be
+        // the brute-force earliest, through re-tunings for a rate that changes 1000-fold.
+        let n = 300;
+        let mut c = Calendar::new(n);
+        let mut x: u64 = 987654321;
+        let mut rand = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x % 1_000_000) as f64 / 1_000_000.0
+        };
+        let at = |time| Event {
+            time,
+            kind: EventKind::Horizon,
+        };
+        for i in 0..n {
+            c.set(i, at(rand()));
+        }
+        c.retune(0.0);
+        assert!(c.width.is_finite());
+        let (mut widths, mut waited) = (vec![c.width], false);
+        let mut scale = 1.0;
+        let mut now = 0.0;
+        for step in 0..60_000 {
+            if step == 20_000 {
+                scale = 1000.0; // the events come 1000 times more slowly
+            }
+            if step == 40_000 {
+                scale = 0.01;
+            }
+            let (i, ev) = c.first().unwrap();
+            assert_eq!((ev.time, i), earliest(&c, n), "pop {step}");
+            waited |= c.waiting > 0;
+            if c.width != *widths.last().unwrap() {
+                widths.push(c.width);
+            }
+            assert!(ev.time >= now);
+            now = ev.time;
+            let u = rand();
+            let next = if u < 0.01 {
+                f64::INFINITY
+            } else if u < 0.03 {
+                now + 50.0 * scale * rand() // far beyond one round of the ring
+            } else {
+                now + scale * rand()
+            };
+            c.set(i, at(next));
+            if u > 0.9 {
+                let j = (rand() * n as f64) as usize;
+                c.set(j, at(now + scale * rand()));
+            }
+        }
+        // The ring was used, and the width followed the rate both ways.
+        assert!(waited);
+        assert!(widths.len() >= 3, "{widths:?}");
+        // Spheres whose event never happens are not popped.
+        for i in 0..n {
+            c.set(i, Event::NEVER);
+        }
+        assert!(c.first().is_none());
     }
 }

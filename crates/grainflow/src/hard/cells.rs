@@ -156,69 +156,129 @@ impl Cells {
     }
 
     /// Calls `f(j, image)` for every sphere j in the neighbour cells of cell `c` (its own
-    /// cell included), with the periodic image of j's cell that is adjacent to `c`. With
-    /// `layer = Some((axis, d))` only the cells at offset d along `axis` are visited (the
-    /// layer a sphere gains by crossing into `c`; a whole sheared row is still visited whole).
-    #[inline]
+    /// cell included), with the periodic image of j's cell that is adjacent to `c`; see
+    /// [`Cells::for_each_neighbour_cell`] for `layer` and the order.
     pub fn for_each_neighbour(
         &self,
         c: [u32; 3],
         layer: Option<(usize, i64)>,
         mut f: impl FnMut(usize, Image),
     ) {
-        let skip = |axis: usize, d: i64| layer.is_some_and(|(a, dl)| a == axis && d != dl);
-        let n = self.n;
-        let step = |a: usize, d: i64| -> Option<(u32, i8)> {
-            let k = c[a] as i64 + d;
-            if k < 0 {
-                self.periodic[a].then_some(((k + n[a] as i64) as u32, -1))
-            } else if k >= n[a] as i64 {
-                self.periodic[a].then_some(((k - n[a] as i64) as u32, 1))
-            } else {
-                Some((k as u32, 0))
+        self.for_each_neighbour_cell(c, layer, |cell, image| {
+            for j in self.members(cell) {
+                f(j, image);
             }
-        };
-        for dz in -1..=1 {
-            if skip(2, dz) {
-                continue;
-            }
-            let Some((cz, wz)) = step(2, dz) else {
-                continue;
-            };
-            for dy in -1..=1 {
-                if skip(1, dy) {
-                    continue;
-                }
-                let Some((cy, wy)) = step(1, dy) else {
-                    continue;
-                };
+        });
+    }
+
+    /// The spheres of the cell with index `cell` (as [`Cells::for_each_neighbour_cell`]
+    /// gives it), most recently inserted first.
+    #[inline]
+    pub fn members(&self, cell: usize) -> Members<'_> {
+        Members {
+            next: &self.next,
+            j: self.head[cell],
+        }
+    }
+
+    /// Calls `f(cell, image)` for every neighbour cell of cell `c` (its own included), by
+    /// index (for [`Cells::members`]), with the periodic image of it that is adjacent to
+    /// `c`: z outermost, then y, then x, each from −1 to +1. With `layer = Some((axis, d))`
+    /// only the cells at offset d along `axis` are visited (the layer a sphere gains by
+    /// crossing into `c`); a neighbour row across a sheared face is visited whole.
+    ///
+    /// The stencil is built per axis (at most three coordinates with their image shift), so
+    /// a cell costs one index computation: this runs once per prediction, the members'
+    /// loop of the caller once per neighbour sphere.
+    #[inline(always)]
+    pub fn for_each_neighbour_cell(
+        &self,
+        c: [u32; 3],
+        layer: Option<(usize, i64)>,
+        mut f: impl FnMut(usize, Image),
+    ) {
+        let [xs, ys, zs] = [0, 1, 2].map(|axis| self.stencil_axis(c[axis], axis, layer));
+        let (nx, ny) = (self.n[0], self.n[1]);
+        for &(cz, wz) in zs.as_slice() {
+            for &(cy, wy) in ys.as_slice() {
+                let row = (cz as usize * ny + cy as usize) * nx;
                 let sheared = self.sheared && wy != 0;
-                let mut visit = |cx: u32, wx: i8| {
+                // One call site for `f`, so that the compiler inlines it.
+                let cells_in_row = if sheared { nx } else { xs.len };
+                for k in 0..cells_in_row {
+                    let (cx, wx) = if sheared {
+                        (k as u32, 0)
+                    } else {
+                        xs.entries[k]
+                    };
                     let image = Image {
                         shift: [wx, wy, wz],
                         sheared,
                     };
-                    let mut j = self.head[self.index([cx, cy, cz])];
-                    while j != NONE {
-                        f(j as usize, image);
-                        j = self.next[j as usize];
-                    }
-                };
-                if sheared {
-                    for cx in 0..n[0] as u32 {
-                        visit(cx, 0);
-                    }
-                } else {
-                    for dx in -1..=1 {
-                        if skip(0, dx) {
-                            continue;
-                        }
-                        if let Some((cx, wx)) = step(0, dx) {
-                            visit(cx, wx);
-                        }
-                    }
+                    f(row + cx as usize, image);
                 }
             }
         }
+    }
+
+    /// The neighbour coordinates of cell coordinate `c` along `axis` (offsets −1, 0, +1 in
+    /// that order, those outside a closed axis left out, only the layer's offset when
+    /// `layer` names this axis), each with the image shift (−1, 0, +1 box lengths) that
+    /// makes it adjacent.
+    #[inline]
+    fn stencil_axis(&self, c: u32, axis: usize, layer: Option<(usize, i64)>) -> AxisStencil {
+        let n = self.n[axis] as i64;
+        let mut s = AxisStencil::default();
+        for d in -1..=1 {
+            if layer.is_some_and(|(a, dl)| a == axis && d != dl) {
+                continue;
+            }
+            let k = c as i64 + d;
+            let (k, w) = if k < 0 {
+                (k + n, -1)
+            } else if k >= n {
+                (k - n, 1)
+            } else {
+                (k, 0)
+            };
+            if w == 0 || self.periodic[axis] {
+                s.entries[s.len] = (k as u32, w);
+                s.len += 1;
+            }
+        }
+        s
+    }
+}
+
+/// Up to three (cell coordinate, image shift) entries of one axis of a stencil.
+#[derive(Clone, Copy, Default)]
+struct AxisStencil {
+    entries: [(u32, i8); 3],
+    len: usize,
+}
+
+impl AxisStencil {
+    #[inline]
+    fn as_slice(&self) -> &[(u32, i8)] {
+        &self.entries[..self.len]
+    }
+}
+
+/// Iterator over the spheres of one cell (its linked list).
+pub struct Members<'a> {
+    next: &'a [u32],
+    j: u32,
+}
+
+impl Iterator for Members<'_> {
+    type Item = usize;
+
+    #[inline]
+    fn next(&mut self) -> Option<usize> {
+        (self.j != NONE).then(|| {
+            let j = self.j as usize;
+            self.j = self.next[j];
+            j
+        })
     }
 }

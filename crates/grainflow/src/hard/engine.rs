@@ -40,6 +40,7 @@ use super::config::{CollapseKind, HardConfig};
 use super::operator::{apply, Body, Contact, Operator};
 use super::predict::{fly, gap_closing_time, pair_time};
 use crate::contact::PairTable;
+use crate::domain::Images;
 use crate::engine::{ContactVirial, EngineReport, Work};
 use crate::error::InvalidParameter;
 use crate::measure::stress::outer;
@@ -96,6 +97,15 @@ struct Flight {
     r: f64,
 }
 
+/// A neighbour of the sphere being predicted: its index, the image of its cell, and the
+/// contact distance of the pair.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Candidate {
+    j: u32,
+    image: Image,
+    sigma: f64,
+}
+
 /// What accumulates between two measurements ([`Engine::contact_virial`] calls).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 struct Interval {
@@ -139,6 +149,10 @@ pub struct HardEngine {
     calendar: Calendar,
     /// Each sphere's earliest pair event from its last scan (NEVER when none).
     best_pair: Vec<Event>,
+    /// Scratch of the prediction loop (the neighbours of the sphere being predicted);
+    /// empty between predictions, not part of the state.
+    #[serde(skip)]
+    candidates: Vec<Candidate>,
     counters: Counters,
     interval: Interval,
     /// Set when the event loop stopped because simulated time no longer advances (see
@@ -259,6 +273,7 @@ impl HardEngine {
             cells: Cells::default(),
             calendar: Calendar::new(0),
             best_pair: Vec::new(),
+            candidates: Vec::new(),
             counters: Counters::default(),
             interval: Interval::default(),
             stall: None,
@@ -329,6 +344,7 @@ impl HardEngine {
         for i in 0..n {
             self.predict(i);
         }
+        self.calendar.retune(t);
         Ok(())
     }
 
@@ -471,25 +487,35 @@ impl HardEngine {
         };
         let l = self.domain.lengths();
         let images = self.domain.images();
-        self.cells.for_each_neighbour(c, layer, |j, image: Image| {
-            if j == i {
-                return;
+        // Two passes: gathering the neighbours first (reading each one's radius) sends all
+        // their memory loads out together, where one loop would wait for each neighbour's
+        // flight in turn before its arithmetic; the second pass finds them in L1.
+        let mut candidates = std::mem::take(&mut self.candidates);
+        self.cells.for_each_neighbour(c, layer, |j, image| {
+            if j != i {
+                candidates.push(Candidate {
+                    j: j as u32,
+                    image,
+                    sigma: r + self.flight[j].r,
+                });
             }
+        });
+        let now = self.time;
+        for &Candidate { j, image, sigma } in &candidates {
+            let j = j as usize;
             let fj = &self.flight[j];
-            let (xj, vj) = fly(fj.x, fj.v, g, self.time - fj.t);
-            let mut d = xj - x;
+            let (xj, vj) = fly(fj.x, fj.v, g, now - fj.t);
+            // The x shift is 0 across a sheared face: the repeats choose the x image.
+            let shift = DVec3::new(
+                f64::from(image.shift[0]) * l.x,
+                f64::from(image.shift[1]) * l.y,
+                f64::from(image.shift[2]) * l.z,
+            );
+            let d = (xj - x) + shift;
             let dv = vj - v;
-            d.y += f64::from(image.shift[1]) * l.y;
-            d.z += f64::from(image.shift[2]) * l.z;
-            let sigma = r + fj.r;
             let t = if image.sheared {
-                let (repeats, dv) = images.sheared_repeats(d, dv, f64::from(image.shift[1]));
-                repeats
-                    .into_iter()
-                    .filter_map(|d| pair_time(d, dv, sigma))
-                    .reduce(f64::min)
+                sheared_pair_time(&images, d, dv, f64::from(image.shift[1]), sigma)
             } else {
-                d.x += f64::from(image.shift[0]) * l.x;
                 pair_time(d, dv, sigma)
             };
             if let Some(t) = t.filter(|&t| t < pair.0) {
@@ -499,7 +525,9 @@ impl HardEngine {
                 };
                 pair = (t, kind);
             }
-        });
+        }
+        candidates.clear();
+        self.candidates = candidates;
         self.best_pair[i] = Event {
             time: self.time + pair.0,
             kind: pair.1,
@@ -723,6 +751,16 @@ impl HardEngine {
         }
         self.sync_all();
     }
+}
+
+/// Earliest collision time of a pair across a sheared face, `wy` image rows up: the
+/// image at the current offset and the x repeats beside it (see the module doc).
+fn sheared_pair_time(images: &Images, d: DVec3, dv: DVec3, wy: f64, sigma: f64) -> Option<f64> {
+    let (repeats, dv) = images.sheared_repeats(d, dv, wy);
+    repeats
+        .into_iter()
+        .filter_map(|d| pair_time(d, dv, sigma))
+        .reduce(f64::min)
 }
 
 impl Engine for HardEngine {

@@ -30,9 +30,10 @@ pub const MAGIC: &[u8; 14] = b"GRAINFLOW-CKPT";
 /// Version of the layout above; bump it when the layout, the encoding or the serialised
 /// state types change (4: the run state is a `Simulation`, particles carry ids, the soft
 /// engine keeps its touching contacts' forces, the domain's walls are `boundary::Wall`,
-/// contact histories are per-model slots). The test `checkpoint_layout` fails when the
+/// contact histories are per-model slots; 5: the event engine's calendar is a calendar
+/// queue of bucket lists in front of a heap). The test `checkpoint_layout` fails when the
 /// traced serde format of the state changes without a bump here.
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 
 const HEADER_LEN: usize = MAGIC.len() + 4 + 8 + 8 + 8;
 

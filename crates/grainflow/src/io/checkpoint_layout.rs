@@ -16,7 +16,7 @@ use crate::simulation::{EngineState, Sampling};
 use serde_reflection::{Samples, Tracer, TracerConfig};
 
 /// The format version and the layout hash it was recorded with.
-const RECORDED: (u32, u64) = (4, 0x5139b04759c19ee0);
+const RECORDED: (u32, u64) = (5, 0x68c567b13eb32fc4);
 
 /// The registry of every container type reachable from `RunState`, as JSON text: a
 /// `BTreeMap` from type name to format (field names, their order and types, enum variants
