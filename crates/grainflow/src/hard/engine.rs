@@ -13,8 +13,9 @@
 //! | cell crossing | move i to the neighbour cell (wrapping through periodic and Lees–Edwards faces), predict i |
 //! | horizon | predict i (spheres next to a sheared face, see below) |
 //!
-//! Predicting a sphere scans the 27 neighbour cells ([`Cells`]) once, so the work per
-//! event is O(1) and per unit time O(N log N) (heap updates).
+//! Predicting a sphere scans the 27 neighbour cells ([`Cells`]) once, and filing its event
+//! in the calendar queue is O(1) on average, so the work per event is O(1) and per unit
+//! time O(N).
 //!
 //! **Lees–Edwards.** Across the sheared y faces the neighbour's image is shifted in x by the
 //! moving offset and moves with ±γ̇ L_y relative to the sphere. The prediction for such a
