@@ -129,9 +129,10 @@ impl Particles {
         (0..self.len()).filter(|&i| !self.fixed[i])
     }
 
-    /// Whether any sphere is frozen.
+    /// Whether any sphere is frozen. The soft engine's loops are compiled twice, and a
+    /// system without frozen spheres runs the copy with no test per sphere or pair.
     pub fn has_fixed(&self) -> bool {
-        self.fixed.iter().any(|&f| f)
+        self.fixed.contains(&true)
     }
 
     /// Translational kinetic energy Σ m v²/2 of the free spheres.

@@ -182,6 +182,16 @@ impl SoftEngine {
     /// free of bounds checks and closure calls. Frozen spheres are skipped: they neither
     /// kick nor drift.
     fn kick_and_drift(&mut self, dt: f64) -> (f64, f64) {
+        if self.particles.has_fixed() {
+            self.kick_and_drift_with::<true>(dt)
+        } else {
+            self.kick_and_drift_with::<false>(dt)
+        }
+    }
+
+    /// [`SoftEngine::kick_and_drift`], with the test for frozen spheres compiled in only
+    /// when `FROZEN` (the system has some).
+    fn kick_and_drift_with<const FROZEN: bool>(&mut self, dt: f64) -> (f64, f64) {
         let h = 0.5 * dt;
         let wrapping = self.domain.wrapping();
         let (rate, y_c) = (self.domain.shear_rate(), self.domain.centre().y);
@@ -207,7 +217,7 @@ impl SoftEngine {
                     let (mass, inertia, fixed) = (&mass[..n], &inertia[..n], &fixed[..n]);
                     let (mut most, mut most_y) = (0.0f64, 0.0f64);
                     for k in 0..n {
-                        if fixed[k] {
+                        if FROZEN && fixed[k] {
                             // Frozen: glued where it was given, with the velocity and spin
                             // it was given.
                             continue;
@@ -371,7 +381,7 @@ impl SoftEngine {
         (0..self.list.len())
             .filter(|&k| {
                 let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
-                forces::pair_kinematics(&self.particles, &images, a, b, 0.0).is_some()
+                forces::pair_kinematics::<true>(&self.particles, &images, a, b, 0.0).is_some()
             })
             .count()
     }
@@ -382,7 +392,8 @@ impl SoftEngine {
         (0..self.list.len())
             .filter_map(|k| {
                 let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
-                let (kin, _, _) = forces::pair_kinematics(&self.particles, &images, a, b, 0.0)?;
+                let (kin, _, _) =
+                    forces::pair_kinematics::<true>(&self.particles, &images, a, b, 0.0)?;
                 Some(PairContact {
                     a,
                     b,
@@ -481,7 +492,7 @@ impl SoftEngine {
             .into_par_iter()
             .map(|k| {
                 let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
-                match forces::pair_kinematics(p, &images, a, b, 0.0) {
+                match forces::pair_kinematics::<true>(p, &images, a, b, 0.0) {
                     None => (0.0, 0.0),
                     Some((kin, _, _)) => {
                         let law = self.laws.get(p.material[a], p.material[b]);

@@ -37,9 +37,11 @@ pub struct ContactSlot {
     pub torque_b: DVec3,
 }
 
-/// Geometry and kinematics of a pair (a, b) at the current state, or `None` when apart.
+/// Geometry and kinematics of a pair (a, b) at the current state, or `None` when apart
+/// (or both frozen). `FROZEN` false promises that neither sphere is frozen, and leaves the
+/// test out.
 #[inline(always)]
-pub fn pair_kinematics(
+pub fn pair_kinematics<const FROZEN: bool>(
     p: &Particles,
     images: &Images,
     a: usize,
@@ -59,7 +61,7 @@ pub fn pair_kinematics(
     let v_rel =
         p.vel[b] + sep.image_velocity - p.vel[a] - (la * p.omega[a] + lb * p.omega[b]).cross(n);
     let vn = v_rel.dot(n);
-    let mass = reduced_mass(p, a, b)?;
+    let mass = reduced_mass::<FROZEN>(p, a, b)?;
     Some((
         ContactKinematics {
             overlap: sum - d,
@@ -80,8 +82,11 @@ pub fn pair_kinematics(
 /// mass, so against it m* is the free partner's mass (as against a wall,
 /// docs/conventions.md §1). Two frozen spheres exert no force on each other: `None`.
 #[inline(always)]
-fn reduced_mass(p: &Particles, a: usize, b: usize) -> Option<f64> {
+fn reduced_mass<const FROZEN: bool>(p: &Particles, a: usize, b: usize) -> Option<f64> {
     let (ma, mb) = (p.mass[a], p.mass[b]);
+    if !FROZEN {
+        return Some(ma * mb / (ma + mb));
+    }
     match (p.fixed[a], p.fixed[b]) {
         (false, false) => Some(ma * mb / (ma + mb)),
         (true, false) => Some(mb),
@@ -97,6 +102,25 @@ fn reduced_mass(p: &Particles, a: usize, b: usize) -> Option<f64> {
 /// pass then writes nothing.
 #[allow(clippy::too_many_arguments)]
 pub fn pair_forces(
+    p: &Particles,
+    domain: &Domain,
+    laws: &PairTable,
+    list: &VerletList,
+    dt: f64,
+    history: &mut [ContactHistory],
+    slots: &mut [ContactSlot],
+    active: &mut [bool],
+) {
+    if p.has_fixed() {
+        pair_forces_with::<true>(p, domain, laws, list, dt, history, slots, active);
+    } else {
+        pair_forces_with::<false>(p, domain, laws, list, dt, history, slots, active);
+    }
+}
+
+/// [`pair_forces`], with the frozen-sphere tests compiled in only when `FROZEN`.
+#[allow(clippy::too_many_arguments)]
+fn pair_forces_with<const FROZEN: bool>(
     p: &Particles,
     domain: &Domain,
     laws: &PairTable,
@@ -122,7 +146,7 @@ pub fn pair_forces(
                 .zip(active.iter_mut().zip(pairs))
             {
                 let (a, b) = (a as usize, b as usize);
-                match pair_kinematics(p, &images, a, b, dt) {
+                match pair_kinematics::<FROZEN>(p, &images, a, b, dt) {
                     None => {
                         if *act {
                             *hist = ContactHistory::default();
@@ -248,6 +272,23 @@ pub fn gather_and_kick(
     wall_slots: &[ContactSlot],
     h: f64,
 ) {
+    if p.has_fixed() {
+        gather_and_kick_with::<true>(p, domain, list, pair_slots, active, wall_slots, h);
+    } else {
+        gather_and_kick_with::<false>(p, domain, list, pair_slots, active, wall_slots, h);
+    }
+}
+
+/// [`gather_and_kick`], with the frozen-sphere test compiled in only when `FROZEN`.
+fn gather_and_kick_with<const FROZEN: bool>(
+    p: &mut Particles,
+    domain: &Domain,
+    list: &VerletList,
+    pair_slots: &[ContactSlot],
+    active: &[bool],
+    wall_slots: &[ContactSlot],
+    h: f64,
+) {
     let nw = domain.walls.len();
     let g = domain.gravity;
     let c = PARTICLES_PER_TASK;
@@ -297,7 +338,7 @@ pub fn gather_and_kick(
                     }
                     force[k] = fi;
                     torque[k] = ti;
-                    if h != 0.0 && !fixed[k] {
+                    if h != 0.0 && !(FROZEN && fixed[k]) {
                         vel[k] += fi * (h / mass[k]);
                         omega[k] += ti * (h / inertia[k]);
                     }
