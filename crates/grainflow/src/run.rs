@@ -11,10 +11,12 @@
 //! Files in OUT/ (all written atomically): `summary.json`, `thermo.csv`, `checkpoint.bin`,
 //! `snapshots.pvd` + `snapshot.*.vtu` + `box.vtu` (ParaView; sheared, also `box.pvd` +
 //! `box.*.vtu`, the moving cell), `dump.*.lammpstrj` (OVITO), `contacts.*.lammpstrj` (the contact network),
+//! `final.data` (the state at the end as a LAMMPS data file),
 //! `profile.csv` + `profile.png` with `[output.profile]` (its frames are kept in memory
 //! only: a resumed run averages the frames taken since it resumed).
 
 use crate::error::{Error, Result};
+use crate::io::lammps_data::{write_lammps_data, FINAL_DATA_FILE};
 use crate::io::vtk::PvdCollection;
 use crate::io::{checkpoint, contact_dump, dump, numbered_file_name, profile, summary, vtk};
 use crate::measure::network::{contact_counts, contact_records};
@@ -195,6 +197,7 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let dt = built.run.timestep;
     let settings = built.output.clone();
+    let materials = built.materials.clone();
     let mut outputs = Outputs {
         dir: out,
         settings: &settings,
@@ -295,6 +298,14 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
     if !(finished_before && out.join("summary.json").exists()) {
         outputs.checkpoint(&state)?;
         summary::write_json(&out.join("summary.json"), &summary)?;
+        let e = state.simulation.engine();
+        write_lammps_data(
+            &out.join(FINAL_DATA_FILE),
+            e.particles(),
+            e.domain(),
+            &materials,
+            e.time(),
+        )?;
         if let Some(series) = &outputs.profiles {
             profile::write_profile_csv(&out.join("profile.csv"), series)?;
             profile::write_profile_png(&out.join("profile.png"), series)?;

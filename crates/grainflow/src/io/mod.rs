@@ -12,6 +12,7 @@
 //! | `snapshot.*.vtu`, `snapshots.pvd`, `box.vtu` | [`vtk`] | ParaView |
 //! | `dump.*.lammpstrj` | [`dump`] | OVITO (wildcard sequence) |
 //! | `contacts.*.lammpstrj` | [`contact_dump`] | OVITO, scripts (LAMMPS local dump) |
+//! | `final.data` | [`lammps_data`] | LAMMPS `read_data` (atom_style sphere), grainflow |
 //! | `checkpoint.bin` | [`checkpoint`] | `grainflow` itself |
 //! | `profile.csv`, `profile.png` | [`profile`] | pandas, people |
 //! | `*.png` | [`plot`] | people |
@@ -22,7 +23,9 @@ pub mod checkpoint;
 #[cfg(test)]
 mod checkpoint_layout;
 pub mod contact_dump;
+pub mod csv_particles;
 pub mod dump;
+pub mod lammps_data;
 mod naming;
 pub(crate) mod number;
 pub mod plot;

@@ -11,10 +11,11 @@
 //! parameters do (as long as the spheres placed before it stay the same).
 
 use super::diameter::DiameterSampler;
+use super::given::{self, GivenSphere, Origin};
 use super::grid::OverlapGrid;
 use super::insert::{insert_random, InsertFailure, TRIES_PER_SPHERE};
 use super::lattice::Lattice;
-use super::schema::{EngineKind, ParticleSetSpec, Region, ScenarioSpec, SphereSpec};
+use super::schema::{EngineKind, ParticleSetSpec, Region, ScenarioSpec};
 use super::settings::{OutputSettings, RunSettings};
 use super::validate::vector;
 use super::velocity::VelocitySpec;
@@ -29,6 +30,7 @@ use crate::soft::SoftSettings;
 use glam::DVec3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use std::path::Path;
 
 /// Everything a run starts from.
 #[derive(Clone, Debug)]
@@ -65,18 +67,22 @@ pub enum EngineSetup {
 }
 
 /// A particle set checked and ready to place.
-enum Placement<'a> {
+enum Placement {
     Lattice(Lattice, f64),
     Random(Region, u64, DiameterSampler),
-    List(&'a [SphereSpec]),
+    Given(Vec<GivenSphere>, Origin),
 }
 
 struct Set<'a> {
     key: String,
+    /// The material of a lattice or random set (a given sphere names its own).
     material: u16,
     fixed: bool,
-    placement: Placement<'a>,
+    placement: Placement,
     velocity: Option<&'a VelocitySpec>,
+    /// Whether the shear's streaming profile is added to the velocities: not for spheres
+    /// read from a file, whose velocities are the lab-frame ones a run wrote.
+    streaming: bool,
 }
 
 fn rng(seed: u64, stream: u64) -> ChaCha8Rng {
@@ -90,9 +96,11 @@ fn resolve<'a>(
     spec: &'a ParticleSetSpec,
     materials: &[Material],
     domain: &Domain,
+    base: &Path,
 ) -> Result<Set<'a>, InvalidParameter> {
     let key = format!("particles[{i}]");
     let sub = |k: &str| format!("{key}.{k}");
+    let index = |name: &str| laws::material_index(materials, &sub("material"), name);
     let (material, placement, velocity, fixed) = match spec {
         ParticleSetSpec::Lattice {
             lattice,
@@ -157,7 +165,7 @@ fn resolve<'a>(
                 ));
             }
             (
-                material,
+                index(material)?,
                 Placement::Lattice(fitted, d),
                 Some(velocity),
                 *fixed,
@@ -178,7 +186,7 @@ fn resolve<'a>(
             let sampler = diameter.sampler().map_err(|e| e.within(&sub("diameter")))?;
             let region = validate::region(&key, *region, domain)?;
             (
-                material,
+                index(material)?,
                 Placement::Random(region, *count, sampler),
                 Some(velocity),
                 *fixed,
@@ -189,38 +197,41 @@ fn resolve<'a>(
             spheres,
             fixed,
         } => {
-            if spheres.is_empty() {
-                return Err(InvalidParameter::new(
-                    sub("spheres"),
-                    "[]",
-                    "must list at least one sphere",
-                ));
-            }
-            for (j, s) in spheres.iter().enumerate() {
-                let k = sub(&format!("spheres[{j}]"));
-                check_range(&format!("{k}.diameter"), s.diameter, Range::Positive)?;
-                for (name, v) in [("vel", s.vel), ("omega", s.omega)] {
-                    if !v.is_finite() {
-                        return Err(InvalidParameter::new(
-                            format!("{k}.{name}"),
-                            vector(v),
-                            "must be finite",
-                        ));
-                    }
-                }
-            }
-            (material, Placement::List(spheres), None, *fixed)
+            let material = index(material)?;
+            let spheres = given::from_list(&key, spheres, material)?;
+            (
+                material,
+                Placement::Given(spheres, Origin::List),
+                None,
+                *fixed,
+            )
+        }
+        ParticleSetSpec::LammpsData { file, types, fixed } => {
+            let spheres = given::from_lammps_data(&key, base, file, types, materials)?;
+            let origin = Origin::File(file.clone());
+            (0, Placement::Given(spheres, origin), None, *fixed)
+        }
+        ParticleSetSpec::Csv {
+            file,
+            material,
+            fixed,
+        } => {
+            let spheres = given::from_csv(&key, base, file, material.as_deref(), materials)?;
+            let origin = Origin::File(file.clone());
+            (0, Placement::Given(spheres, origin), None, *fixed)
         }
     };
     if let Some(v) = velocity {
         v.validate().map_err(|e| e.within(&sub("velocity")))?;
     }
+    let streaming = !matches!(&placement, Placement::Given(_, Origin::File(_)));
     Ok(Set {
-        material: laws::material_index(materials, &sub("material"), material)?,
+        material,
         key,
         fixed,
         placement,
         velocity,
+        streaming,
     })
 }
 
@@ -245,17 +256,18 @@ impl Set<'_> {
         &self,
         i: usize,
         seed: u64,
-        density: f64,
+        materials: &[Material],
         t: &mut Target,
     ) -> Result<(), InvalidParameter> {
         let start = t.particles.len();
+        let density = materials[self.material as usize].density;
         match &self.placement {
             Placement::Lattice(lattice, d) => self.place_lattice(lattice, 0.5 * d, density, t)?,
             Placement::Random(region, count, sampler) => {
                 let mut rng = rng(seed, 2 * i as u64);
                 self.place_random(region, *count, sampler, &mut rng, density, t)?
             }
-            Placement::List(spheres) => self.place_list(spheres, density, t)?,
+            Placement::Given(spheres, origin) => self.place_given(spheres, origin, materials, t)?,
         }
         if let Some(spec) = self.velocity {
             let mut rng = rng(seed, 2 * i as u64 + 1);
@@ -263,6 +275,11 @@ impl Set<'_> {
             t.particles.vel[start..].copy_from_slice(&v);
         }
         t.particles.fixed[start..].fill(self.fixed);
+        if self.streaming && t.domain.lees_edwards.is_some() && !self.fixed {
+            for i in start..t.particles.len() {
+                t.particles.vel[i] += t.domain.streaming_velocity(t.particles.pos[i]);
+            }
+        }
         Ok(())
     }
 
@@ -326,37 +343,57 @@ impl Set<'_> {
         Ok(())
     }
 
-    fn place_list(
+    fn place_given(
         &self,
-        spheres: &[SphereSpec],
-        density: f64,
+        spheres: &[GivenSphere],
+        origin: &Origin,
+        materials: &[Material],
         t: &mut Target,
     ) -> Result<(), InvalidParameter> {
         let domain = t.domain;
-        for (j, s) in spheres.iter().enumerate() {
-            let k = format!("{}.spheres[{j}]", self.key);
-            let r = 0.5 * s.diameter;
-            let inside = (0..3).all(|a| s.pos[a] >= domain.lo[a] && s.pos[a] <= domain.hi[a]);
+        let l = domain.lengths();
+        // A file's sphere may lie up to a period outside along a periodic axis.
+        let slack = |a: usize| {
+            if origin.wraps() && domain.periodic[a] {
+                l[a]
+            } else {
+                0.0
+            }
+        };
+        for s in spheres {
+            let fail = |value: String, allowed: String| {
+                origin.error(&self.key, s.at, "pos", value, allowed)
+            };
+            let inside = (0..3).all(|a| {
+                s.pos[a] >= domain.lo[a] - slack(a) && s.pos[a] <= domain.hi[a] + slack(a)
+            });
             if !inside || !s.pos.is_finite() {
-                return Err(InvalidParameter::new(
-                    format!("{k}.pos"),
+                let within = if origin.wraps() {
+                    " (on a periodic axis, within one period of it)"
+                } else {
+                    ""
+                };
+                return Err(fail(
                     vector(s.pos),
                     format!(
-                        "must lie inside the box lo = {}, hi = {}",
+                        "must lie inside the box lo = {}, hi = {}{within}",
                         vector(domain.lo),
                         vector(domain.hi)
                     ),
                 ));
             }
-            validate::inside_walls(&format!("{k}.pos"), domain, s.pos, r)?;
-            if t.grid.overlaps(domain, s.pos, r) {
-                return Err(overlap(&format!("{k}.pos"), s.pos));
-            }
-            t.grid.insert(s.pos, r);
             let mut x = s.pos;
             let mut v = s.vel;
             domain.wrap(&mut x, &mut v);
-            t.particles.push(x, v, r, density, self.material);
+            validate::inside_walls("", domain, x, s.radius)
+                .map_err(|e| fail(e.value, e.allowed))?;
+            if t.grid.overlaps(domain, x, s.radius) {
+                let e = overlap("", s.pos);
+                return Err(fail(e.value, e.allowed));
+            }
+            t.grid.insert(x, s.radius);
+            let density = materials[usize::from(s.material)].density;
+            t.particles.push(x, v, s.radius, density, s.material);
             *t.particles.omega.last_mut().expect("just pushed") = s.omega;
         }
         Ok(())
@@ -368,12 +405,13 @@ fn nominal_diameter(set: &Set) -> f64 {
     match &set.placement {
         Placement::Lattice(_, d) => *d,
         Placement::Random(_, _, sampler) => sampler.nominal_max(),
-        Placement::List(spheres) => spheres.iter().map(|s| s.diameter).fold(0.0, f64::max),
+        Placement::Given(spheres, _) => spheres.iter().map(|s| 2.0 * s.radius).fold(0.0, f64::max),
     }
 }
 
-/// Builds the initial state; error keys are full paths.
-pub fn build(spec: &ScenarioSpec) -> Result<Built, InvalidParameter> {
+/// Builds the initial state, reading particle files relative to `base`; error keys are
+/// full paths.
+pub fn build(spec: &ScenarioSpec, base: &Path) -> Result<Built, InvalidParameter> {
     validate::check_materials(&spec.materials)?;
     let materials = spec.materials.clone();
     let laws = match spec.run.engine {
@@ -393,7 +431,7 @@ pub fn build(spec: &ScenarioSpec) -> Result<Built, InvalidParameter> {
         .particles
         .iter()
         .enumerate()
-        .map(|(i, s)| resolve(i, s, &materials, &domain))
+        .map(|(i, s)| resolve(i, s, &materials, &domain, base))
         .collect::<Result<Vec<_>, _>>()?;
     if let (EngineKind::Hard, Some(set)) = (spec.run.engine, sets.iter().find(|s| s.fixed)) {
         return Err(InvalidParameter::new(
@@ -412,15 +450,7 @@ pub fn build(spec: &ScenarioSpec) -> Result<Built, InvalidParameter> {
         particles: &mut particles,
     };
     for (i, set) in sets.iter().enumerate() {
-        let density = materials[set.material as usize].density;
-        set.place(i, spec.run.seed, density, &mut target)?;
-    }
-    if domain.lees_edwards.is_some() {
-        for i in 0..particles.len() {
-            if !particles.fixed[i] {
-                particles.vel[i] += domain.streaming_velocity(particles.pos[i]);
-            }
-        }
+        set.place(i, spec.run.seed, &materials, &mut target)?;
     }
     let max_diameter = 2.0 * particles.max_radius();
     if let Some(laws) = &laws {

@@ -40,6 +40,7 @@
 
 mod build;
 mod diameter;
+mod given;
 mod grid;
 mod insert;
 mod lattice;
@@ -101,9 +102,11 @@ impl Scenario {
         })
     }
 
-    /// Checks every value and builds the initial state.
+    /// Checks every value and builds the initial state; particle files are read
+    /// relative to the directory of [`Scenario::path`].
     pub fn build(&self) -> Result<Built> {
-        let mut built = build::build(&self.spec).map_err(|invalid| Error::Invalid {
+        let base = self.path.parent().unwrap_or(Path::new(""));
+        let mut built = build::build(&self.spec, base).map_err(|invalid| Error::Invalid {
             path: self.path.clone(),
             invalid,
         })?;

@@ -295,6 +295,28 @@ pub enum ParticleSetSpec {
         #[serde(default)]
         fixed: bool,
     },
+    /// Spheres read from a LAMMPS data file of `atom_style sphere` (`io::lammps_data`);
+    /// velocities are taken as they are, without the shear's streaming profile.
+    LammpsData {
+        /// The data file, relative to the scenario file.
+        file: String,
+        /// Material names of the atom types: type 1 is `types[0]`, and so on.
+        types: Vec<String>,
+        /// Frozen spheres (soft engine only): glued where given, of infinite mass.
+        #[serde(default)]
+        fixed: bool,
+    },
+    /// Spheres read from a CSV table (`io::csv_particles`); velocities are taken as
+    /// they are, without the shear's streaming profile.
+    Csv {
+        /// The CSV file, relative to the scenario file.
+        file: String,
+        /// Material name of every sphere; exclusive with a `material` column.
+        material: Option<String>,
+        /// Frozen spheres (soft engine only): glued where given, of infinite mass.
+        #[serde(default)]
+        fixed: bool,
+    },
 }
 
 /// One sphere of a `kind = "list"` set.
