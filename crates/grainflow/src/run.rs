@@ -8,7 +8,8 @@
 //! the checkpoint, so `grainflow run SCENARIO --resume OUT` picks up exactly where the last
 //! checkpoint left off and reaches the same state, bit for bit, as a straight run.
 //!
-//! Files in OUT/ (all written atomically): `summary.json`, `thermo.csv`, `checkpoint.bin`,
+//! Files in OUT/ (all written atomically): `summary.json`, `thermo.csv` with its sidecar
+//! `thermo.columns.csv` (each column's dimension), `checkpoint.bin`,
 //! `snapshots.pvd` + `snapshot.*.vtu` + `box.vtu` (ParaView; sheared, also `box.pvd` +
 //! `box.*.vtu`, the moving cell), `dump.*.lammpstrj` (OVITO), `contacts.*.lammpstrj` (the contact network),
 //! `final.data` (the state at the end as a LAMMPS data file),
@@ -16,6 +17,7 @@
 //! only: a resumed run averages the frames taken since it resumed).
 
 use crate::error::{Error, Result};
+use crate::io::atomic::write_atomic;
 use crate::io::lammps_data::{write_lammps_data, FINAL_DATA_FILE};
 use crate::io::vtk::PvdCollection;
 use crate::io::{checkpoint, contact_dump, dump, numbered_file_name, profile, summary, vtk};
@@ -79,6 +81,9 @@ pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
 /// Name of the thermo table in the output directory.
 pub const THERMO_FILE: &str = "thermo.csv";
 
+/// Name of the sidecar naming each thermo column's dimension and meaning.
+pub const THERMO_COLUMNS_FILE: &str = "thermo.columns.csv";
+
 /// Wall seconds between rewrites of thermo.csv during a run (it is always written with a
 /// checkpoint and at the end). Rewriting it at every row made small, finely sampled runs
 /// quadratic in their row count.
@@ -94,6 +99,7 @@ struct Outputs<'a> {
     profiles: Option<ProfileSeries>,
     fingerprint: u64,
     thermo_written: Instant,
+    thermo_columns_written: bool,
     checkpoint_written: Instant,
 }
 
@@ -185,9 +191,16 @@ impl Outputs<'_> {
         every > 0.0 && self.checkpoint_written.elapsed().as_secs_f64() >= every
     }
 
+    /// Writes thermo.csv, and its sidecar thermo.columns.csv the first time.
     fn thermo(&mut self, state: &RunState) -> Result<()> {
         self.thermo_written = Instant::now();
-        state.simulation.thermo().write(&self.dir.join(THERMO_FILE))
+        let table = state.simulation.thermo();
+        if !self.thermo_columns_written && !table.columns.is_empty() {
+            let path = self.dir.join(THERMO_COLUMNS_FILE);
+            write_atomic(&path, table.columns_csv().as_bytes())?;
+            self.thermo_columns_written = true;
+        }
+        table.write(&self.dir.join(THERMO_FILE))
     }
 }
 
@@ -207,6 +220,7 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
         profiles: None,
         fingerprint,
         thermo_written: Instant::now(),
+        thermo_columns_written: false,
         checkpoint_written: Instant::now(),
     };
     let end_time = built.run.end_time();

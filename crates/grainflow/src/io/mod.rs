@@ -8,6 +8,7 @@
 //! | file | module | reader |
 //! |---|---|---|
 //! | `thermo.csv` | [`thermo`] | pandas, gnuplot, spreadsheets |
+//! | `thermo.columns.csv` | [`thermo`], [`units`] | people, scripts (each column's dimension) |
 //! | `summary.json` | [`summary`] | any JSON reader |
 //! | `snapshot.*.vtu`, `snapshots.pvd`, `box.vtu` | [`vtk`] | ParaView |
 //! | `dump.*.lammpstrj` | [`dump`] | OVITO (wildcard sequence) |
@@ -32,6 +33,7 @@ pub mod plot;
 pub mod profile;
 pub mod summary;
 pub mod thermo;
+pub mod units;
 pub mod vtk;
 
 pub use atomic::{write_atomic, write_atomic_durable_with, write_atomic_with};

@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::Result;
 use crate::io::atomic::write_atomic;
 use crate::io::number::Exact;
+use crate::io::units::thermo_column;
 
 /// Rows of named scalars with a fixed set of columns.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -70,5 +71,24 @@ impl ThermoTable {
     /// Writes [`ThermoTable::to_csv`] to `path` atomically.
     pub fn write(&self, path: &Path) -> Result<()> {
         write_atomic(path, self.to_csv().as_bytes())
+    }
+
+    /// The sidecar `thermo.columns.csv`: a header `column,dimension,description`, then one
+    /// line per column of the table, in order, from [`crate::io::units`] (a column nobody
+    /// described gets empty fields; the tests see that none does). Descriptions are
+    /// quoted, as they may hold commas.
+    pub fn columns_csv(&self) -> String {
+        let mut text = String::from("column,dimension,description\n");
+        for name in &self.columns {
+            let (dimension, description) =
+                thermo_column(name).map_or(("", ""), |q| (q.dimension, q.description));
+            writeln!(
+                text,
+                "{name},{dimension},\"{}\"",
+                description.replace('"', "\"\"")
+            )
+            .expect("writing to a String cannot fail");
+        }
+        text
     }
 }

@@ -5,10 +5,12 @@
 //! solid fraction of the whole box and of the region the spheres occupy), the measurements over the steady part
 //! ([`crate::measure::series::Measured`]: steady state, pressure tensor with standard
 //! errors, temperatures, coordination number or collision frequency, `stress_star` when
-//! sheared), the `until_steady` outcome, and the engine's last thermo columns (`final`).
+//! sheared), the `until_steady` outcome, the engine's last thermo columns (`final`), and
+//! the dimension of every numeric key (`units`).
 
 use super::Simulation;
 use crate::engine::EngineReport;
+use crate::io::units::summary_units;
 use crate::measure::series::Measured;
 use crate::measure::structure::bulk_solid_fraction;
 use serde::ser::SerializeMap;
@@ -94,6 +96,8 @@ pub struct Summary {
     /// sample.
     #[serde(rename = "final")]
     pub last: BTreeMap<String, f64>,
+    /// The dimension of each numeric key above ([`crate::io::units::summary_units`]).
+    pub units: serde_json::Map<String, serde_json::Value>,
 }
 
 impl Summary {
@@ -102,7 +106,7 @@ impl Summary {
         let e = sim.engine();
         let (p, domain) = (e.particles(), e.domain());
         let schedule = sim.schedule();
-        Summary {
+        let mut summary = Summary {
             engine: e.name(),
             particles: p.len(),
             simulated_time: e.time(),
@@ -134,7 +138,10 @@ impl Summary {
                 )
                 .map(|(k, v)| (k.to_string(), v))
                 .collect(),
-        }
+            units: serde_json::Map::new(),
+        };
+        summary.units = summary_units(&summary.to_json());
+        summary
     }
 
     /// The summary as a JSON value (the form `summary.json` holds).
