@@ -83,6 +83,9 @@ struct Set<'a> {
     /// Whether the shear's streaming profile is added to the velocities: not for spheres
     /// read from a file, whose velocities are the lab-frame ones a run wrote.
     streaming: bool,
+    /// Whether a sphere overlapping one placed before it is refused (all but file sets
+    /// with `allow_overlaps = true`).
+    refuse_overlaps: bool,
 }
 
 fn rng(seed: u64, stream: u64) -> ChaCha8Rng {
@@ -101,6 +104,7 @@ fn resolve<'a>(
     let key = format!("particles[{i}]");
     let sub = |k: &str| format!("{key}.{k}");
     let index = |name: &str| laws::material_index(materials, &sub("material"), name);
+    let mut refuse_overlaps = true;
     let (material, placement, velocity, fixed) = match spec {
         ParticleSetSpec::Lattice {
             lattice,
@@ -206,7 +210,13 @@ fn resolve<'a>(
                 *fixed,
             )
         }
-        ParticleSetSpec::LammpsData { file, types, fixed } => {
+        ParticleSetSpec::LammpsData {
+            file,
+            types,
+            fixed,
+            allow_overlaps,
+        } => {
+            refuse_overlaps = !allow_overlaps;
             let spheres = given::from_lammps_data(&key, base, file, types, materials)?;
             let origin = Origin::File(file.clone());
             (0, Placement::Given(spheres, origin), None, *fixed)
@@ -215,7 +225,9 @@ fn resolve<'a>(
             file,
             material,
             fixed,
+            allow_overlaps,
         } => {
+            refuse_overlaps = !allow_overlaps;
             let spheres = given::from_csv(&key, base, file, material.as_deref(), materials)?;
             let origin = Origin::File(file.clone());
             (0, Placement::Given(spheres, origin), None, *fixed)
@@ -232,6 +244,7 @@ fn resolve<'a>(
         placement,
         velocity,
         streaming,
+        refuse_overlaps,
     })
 }
 
@@ -387,7 +400,7 @@ impl Set<'_> {
             domain.wrap(&mut x, &mut v);
             validate::inside_walls("", domain, x, s.radius)
                 .map_err(|e| fail(e.value, e.allowed))?;
-            if t.grid.overlaps(domain, x, s.radius) {
+            if self.refuse_overlaps && t.grid.overlaps(domain, x, s.radius) {
                 let e = overlap("", s.pos);
                 return Err(fail(e.value, e.allowed));
             }

@@ -305,6 +305,9 @@ pub enum ParticleSetSpec {
         /// Frozen spheres (soft engine only): glued where given, of infinite mass.
         #[serde(default)]
         fixed: bool,
+        /// Accept spheres that overlap (a soft run's state, whose contacts overlap).
+        #[serde(default)]
+        allow_overlaps: bool,
     },
     /// Spheres read from a CSV table (`io::csv_particles`); velocities are taken as
     /// they are, without the shear's streaming profile.
@@ -316,6 +319,9 @@ pub enum ParticleSetSpec {
         /// Frozen spheres (soft engine only): glued where given, of infinite mass.
         #[serde(default)]
         fixed: bool,
+        /// Accept spheres that overlap (a soft run's state, whose contacts overlap).
+        #[serde(default)]
+        allow_overlaps: bool,
     },
 }
 
