@@ -2,7 +2,8 @@
 //! silent mixing of two scenarios' files.
 //!
 //! A run owns the files it writes: `snapshot.*.vtu`, `dump.*`, `thermo.csv`,
-//! `summary.json`, `checkpoint.bin`, `box.vtu`, `snapshots.pvd`, `scenario.toml` (and the
+//! `thermo.columns.csv`, `summary.json`, `checkpoint.bin`, `final.data`, `box.vtu`,
+//! `snapshots.pvd`, `scenario.toml` (and the
 //! atomic writes' `.NAME.tmp-*`). A fresh run into a directory that holds the run of the
 //! same scenario (the checkpoint's fingerprint matches) removes those files first, so old
 //! frames never sit beside new ones; a directory holding another scenario's run, or any
@@ -10,7 +11,8 @@
 //! rest.
 
 use grainflow::io::checkpoint::read_fingerprint;
-use grainflow::run::CHECKPOINT_FILE;
+use grainflow::io::lammps_data::FINAL_DATA_FILE;
+use grainflow::run::{CHECKPOINT_FILE, THERMO_COLUMNS_FILE};
 use std::fs::OpenOptions;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -28,7 +30,9 @@ pub fn owned(name: &str) -> bool {
             | "box.vtu"
             | "snapshots.pvd"
             | "scenario.toml"
-    ) || (name.starts_with("snapshot.") && name.ends_with(".vtu"))
+    ) || name == THERMO_COLUMNS_FILE
+        || name == FINAL_DATA_FILE
+        || (name.starts_with("snapshot.") && name.ends_with(".vtu"))
         || name.starts_with("dump.")
         || (name.starts_with('.') && name.contains(".tmp-"))
 }
