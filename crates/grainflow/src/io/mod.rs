@@ -8,10 +8,12 @@
 //! | file | module | reader |
 //! |---|---|---|
 //! | `thermo.csv` | [`thermo`] | pandas, gnuplot, spreadsheets |
+//! | `thermo.columns.csv` | [`thermo`], [`units`] | people, scripts (each column's dimension) |
 //! | `summary.json` | [`summary`] | any JSON reader |
 //! | `snapshot.*.vtu`, `snapshots.pvd`, `box.vtu` | [`vtk`] | ParaView |
 //! | `dump.*.lammpstrj` | [`dump`] | OVITO (wildcard sequence) |
 //! | `contacts.*.lammpstrj` | [`contact_dump`] | OVITO, scripts (LAMMPS local dump) |
+//! | `final.data` | [`lammps_data`] | LAMMPS `read_data` (atom_style sphere), grainflow |
 //! | `checkpoint.bin` | [`checkpoint`] | `grainflow` itself |
 //! | `profile.csv`, `profile.png` | [`profile`] | pandas, people |
 //! | `*.png` | [`plot`] | people |
@@ -22,13 +24,16 @@ pub mod checkpoint;
 #[cfg(test)]
 mod checkpoint_layout;
 pub mod contact_dump;
+pub mod csv_particles;
 pub mod dump;
+pub mod lammps_data;
 mod naming;
 pub(crate) mod number;
 pub mod plot;
 pub mod profile;
 pub mod summary;
 pub mod thermo;
+pub mod units;
 pub mod vtk;
 
 pub use atomic::{write_atomic, write_atomic_durable_with, write_atomic_with};
