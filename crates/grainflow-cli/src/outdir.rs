@@ -28,12 +28,17 @@ pub fn owned(name: &str) -> bool {
             | "summary.json"
             | "checkpoint.bin"
             | "box.vtu"
+            | "box.pvd"
             | "snapshots.pvd"
             | "scenario.toml"
+            | "profile.csv"
+            | "profile.png"
     ) || name == THERMO_COLUMNS_FILE
         || name == FINAL_DATA_FILE
         || (name.starts_with("snapshot.") && name.ends_with(".vtu"))
+        || (name.starts_with("box.") && name.ends_with(".vtu"))
         || name.starts_with("dump.")
+        || name.starts_with("contacts.")
         || (name.starts_with('.') && name.contains(".tmp-"))
 }
 

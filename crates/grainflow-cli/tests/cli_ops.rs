@@ -219,6 +219,28 @@ fn an_output_directory_of_another_run_is_refused_unless_forced() {
 }
 
 #[test]
+fn a_run_with_every_output_reruns_into_its_own_directory() {
+    // Sheared (box outlines), with a profile and the contact network: each file it writes
+    // must count as its own, or the second run is refused as "another run's".
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example("simple-shear.toml"))
+        .unwrap()
+        .replace("time = 5.0 ", "time = 0.02")
+        .replace("snapshot_interval = 0.25", "snapshot_interval = 0.01\nformats = [\"vtk\", \"dump\", \"contacts\"]\n\n[output.profile]\naxis = \"y\"\nbins = 4");
+    assert!(text.contains("time = 0.02") && text.contains("[output.profile]"));
+    std::fs::write(dir.path().join("shear.toml"), text).unwrap();
+    for run in 0..2 {
+        let out = grainflow(&["run", "shear.toml", "-o", "d", "-q"], dir.path());
+        assert!(out.status.success(), "run {run}: {}", stderr(&out));
+    }
+    for name in ["profile.csv", "box.pvd", "final.data"] {
+        assert!(dir.path().join("d").join(name).exists(), "{name}");
+    }
+    let contacts = count_files(&dir.path().join("d"), |n| n.starts_with("contacts."));
+    assert!(contacts > 0, "no contact dumps");
+}
+
+#[test]
 fn an_output_directory_is_locked_by_a_live_run_and_a_stale_lock_is_taken_over() {
     let dir = tempfile::tempdir().unwrap();
     let head_on = &head_on();
