@@ -1,4 +1,4 @@
-//! The simulation box: periodic axes, walls ([`crate::boundary`]), gravity and Lees–Edwards
+//! The simulation box: periodic axes, walls and meshes ([`crate::boundary`]), gravity and Lees–Edwards
 //! shear.
 //!
 //! The boundary condition is a value handed to whoever needs distances (after jax-md's
@@ -10,7 +10,7 @@
 //! +γ̇ L_y; a sphere leaving through the top face re-enters at the bottom with x reduced by
 //! the offset and v_x reduced by γ̇ L_y.
 
-use crate::boundary::{Plane, Wall};
+use crate::boundary::{Mesh, Plane, Wall};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -131,13 +131,15 @@ pub struct Domain {
     /// Walls: [`Domain::new`] puts a [`Plane`] on both faces of every non-periodic axis; a
     /// scenario's `[[walls]]` follow.
     pub walls: Vec<Wall>,
+    /// Triangle-mesh walls (soft engine only), after `walls` in the loads' order.
+    pub meshes: Vec<Mesh>,
     /// Gravitational acceleration.
     pub gravity: DVec3,
     /// Simple shear through sliding images (requires x and y periodic).
     pub lees_edwards: Option<LeesEdwards>,
-    /// The walls whose loads are reported as thermo columns: (index into `walls`, column
-    /// prefix), e.g. `(4, "drum")` gives `drum_fx` … `drum_tz`. The scenario's `[[walls]]`,
-    /// not the box's face planes.
+    /// The walls whose loads are reported as thermo columns: (index into the wall loads,
+    /// which list `walls` and then `meshes`; column prefix), e.g. `(4, "drum")` gives
+    /// `drum_fx` … `drum_tz`. The scenario's `[[walls]]`, not the box's face planes.
     pub reported_walls: Vec<(usize, String)>,
 }
 
@@ -161,6 +163,7 @@ impl Domain {
             hi,
             periodic,
             walls,
+            meshes: Vec::new(),
             gravity: DVec3::ZERO,
             lees_edwards: None,
             reported_walls: Vec::new(),

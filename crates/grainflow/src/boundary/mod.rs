@@ -26,6 +26,14 @@
 //! Sphere–wall contact histories stay dense, one slot per (sphere, wall) pair, in
 //! `Domain::walls` order.
 //!
+//! # Meshes
+//!
+//! A [`Mesh`] (triangles read from an STL file by [`stl::read`]) is a wall of many facets
+//! and not `Copy`, so the domain keeps meshes in their own list (`Domain::meshes`). Its
+//! contacts are sparse: the soft engine lists the (sphere, facet) pairs within reach at each
+//! neighbour-list rebuild and keeps one contact where a sphere touches several facets at a
+//! shared edge or vertex (docs/boundaries.md). The event engine takes no meshes.
+//!
 //! # Moving walls
 //!
 //! A wall whose motion carries its surface onto itself ([`Wall::keeps_its_place`]: a
@@ -39,7 +47,7 @@
 //!
 //! # Adding a wall type
 //!
-//! 1. A new file here (`mesh.rs` for triangles read from STL, …) with a struct holding its
+//! 1. A new file here with a struct holding its
 //!    geometry, its motion (velocity, angular velocity, pivot) and its material, and the
 //!    methods of [`Cylinder`]: `nearest` (distance from a point to the surface at time 0,
 //!    signed where the surface has a spheres' side, and the unit normal towards it),
@@ -55,12 +63,16 @@
 
 mod cone;
 mod cylinder;
+mod mesh;
 mod motion;
 mod plane;
 mod rectangle;
+pub mod stl;
+pub(crate) mod triangle;
 
 pub use cone::Cone;
 pub use cylinder::Cylinder;
+pub use mesh::Mesh;
 pub use motion::Motion;
 pub use plane::Plane;
 pub use rectangle::Rectangle;
@@ -146,19 +158,14 @@ impl Wall {
                 return p.contact(x, r);
             }
         }
-        let motion = self.motion();
-        let (distance, normal) = if t == 0.0 || motion.is_rest() || self.keeps_its_place() {
-            self.nearest(x)
-        } else {
-            let (distance, normal) = self.nearest(motion.undo(x, t));
-            (distance, motion.turn(normal, t))
-        };
-        WallContact {
-            distance,
-            overlap: r - distance,
-            normal,
-            velocity: motion.velocity_at(x + distance * normal, t),
-        }
+        moving_contact(
+            self.motion(),
+            || self.keeps_its_place(),
+            x,
+            r,
+            t,
+            |x| self.nearest(x),
+        )
     }
 
     /// Distance (positive on the spheres' side) and unit normal from `x` towards the
@@ -224,6 +231,33 @@ impl Wall {
             Wall::Cylinder(w) => w.material,
             Wall::Cone(w) => w.material,
         }
+    }
+}
+
+/// The contact of a sphere at `x` with radius `r` at time `t` with a surface moving rigidly
+/// with `motion`, whose distance and normal at time 0 are `nearest` (see
+/// [`Wall::contact_at`]): measured where it is when it keeps its place (or at time 0),
+/// otherwise at x₀ = R(−ω t)(x − a − u t) + a with the normal turned back by R(ω t).
+#[inline]
+pub(crate) fn moving_contact(
+    motion: Motion,
+    keeps_its_place: impl FnOnce() -> bool,
+    x: DVec3,
+    r: f64,
+    t: f64,
+    nearest: impl Fn(DVec3) -> (f64, DVec3),
+) -> WallContact {
+    let (distance, normal) = if t == 0.0 || motion.is_rest() || keeps_its_place() {
+        nearest(x)
+    } else {
+        let (distance, normal) = nearest(motion.undo(x, t));
+        (distance, motion.turn(normal, t))
+    };
+    WallContact {
+        distance,
+        overlap: r - distance,
+        normal,
+        velocity: motion.velocity_at(x + distance * normal, t),
     }
 }
 

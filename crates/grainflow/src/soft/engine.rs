@@ -1,9 +1,10 @@
 //! The soft-sphere engine: state, the velocity-Verlet step, and what it reports.
 
-use super::forces::{self, ContactSlot};
+use super::forces::{self, ContactSlot, SurfaceSlots};
+use super::mesh_contacts::{mesh_forces, MeshCandidates};
 use super::verlet::VerletList;
 use super::PARTICLES_PER_TASK;
-use crate::boundary::WallLoad;
+use crate::boundary::{WallContact, WallLoad};
 use crate::contact::{ContactHistory, PairTable};
 use crate::engine::{ContactVirial, EngineReport, Work};
 use crate::error::{check_range, InvalidParameter, Range};
@@ -75,6 +76,15 @@ pub struct SoftEngine {
     pair_slots: Vec<ContactSlot>,
     #[serde(with = "touching_forces")]
     wall_slots: Vec<ContactSlot>,
+    /// Sphere–facet candidates of the meshes and their histories (see
+    /// [`super::mesh_contacts`]), found at each rebuild.
+    mesh_candidates: MeshCandidates,
+    #[serde(with = "touching_forces")]
+    mesh_slots: Vec<ContactSlot>,
+    /// The largest speed of any mesh point, and Σ Δt times it since the list was built:
+    /// how far a facet can have come towards a sphere. See [`SoftEngine::needs_rebuild`].
+    mesh_speed: f64,
+    mesh_travel: f64,
     /// Pairs whose slot or history may be non-zero (see [`forces::pair_forces`]); all set
     /// after a rebuild or a checkpoint load, when the slots are not yet trustworthy.
     #[serde(skip)]
@@ -100,8 +110,21 @@ impl SoftEngine {
         check_range("run.timestep", settings.dt, Range::Positive)?;
         check_range("run.skin", settings.skin, Range::NonNegative)?;
         check_spheres(&particles, &domain, &laws, settings.skin)?;
+        if let (Some(_), Some(m)) = (domain.lees_edwards, domain.meshes.first()) {
+            return Err(InvalidParameter::new(
+                "domain.meshes",
+                m,
+                "meshes are not supported with Lees–Edwards shear",
+            ));
+        }
         let n = particles.len();
         let list = VerletList::build(&particles, &domain, settings.skin);
+        let mesh_candidates = MeshCandidates::build(&particles, &domain, settings.skin, 0.0);
+        let mesh_speed = domain
+            .meshes
+            .iter()
+            .map(|m| m.fastest_point_speed())
+            .fold(0.0, f64::max);
         let mut engine = SoftEngine {
             history: vec![ContactHistory::default(); list.len()],
             wall_history: vec![ContactHistory::default(); n * domain.walls.len()],
@@ -118,6 +141,10 @@ impl SoftEngine {
             rebuild_requested: false,
             pair_slots: Vec::new(),
             wall_slots: Vec::new(),
+            mesh_candidates,
+            mesh_slots: Vec::new(),
+            mesh_speed,
+            mesh_travel: 0.0,
             pair_active: Vec::new(),
         };
         engine.compute_forces(0.0, 0.0);
@@ -155,11 +182,13 @@ impl SoftEngine {
         let (max_peculiar2, max_peculiar_y) = self.kick_and_drift(dt);
         self.streaming_approach +=
             self.domain.shear_rate().abs() * dt * (0.5 * self.list.range + 2.0 * max_peculiar_y);
-        if self.rebuild_requested || self.needs_rebuild(max_peculiar2) {
-            self.rebuild();
-        }
+        self.mesh_travel += self.mesh_speed * dt;
         // The positions are those of the end of the step, and so are the walls.
-        self.compute_forces(dt, (self.step + 1) as f64 * dt);
+        let t = (self.step + 1) as f64 * dt;
+        if self.rebuild_requested || self.needs_rebuild(max_peculiar2) {
+            self.rebuild(t);
+        }
+        self.compute_forces(dt, t);
         self.step += 1;
     }
 
@@ -173,6 +202,8 @@ impl SoftEngine {
             self.particles.len() * self.domain.walls.len(),
             ContactSlot::default(),
         );
+        self.mesh_slots
+            .resize(self.mesh_candidates.len(), ContactSlot::default());
     }
 
     /// First half kick and drift, fused into one pass over the spheres, with the peculiar
@@ -261,14 +292,26 @@ impl SoftEngine {
     /// only by ΔP_y. Without shear this is the usual 2 max|displacement| ≤ skin. The
     /// identity is exact in real arithmetic; in floating point the positions and P differ
     /// by round-off, about 10⁻¹² of the box per build.
+    ///
+    /// Mesh facets are listed within R + skin of a sphere (no shear with meshes): a facet
+    /// not listed cannot touch while the sphere has moved less than skin/2 (above) and the
+    /// facet less than skin/2, which `mesh_travel` bounds (zero without meshes).
     fn needs_rebuild(&self, max_peculiar2: f64) -> bool {
         2.0 * max_peculiar2.sqrt() + self.streaming_approach > self.settings.skin
+            || 2.0 * self.mesh_travel > self.settings.skin
     }
 
-    fn rebuild(&mut self) {
+    /// Rebuilds the neighbour list and the mesh candidates, the meshes being where they are
+    /// at time `t`.
+    fn rebuild(&mut self, t: f64) {
         let list = VerletList::build(&self.particles, &self.domain, self.settings.skin);
         self.history = list.carry_history(&self.list, &self.history);
         self.list = list;
+        let mut candidates =
+            MeshCandidates::build(&self.particles, &self.domain, self.settings.skin, t);
+        candidates.carry_history(&self.mesh_candidates);
+        self.mesh_candidates = candidates;
+        self.mesh_travel = 0.0;
         self.pair_active = vec![true; self.list.len()];
         self.peculiar_displacement
             .iter_mut()
@@ -297,8 +340,13 @@ impl SoftEngine {
                 walls.insert((before.id[k / nw], k % nw), *h);
             }
         }
+        let meshes = self.mesh_candidates.histories_by_id(&before.id);
         let id = &self.particles.id;
         self.list = VerletList::build(&self.particles, &self.domain, self.settings.skin);
+        self.mesh_candidates =
+            MeshCandidates::build(&self.particles, &self.domain, self.settings.skin, self.time());
+        self.mesh_candidates.take_histories(id, &meshes);
+        self.mesh_travel = 0.0;
         self.history = (0..self.list.len())
             .map(|k| {
                 let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
@@ -316,6 +364,7 @@ impl SoftEngine {
         self.pair_active = vec![true; self.list.len()];
         self.pair_slots.clear();
         self.wall_slots.clear();
+        self.mesh_slots.clear();
         self.peculiar_displacement = vec![DVec3::ZERO; id.len()];
         self.streaming_approach = 0.0;
         self.rebuilds += 1;
@@ -324,8 +373,10 @@ impl SoftEngine {
         // passing still rounds a history (a spring re-projected onto its tangent plane),
         // and the edit must leave every carried history exactly as it was.
         let (pairs, walls) = (self.history.clone(), self.wall_history.clone());
+        let meshes = self.mesh_candidates.history.clone();
         self.compute_forces(0.0, self.time());
         (self.history, self.wall_history) = (pairs, walls);
+        self.mesh_candidates.history = meshes;
     }
 
     /// Evaluates all contact forces at time `t` (where the moving walls are); `dt` is the
@@ -353,13 +404,26 @@ impl SoftEngine {
             &mut self.wall_history,
             &mut self.wall_slots,
         );
+        mesh_forces(
+            p,
+            &self.domain,
+            &self.laws,
+            dt,
+            t,
+            &mut self.mesh_candidates,
+            &mut self.mesh_slots,
+        );
         forces::gather_and_kick(
             &mut self.particles,
             &self.domain,
             &self.list,
             &self.pair_slots,
             &self.pair_active,
-            &self.wall_slots,
+            SurfaceSlots {
+                walls: &self.wall_slots,
+                meshes: &self.mesh_candidates,
+                mesh_slots: &self.mesh_slots,
+            },
             0.5 * dt,
         );
     }
@@ -428,7 +492,31 @@ impl SoftEngine {
                 // The slot holds the force on the wall; the sphere feels the opposite.
                 (r, -s.force)
             });
-        pairs.chain(walls)
+        let meshes = self.mesh_contacts().map(|(c, force)| (-c.distance * c.normal, -force));
+        pairs.chain(walls).chain(meshes)
+    }
+
+    /// The mesh contacts carrying a force now: sphere, candidate, contact geometry and
+    /// the force on the mesh.
+    fn touching_mesh_candidates(&self) -> impl Iterator<Item = (usize, usize, DVec3)> + '_ {
+        let c = &self.mesh_candidates;
+        (0..c.row.len().saturating_sub(1)).flat_map(move |a| {
+            c.row_of(a).filter_map(move |k| {
+                let force = self.mesh_slots.get(k).map_or(DVec3::ZERO, |s| s.force);
+                (force != DVec3::ZERO).then_some((a, k, force))
+            })
+        })
+    }
+
+    /// The contact geometry and the force on the mesh of every mesh contact carrying a force.
+    fn mesh_contacts(&self) -> impl Iterator<Item = (WallContact, DVec3)> + '_ {
+        let t = self.time();
+        self.touching_mesh_candidates().map(move |(a, k, force)| {
+            let c = self
+                .mesh_candidates
+                .contact(&self.domain, &self.particles, a, k, t);
+            (c, force)
+        })
     }
 
     /// Total force exerted by the spheres on each wall (in `Domain::walls` order).
@@ -441,7 +529,8 @@ impl SoftEngine {
         totals
     }
 
-    /// Force and torque the spheres exert on each wall now (in `Domain::walls` order): Σ F
+    /// Force and torque the spheres exert on each wall now (in `Domain::walls` order, then
+    /// `Domain::meshes`): Σ F
     /// and Σ (p − a) × F over its contacts, F the contact's force on the wall, p the contact
     /// point on the surface, a the wall's pivot at the current time. The couples of
     /// rolling-resistance laws are not included.
@@ -460,6 +549,15 @@ impl SoftEngine {
             loads[w].force += s.force;
             loads[w].torque += arm.cross(s.force);
         }
+        let mut mesh_loads = vec![WallLoad::default(); self.domain.meshes.len()];
+        for (a, k, force) in self.touching_mesh_candidates() {
+            let m = self.mesh_candidates.mesh[k] as usize;
+            let contact = self.mesh_candidates.contact(&self.domain, p, a, k, t);
+            let arm = contact.point(p.pos[a]) - self.domain.meshes[m].motion().pivot_at(t);
+            mesh_loads[m].force += force;
+            mesh_loads[m].torque += arm.cross(force);
+        }
+        loads.extend(mesh_loads);
         loads
     }
 
@@ -468,6 +566,7 @@ impl SoftEngine {
         self.pair_slots
             .iter()
             .chain(&self.wall_slots)
+            .chain(&self.mesh_slots)
             .filter(|s| s.force != DVec3::ZERO)
             .count()
     }
@@ -505,9 +604,21 @@ impl SoftEngine {
                 kin.overlap / (2.0 * p.radius[a]),
             ))
         });
+        let t = self.time();
+        let per_mesh = self.touching_mesh_candidates().filter_map(|(a, k, _)| {
+            let c = self.mesh_candidates.contact(&self.domain, p, a, k, t);
+            let (kin, _) = forces::surface_kinematics(p, a, &c, 0.0)?;
+            let m = self.mesh_candidates.mesh[k] as usize;
+            let law = self.laws.get(p.material[a], self.domain.meshes[m].material);
+            Some((
+                law.elastic_energy(&kin, &self.mesh_candidates.history[k]),
+                kin.overlap / (2.0 * p.radius[a]),
+            ))
+        });
         per_pair
             .into_iter()
             .chain(per_wall)
+            .chain(per_mesh)
             .fold((0.0, 0.0), |(e, m), (de, o)| (e + de, m.max(o)))
     }
 }
@@ -659,14 +770,15 @@ fn check_spheres(
             );
         }
     }
-    if let Some(w) = domain
-        .walls
-        .iter()
-        .find(|w| usize::from(w.material()) >= laws.materials())
+    let wall_materials = domain.walls.iter().map(|w| w.material());
+    let mesh_materials = domain.meshes.iter().map(|m| m.material);
+    if let Some(material) = wall_materials
+        .chain(mesh_materials)
+        .find(|&m| usize::from(m) >= laws.materials())
     {
         return Err(InvalidParameter::new(
             "domain.wall_material",
-            w.material(),
+            material,
             format!(
                 "must index the {} materials of the law table",
                 laws.materials()

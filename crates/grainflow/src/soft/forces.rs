@@ -17,6 +17,8 @@
 
 use super::verlet::VerletList;
 use super::PARTICLES_PER_TASK;
+use super::mesh_contacts::MeshCandidates;
+use crate::boundary::WallContact;
 use crate::contact::{ContactHistory, ContactKinematics, PairTable};
 use crate::domain::Images;
 use crate::{Domain, Particles};
@@ -166,6 +168,18 @@ pub fn wall_kinematics(
     t: f64,
 ) -> Option<(ContactKinematics, f64)> {
     let c = domain.walls[w].contact_at(p.pos[a], p.radius[a], t);
+    surface_kinematics(p, a, &c, dt)
+}
+
+/// Kinematics of sphere `a` against a wall surface whose contact geometry is `c` (see
+/// [`wall_kinematics`]; meshes use it for each facet), with the lever arm from the centre.
+#[inline]
+pub(crate) fn surface_kinematics(
+    p: &Particles,
+    a: usize,
+    c: &WallContact,
+    dt: f64,
+) -> Option<(ContactKinematics, f64)> {
     let (gap, overlap) = (c.distance, c.overlap);
     if overlap <= 0.0 || p.fixed[a] {
         return None;
@@ -233,8 +247,19 @@ pub fn wall_forces(
         });
 }
 
+/// The slots of the sphere–wall contacts (`a * walls + w`) and of the sphere–mesh
+/// candidates (in [`MeshCandidates`] order), for [`gather_and_kick`].
+pub(crate) struct SurfaceSlots<'a> {
+    /// One per (sphere, wall).
+    pub walls: &'a [ContactSlot],
+    /// The mesh candidates, whose `row` says which slots are whose.
+    pub meshes: &'a MeshCandidates,
+    /// One per mesh candidate.
+    pub mesh_slots: &'a [ContactSlot],
+}
+
 /// Pass 2: total force (contacts plus gravity) and torque on every sphere, gathered from
-/// the slots in a fixed order, followed by the half kick v += F h/m, ω += τ h/I (h = Δt/2,
+/// the slots in a fixed order (pairs, walls, meshes), followed by the half kick v += F h/m, ω += τ h/I (h = Δt/2,
 /// 0 when the forces are only being evaluated) in the same pass. Only pairs marked in
 /// `active` by [`pair_forces`] are read: the slots of the others are zero, and most listed
 /// pairs are apart. Runs over chunks of [`PARTICLES_PER_TASK`] spheres with a plain loop
@@ -245,10 +270,12 @@ pub fn gather_and_kick(
     list: &VerletList,
     pair_slots: &[ContactSlot],
     active: &[bool],
-    wall_slots: &[ContactSlot],
+    surfaces: SurfaceSlots,
     h: f64,
 ) {
     let nw = domain.walls.len();
+    let wall_slots = surfaces.walls;
+    let mesh_rows = &surfaces.meshes.row;
     let g = domain.gravity;
     let c = PARTICLES_PER_TASK;
     (
@@ -291,6 +318,14 @@ pub fn gather_and_kick(
                     if nw != 0 {
                         let i = base + k;
                         for s in &wall_slots[i * nw..(i + 1) * nw] {
+                            fi -= s.force;
+                            ti += s.torque_a;
+                        }
+                    }
+                    if !mesh_rows.is_empty() {
+                        let i = base + k;
+                        let row = mesh_rows[i] as usize..mesh_rows[i + 1] as usize;
+                        for s in &surfaces.mesh_slots[row] {
                             fi -= s.force;
                             ti += s.torque_a;
                         }

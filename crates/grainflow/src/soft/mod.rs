@@ -3,6 +3,7 @@
 pub(crate) mod cells;
 pub mod engine;
 pub(crate) mod forces;
+pub(crate) mod mesh_contacts;
 pub(crate) mod verlet;
 
 /// Smallest number of spheres one parallel task handles: below it the work runs on one
