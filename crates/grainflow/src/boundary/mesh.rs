@@ -58,7 +58,14 @@ impl Mesh {
     #[inline]
     pub fn contact_at(&self, facet: usize, x: DVec3, r: f64, t: f64) -> WallContact {
         let motion = self.motion();
-        moving_contact(motion, || motion.is_rest(), x, r, t, |x| self.nearest(facet, x))
+        moving_contact(
+            motion,
+            || motion.is_rest(),
+            x,
+            r,
+            t,
+            |x| self.nearest(facet, x),
+        )
     }
 
     /// Distance from `x` to facet `facet` at time 0 and the unit normal from `x` towards
@@ -89,10 +96,12 @@ impl Mesh {
 
     /// Lower and upper corners of the facets' bounding box at time 0.
     pub fn bounds(&self) -> (DVec3, DVec3) {
-        self.facets.iter().flatten().fold(
-            (DVec3::INFINITY, DVec3::NEG_INFINITY),
-            |(lo, hi), v| (lo.min(*v), hi.max(*v)),
-        )
+        self.facets
+            .iter()
+            .flatten()
+            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(*v), hi.max(*v))
+            })
     }
 }
 

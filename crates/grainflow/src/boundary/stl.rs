@@ -82,7 +82,11 @@ fn is_binary(bytes: &[u8]) -> bool {
 }
 
 fn binary(bytes: &[u8]) -> Vec<[DVec3; 3]> {
-    let f32_at = |at: usize| f64::from(f32::from_le_bytes(bytes[at..at + 4].try_into().expect("4 bytes")));
+    let f32_at = |at: usize| {
+        f64::from(f32::from_le_bytes(
+            bytes[at..at + 4].try_into().expect("4 bytes"),
+        ))
+    };
     bytes[84..]
         .chunks_exact(50)
         .enumerate()
@@ -120,7 +124,9 @@ fn ascii(bytes: &[u8]) -> Result<Vec<[DVec3; 3]>, StlError> {
                 }
                 let mut c = [0.0; 3];
                 for x in &mut c {
-                    let word = words.next().ok_or_else(|| at("a vertex needs three coordinates".into()))?;
+                    let word = words
+                        .next()
+                        .ok_or_else(|| at("a vertex needs three coordinates".into()))?;
                     *x = word
                         .parse()
                         .map_err(|_| at(format!("`{word}` is not a number")))?;
@@ -131,7 +137,11 @@ fn ascii(bytes: &[u8]) -> Result<Vec<[DVec3; 3]>, StlError> {
                 if vertices.len() != 3 {
                     return Err(StlError::Facet {
                         index: facets.len(),
-                        reason: format!("has {} vertices (line {}), a triangle 3", vertices.len(), line_no + 1),
+                        reason: format!(
+                            "has {} vertices (line {}), a triangle 3",
+                            vertices.len(),
+                            line_no + 1
+                        ),
                     });
                 }
                 facets.push([vertices[0], vertices[1], vertices[2]]);

@@ -77,22 +77,45 @@ mod tests {
     fn check(p: DVec3, point: DVec3, region: Region) {
         let (q, r) = closest_point(p, &T);
         assert_eq!(r, region, "region of {p}");
-        assert!((q - point).length() < 1e-14, "nearest to {p}: {q}, expected {point}");
+        assert!(
+            (q - point).length() < 1e-14,
+            "nearest to {p}: {q}, expected {point}"
+        );
     }
 
     #[test]
     fn the_face_region_projects_onto_the_plane() {
-        check(DVec3::new(0.5, 0.7, 3.0), DVec3::new(0.5, 0.7, 0.0), Region::Face);
-        check(DVec3::new(0.5, 0.7, -1.0), DVec3::new(0.5, 0.7, 0.0), Region::Face);
+        check(
+            DVec3::new(0.5, 0.7, 3.0),
+            DVec3::new(0.5, 0.7, 0.0),
+            Region::Face,
+        );
+        check(
+            DVec3::new(0.5, 0.7, -1.0),
+            DVec3::new(0.5, 0.7, 0.0),
+            Region::Face,
+        );
     }
 
     #[test]
     fn each_edge_region_projects_onto_its_edge() {
         // Below ab (y < 0), left of ca (x < 0), beyond the hypotenuse bc (x + y > 2).
-        check(DVec3::new(1.2, -0.5, 0.3), DVec3::new(1.2, 0.0, 0.0), Region::Edge(0));
-        check(DVec3::new(-0.4, 1.5, 0.3), DVec3::new(0.0, 1.5, 0.0), Region::Edge(2));
+        check(
+            DVec3::new(1.2, -0.5, 0.3),
+            DVec3::new(1.2, 0.0, 0.0),
+            Region::Edge(0),
+        );
+        check(
+            DVec3::new(-0.4, 1.5, 0.3),
+            DVec3::new(0.0, 1.5, 0.0),
+            Region::Edge(2),
+        );
         // (1.5, 1.5) projects along (1, 1)/√2 onto (1, 1) on bc.
-        check(DVec3::new(1.5, 1.5, 0.2), DVec3::new(1.0, 1.0, 0.0), Region::Edge(1));
+        check(
+            DVec3::new(1.5, 1.5, 0.2),
+            DVec3::new(1.0, 1.0, 0.0),
+            Region::Edge(1),
+        );
     }
 
     #[test]
@@ -101,7 +124,11 @@ mod tests {
         check(DVec3::new(3.0, -0.1, -0.5), T[1], Region::Vertex(1));
         check(DVec3::new(-0.1, 3.0, 0.5), T[2], Region::Vertex(2));
         // Beyond b along ab, but within the strip of bc: edge bc, not vertex b.
-        check(DVec3::new(2.5, 0.8, 0.0), DVec3::new(1.85, 0.15, 0.0), Region::Edge(1));
+        check(
+            DVec3::new(2.5, 0.8, 0.0),
+            DVec3::new(1.85, 0.15, 0.0),
+            Region::Edge(1),
+        );
     }
 
     #[test]
@@ -121,7 +148,11 @@ mod tests {
                     for v in 0..=20 - u {
                         let (u, v) = (u as f64 / 20.0, v as f64 / 20.0);
                         let q = t[0] + u * (t[1] - t[0]) + v * (t[2] - t[0]);
-                        assert!(d <= (q - p).length() + 1e-12, "{p}: {d} > {}", (q - p).length());
+                        assert!(
+                            d <= (q - p).length() + 1e-12,
+                            "{p}: {d} > {}",
+                            (q - p).length()
+                        );
                     }
                 }
             }

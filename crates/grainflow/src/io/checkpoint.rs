@@ -32,7 +32,7 @@ pub const MAGIC: &[u8; 14] = b"GRAINFLOW-CKPT";
 /// engine keeps its touching contacts' forces, the domain's walls are `boundary::Wall`,
 /// contact histories are per-model slots). The test `checkpoint_layout` fails when the
 /// traced serde format of the state changes without a bump here.
-pub const FORMAT_VERSION: u32 = 6;
+pub const FORMAT_VERSION: u32 = 7;
 
 const HEADER_LEN: usize = MAGIC.len() + 4 + 8 + 8 + 8;
 

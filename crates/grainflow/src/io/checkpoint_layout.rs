@@ -16,7 +16,7 @@ use crate::simulation::{EngineState, Sampling};
 use serde_reflection::{Samples, Tracer, TracerConfig};
 
 /// The format version and the layout hash it was recorded with.
-const RECORDED: (u32, u64) = (6, 0x4e7a5ec350b53448);
+const RECORDED: (u32, u64) = (7, 0xb1050746b3fcce7d);
 
 /// The registry of every container type reachable from `RunState`, as JSON text: a
 /// `BTreeMap` from type name to format (field names, their order and types, enum variants

@@ -91,13 +91,16 @@ impl Scenario {
         Scenario::parse(&toml_file::read_text(path)?, path)
     }
 
-    /// Parses `text`, reporting errors against `path`. An unknown key or a wrong type gives
+    /// Parses `text`, reporting errors against `path`; mesh files are taken relative to
+    /// `path`'s directory. An unknown key or a wrong type gives
     /// [`Error::Parse`] with the line, column and key path, e.g.
     /// "line 12, column 54, in `interactions[0].tangential`: unknown field `frction`, …".
     pub fn parse(text: &str, path: &Path) -> Result<Scenario> {
+        let mut spec: ScenarioSpec = toml_file::parse(text, path)?;
+        walls::resolve_files(&mut spec.walls, path);
         Ok(Scenario {
             path: path.to_path_buf(),
-            spec: toml_file::parse(text, path)?,
+            spec,
         })
     }
 

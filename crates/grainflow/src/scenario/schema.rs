@@ -11,6 +11,7 @@ use crate::hard::config::HardConfig;
 use crate::material::Material;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
 
 /// A whole scenario file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -325,6 +326,8 @@ pub enum WallKind {
     Cylinder,
     /// A frustum's inner surface: `point`, `axis`, `radii`, `extent`.
     Cone,
+    /// Triangles from an STL file: `file`, `scale`, `translate` (soft engine only).
+    Mesh,
 }
 
 /// One `[[walls]]` entry. The geometry keys a type takes are listed at [`WallKind`]; the
@@ -360,6 +363,12 @@ pub struct WallSpec {
     pub extent: Option<[f64; 2]>,
     /// Cylinder: spheres inside (default `true`) or outside.
     pub inside: Option<bool>,
+    /// Mesh: the STL file (ASCII or binary), relative to the scenario file.
+    pub file: Option<PathBuf>,
+    /// Mesh: factor on the file's coordinates (default 1), applied before `translate`.
+    pub scale: Option<f64>,
+    /// Mesh: shift added to the scaled coordinates (default none).
+    pub translate: Option<DVec3>,
     /// Translational velocity of the wall (default at rest).
     #[serde(default)]
     pub velocity: DVec3,
@@ -367,6 +376,6 @@ pub struct WallSpec {
     #[serde(default)]
     pub angular_velocity: DVec3,
     /// A point of the rotation axis, and the point the wall's torque is reported about
-    /// (default: `point`, or a rectangle's `centre`).
+    /// (default: `point`, a rectangle's `centre`, or the centroid of a mesh's vertices).
     pub pivot: Option<DVec3>,
 }

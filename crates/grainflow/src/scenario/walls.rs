@@ -1,40 +1,73 @@
-//! `[[walls]]` → [`Wall`]s added to the domain after its face planes, with full key paths
-//! in the errors.
+//! `[[walls]]` → [`Wall`]s added to the domain after its face planes, and [`Mesh`]es read
+//! from STL files, with full key paths in the errors.
 
 use super::laws::material_index;
 use super::schema::{EngineKind, WallKind, WallSpec};
 use super::validate::vector;
-use crate::boundary::{Cone, Cylinder, Plane, Rectangle, Wall};
+use crate::boundary::{stl, Cone, Cylinder, Mesh, Plane, Rectangle, Wall};
 use crate::domain::Domain;
 use crate::error::{check_range, InvalidParameter, Range};
 use crate::material::Material;
 use glam::DVec3;
+use std::path::Path;
 
 /// Walls may reach this fraction of the box's edge outside it (round-off in the file).
 const BOX_TOLERANCE: f64 = 1e-9;
 
-/// Builds every `[[walls]]` entry, appends it to `domain.walls` and reports its loads under
-/// its name (`Domain::reported_walls`). The event-driven engine takes only planes whose
-/// geometry and surface velocity are fixed in time.
+/// Makes every mesh `file` of `walls` relative to the directory of the scenario file at
+/// `scenario` (an absolute path stays as it is).
+pub(crate) fn resolve_files(walls: &mut [WallSpec], scenario: &Path) {
+    let dir = scenario.parent().unwrap_or(Path::new(""));
+    for file in walls.iter_mut().filter_map(|w| w.file.as_mut()) {
+        *file = dir.join(&*file);
+    }
+}
+
+/// Builds every `[[walls]]` entry, appends it to `domain.walls` (a mesh to
+/// `domain.meshes`) and reports its loads under its name (`Domain::reported_walls`, whose
+/// loads list the walls and then the meshes). The event-driven engine takes only planes
+/// whose geometry and surface velocity are fixed in time.
 pub fn add(
     specs: &[WallSpec],
     materials: &[Material],
     domain: &mut Domain,
     engine: EngineKind,
 ) -> Result<(), InvalidParameter> {
+    let mut mesh_names = Vec::new();
     for (i, spec) in specs.iter().enumerate() {
         let key = format!("walls[{i}]");
+        let name = match &spec.name {
+            Some(name) => {
+                let taken: Vec<_> = domain
+                    .reported_walls
+                    .iter()
+                    .chain(&mesh_names)
+                    .cloned()
+                    .collect();
+                checked_name(&key, name, &taken)?
+            }
+            None => format!("wall{i}"),
+        };
+        if spec.kind == WallKind::Mesh {
+            let mesh = build_mesh(&key, spec, materials, domain)?;
+            if engine == EngineKind::Hard {
+                return Err(refused_by_hard_engine(&key, spec.kind));
+            }
+            mesh_names.push((domain.meshes.len(), name));
+            domain.meshes.push(mesh);
+            continue;
+        }
         let wall = build(&key, spec, materials, domain)?;
         if engine == EngineKind::Hard {
             hard_engine_accepts(&key, spec, &wall)?;
         }
-        let name = match &spec.name {
-            Some(name) => checked_name(&key, name, &domain.reported_walls)?,
-            None => format!("wall{i}"),
-        };
         domain.reported_walls.push((domain.walls.len(), name));
         domain.walls.push(wall);
     }
+    let walls = domain.walls.len();
+    domain
+        .reported_walls
+        .extend(mesh_names.into_iter().map(|(m, name)| (walls + m, name)));
     Ok(())
 }
 
@@ -45,6 +78,7 @@ fn geometry_keys(kind: WallKind) -> &'static [&'static str] {
         WallKind::Rectangle => &["centre", "normal", "edge", "half_lengths"],
         WallKind::Cylinder => &["point", "axis", "radius", "extent", "inside"],
         WallKind::Cone => &["point", "axis", "radii", "extent"],
+        WallKind::Mesh => &["file", "scale", "translate"],
     }
 }
 
@@ -54,6 +88,7 @@ fn type_name(kind: WallKind) -> &'static str {
         WallKind::Rectangle => "rectangle",
         WallKind::Cylinder => "cylinder",
         WallKind::Cone => "cone",
+        WallKind::Mesh => "mesh",
     }
 }
 
@@ -70,8 +105,91 @@ fn given_keys(spec: &WallSpec) -> Vec<&'static str> {
         ("radii", spec.radii.is_some()),
         ("extent", spec.extent.is_some()),
         ("inside", spec.inside.is_some()),
+        ("file", spec.file.is_some()),
+        ("scale", spec.scale.is_some()),
+        ("translate", spec.translate.is_some()),
     ];
     given.iter().filter(|(_, g)| *g).map(|(k, _)| *k).collect()
+}
+
+/// Refuses a geometry key that `spec`'s type does not take.
+fn only_own_keys(key: &str, spec: &WallSpec) -> Result<(), InvalidParameter> {
+    let allowed = geometry_keys(spec.kind);
+    if let Some(extra) = given_keys(spec).into_iter().find(|k| !allowed.contains(k)) {
+        return Err(InvalidParameter::new(
+            format!("{key}.{extra}"),
+            "(given)",
+            format!(
+                "a {} takes the keys {} (with name, material, velocity, angular_velocity, pivot)",
+                type_name(spec.kind),
+                allowed.join(", ")
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A `type = "mesh"` entry: the STL file's triangles, scaled by `scale` and shifted by
+/// `translate`, every vertex inside the box (the cell grid).
+fn build_mesh(
+    key: &str,
+    spec: &WallSpec,
+    materials: &[Material],
+    domain: &Domain,
+) -> Result<Mesh, InvalidParameter> {
+    let sub = |k: &str| format!("{key}.{k}");
+    only_own_keys(key, spec)?;
+    let material = material_index(materials, &sub("material"), &spec.material)?;
+    let file = spec.file.as_ref().ok_or_else(|| {
+        InvalidParameter::new(sub("file"), "(missing)", "a mesh needs `file`, an STL file")
+    })?;
+    let scale = check_range(&sub("scale"), spec.scale.unwrap_or(1.0), Range::Positive)?;
+    let translate = finite(&sub("translate"), spec.translate.unwrap_or(DVec3::ZERO))?;
+    let facets = stl::read(file).map_err(|e| {
+        InvalidParameter::new(
+            sub("file"),
+            format!("\"{}\"", file.display()),
+            e.to_string(),
+        )
+    })?;
+    let facets: Vec<[DVec3; 3]> = facets
+        .into_iter()
+        .map(|t| t.map(|v| scale * v + translate))
+        .collect();
+    let (lo, hi) = (domain.lo, domain.hi);
+    let tol = BOX_TOLERANCE * domain.lengths().max_element();
+    let outside = facets.iter().enumerate().find_map(|(f, t)| {
+        t.iter()
+            .find(|v| (0..3).any(|a| v[a] < lo[a] - tol || v[a] > hi[a] + tol))
+            .map(|v| (f, *v))
+    });
+    if let Some((f, v)) = outside {
+        return Err(InvalidParameter::new(
+            sub("file"),
+            format!("\"{}\"", file.display()),
+            format!(
+                "facet {f} has the vertex {} (after scale and translate) outside the box lo = {}, \
+                 hi = {}; the box is the cell grid, every vertex must lie in it",
+                vector(v),
+                vector(lo),
+                vector(hi)
+            ),
+        ));
+    }
+    if domain.lees_edwards.is_some() {
+        return Err(InvalidParameter::new(
+            sub("type"),
+            "\"mesh\"",
+            "meshes are not supported with Lees–Edwards shear ([domain.shear])",
+        ));
+    }
+    let mut mesh = Mesh::new(facets, material);
+    mesh.velocity = finite(&sub("velocity"), spec.velocity)?;
+    mesh.angular_velocity = finite(&sub("angular_velocity"), spec.angular_velocity)?;
+    if let Some(pivot) = spec.pivot {
+        mesh.pivot = finite(&sub("pivot"), pivot)?;
+    }
+    Ok(mesh)
 }
 
 fn build(
@@ -81,18 +199,7 @@ fn build(
     domain: &Domain,
 ) -> Result<Wall, InvalidParameter> {
     let sub = |k: &str| format!("{key}.{k}");
-    let allowed = geometry_keys(spec.kind);
-    if let Some(extra) = given_keys(spec).into_iter().find(|k| !allowed.contains(k)) {
-        return Err(InvalidParameter::new(
-            sub(extra),
-            "(given)",
-            format!(
-                "a {} takes the keys {} (with name, material, velocity, angular_velocity, pivot)",
-                type_name(spec.kind),
-                allowed.join(", ")
-            ),
-        ));
-    }
+    only_own_keys(key, spec)?;
     let material = material_index(materials, &sub("material"), &spec.material)?;
     let required = |k: &str, v: Option<DVec3>| {
         let v = v.ok_or_else(|| {
@@ -192,6 +299,7 @@ fn build(
             let w = Cone::new(point, axis, (radii[0], radii[1]), (s0, s1), material);
             (Wall::Cone(w), point + 0.5 * (s0 + s1) * axis)
         }
+        WallKind::Mesh => unreachable!("meshes are built by build_mesh"),
     };
     set_motion(&mut wall, velocity, angular_velocity, pivot);
     inside_box(key, spec, &wall, anchor, domain)?;
@@ -272,11 +380,7 @@ fn inside_box(
 /// The event-driven engine predicts wall contacts for planes fixed in time only.
 fn hard_engine_accepts(key: &str, spec: &WallSpec, wall: &Wall) -> Result<(), InvalidParameter> {
     let Wall::Plane(p) = wall else {
-        return Err(InvalidParameter::new(
-            format!("{key}.type"),
-            format!("\"{}\"", type_name(spec.kind)),
-            "the event-driven engine (`run.engine = \"hard\"`) takes plane walls only",
-        ));
+        return Err(refused_by_hard_engine(key, spec.kind));
     };
     if p.angular_velocity != DVec3::ZERO {
         return Err(InvalidParameter::new(
@@ -298,6 +402,14 @@ fn hard_engine_accepts(key: &str, spec: &WallSpec, wall: &Wall) -> Result<(), In
         ));
     }
     Ok(())
+}
+
+fn refused_by_hard_engine(key: &str, kind: WallKind) -> InvalidParameter {
+    InvalidParameter::new(
+        format!("{key}.type"),
+        format!("\"{}\"", type_name(kind)),
+        "the event-driven engine (`run.engine = \"hard\"`) takes plane walls only",
+    )
 }
 
 /// A wall name: letters, digits and `_`, unique.

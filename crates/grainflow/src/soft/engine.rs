@@ -343,8 +343,12 @@ impl SoftEngine {
         let meshes = self.mesh_candidates.histories_by_id(&before.id);
         let id = &self.particles.id;
         self.list = VerletList::build(&self.particles, &self.domain, self.settings.skin);
-        self.mesh_candidates =
-            MeshCandidates::build(&self.particles, &self.domain, self.settings.skin, self.time());
+        self.mesh_candidates = MeshCandidates::build(
+            &self.particles,
+            &self.domain,
+            self.settings.skin,
+            self.time(),
+        );
         self.mesh_candidates.take_histories(id, &meshes);
         self.mesh_travel = 0.0;
         self.history = (0..self.list.len())
@@ -492,7 +496,9 @@ impl SoftEngine {
                 // The slot holds the force on the wall; the sphere feels the opposite.
                 (r, -s.force)
             });
-        let meshes = self.mesh_contacts().map(|(c, force)| (-c.distance * c.normal, -force));
+        let meshes = self
+            .mesh_contacts()
+            .map(|(c, force)| (-c.distance * c.normal, -force));
         pairs.chain(walls).chain(meshes)
     }
 

@@ -15,9 +15,9 @@
 //! which conserves angular momentum too; laws without one leave the lever-arm torques
 //! untouched, bit for bit.
 
+use super::mesh_contacts::MeshCandidates;
 use super::verlet::VerletList;
 use super::PARTICLES_PER_TASK;
-use super::mesh_contacts::MeshCandidates;
 use crate::boundary::WallContact;
 use crate::contact::{ContactHistory, ContactKinematics, PairTable};
 use crate::domain::Images;

@@ -15,14 +15,18 @@
 //! across periodic faces (as the other walls are not), and Lees–Edwards shear is refused.
 //!
 //! **One contact per touch.** A sphere's touching candidates are taken in order of distance
-//! (then mesh and facet); one whose contact point lies on a facet already accepted (to
-//! 10⁻⁹ of the larger of R and the point's coordinates) is dropped. Pressed onto the shared
-//! edge or vertex of coplanar facets the sphere meets the same point on each of them and
-//! keeps one contact; near a convex edge the farther facet's nearest point is the edge, on
-//! the nearer facet; in a concave corner the nearest points lie inside each face and both
-//! contacts stay. A dropped contact hands its history to the accepted one it lies on when
-//! that one has none yet, so a sphere rolling from one facet onto the next keeps its
-//! tangential spring.
+//! (then mesh and facet); one whose contact point lies on a facet taken earlier (to 10⁻⁹
+//! of the larger of R and the point's coordinates), accepted or not, is dropped. The rule
+//! keeps exactly the contacts whose point is a local minimum of the distance over the
+//! surface: if facet k's nearest point p lies on facet j and j's own nearest point is
+//! nearer, p is not the nearest point of j, and the distance, convex over j, has no local
+//! minimum at p; if both are equally near, they are the same point and the first keeps
+//! it. So on the shared edge or vertex of coplanar facets the sphere keeps one contact,
+//! near a convex edge the farther facet (whose nearest point is the edge) gives none, and
+//! in a concave corner the nearest points lie inside each face and both contacts stay. A
+//! dropped contact hands its history to the accepted contact it belongs to (through the
+//! facet it lies on) when that one has none yet, so a sphere rolling from one facet onto
+//! the next keeps its tangential spring.
 
 use super::forces::{surface_kinematics, ContactSlot};
 use crate::boundary::{Mesh, WallContact};
@@ -60,9 +64,11 @@ impl FacetGrid {
         let side = (2.0 * reach).max((hi - lo).max_element() / 64.0);
         let mut cells: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
         for (f, t) in mesh.facets.iter().enumerate() {
-            let (a, b) = t.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(a, b), v| {
-                (a.min(*v), b.max(*v))
-            });
+            let (a, b) = t
+                .iter()
+                .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(a, b), v| {
+                    (a.min(*v), b.max(*v))
+                });
             let (c0, c1) = (cell(a - reach, side), cell(b + reach, side));
             for i in c0[0]..=c1[0] {
                 for j in c0[1]..=c1[1] {
@@ -91,7 +97,11 @@ impl MeshCandidates {
             return MeshCandidates::default();
         }
         let reach = p.max_radius() + skin;
-        let grids: Vec<FacetGrid> = domain.meshes.iter().map(|m| FacetGrid::new(m, reach)).collect();
+        let grids: Vec<FacetGrid> = domain
+            .meshes
+            .iter()
+            .map(|m| FacetGrid::new(m, reach))
+            .collect();
         let rows: Vec<Vec<(u32, u32)>> = (0..p.len())
             .into_par_iter()
             .with_min_len(super::PARTICLES_PER_TASK)
@@ -100,7 +110,11 @@ impl MeshCandidates {
                 for x in images_near_faces(domain, p.pos[a], skin) {
                     for (m, (mesh, grid)) in domain.meshes.iter().zip(&grids).enumerate() {
                         let motion = mesh.motion();
-                        let x0 = if t == 0.0 || motion.is_rest() { x } else { motion.undo(x, t) };
+                        let x0 = if t == 0.0 || motion.is_rest() {
+                            x
+                        } else {
+                            motion.undo(x, t)
+                        };
                         for &f in grid.near(x0) {
                             if mesh.nearest(f as usize, x0).0 < r + skin {
                                 found.push((m as u32, f));
@@ -185,8 +199,20 @@ impl MeshCandidates {
     }
 
     /// Contact geometry of candidate `k` (of sphere `a`) at time `t`.
-    pub fn contact(&self, domain: &Domain, p: &Particles, a: usize, k: usize, t: f64) -> WallContact {
-        domain.meshes[self.mesh[k] as usize].contact_at(self.facet[k] as usize, p.pos[a], p.radius[a], t)
+    pub fn contact(
+        &self,
+        domain: &Domain,
+        p: &Particles,
+        a: usize,
+        k: usize,
+        t: f64,
+    ) -> WallContact {
+        domain.meshes[self.mesh[k] as usize].contact_at(
+            self.facet[k] as usize,
+            p.pos[a],
+            p.radius[a],
+            t,
+        )
     }
 }
 
@@ -249,7 +275,10 @@ pub(crate) fn mesh_forces(
     }
     rows.into_par_iter().for_each(|(a, hist, slots)| {
         let start = row[a] as usize;
-        let keys = (&mesh[start..start + hist.len()], &facet[start..start + hist.len()]);
+        let keys = (
+            &mesh[start..start + hist.len()],
+            &facet[start..start + hist.len()],
+        );
         sphere_contacts(p, domain, laws, dt, t, a, keys, hist, slots);
     });
 }
@@ -275,26 +304,34 @@ fn sphere_contacts(
         .filter(|(_, c)| c.overlap > 0.0 && !p.fixed[a])
         .collect();
     touching.sort_by(|(i, c), (j, d)| c.distance.total_cmp(&d.distance).then(i.cmp(j)));
+    // Each touching candidate, in order, with the accepted contact it belongs to.
+    let mut seen: Vec<(usize, usize)> = Vec::with_capacity(touching.len());
     let mut accepted: Vec<(usize, WallContact)> = Vec::with_capacity(touching.len());
     let mut keep = vec![false; hist.len()];
     for (k, c) in touching {
         let point = c.point(x);
         let tolerance = 1e-9 * r.max(point.abs().max_element());
-        let on = accepted.iter().find(|(j, _)| {
+        let on = seen.iter().find(|(j, _)| {
             let m = &domain.meshes[mesh[*j] as usize];
             let motion = m.motion();
-            let p0 = if t == 0.0 || motion.is_rest() { point } else { motion.undo(point, t) };
+            let p0 = if t == 0.0 || motion.is_rest() {
+                point
+            } else {
+                motion.undo(point, t)
+            };
             m.nearest(facet[*j] as usize, p0).0 <= tolerance
         });
         match on {
-            Some(&(j, _)) => {
-                if hist[j] == ContactHistory::default() {
-                    hist[j] = hist[k];
+            Some(&(_, owner)) => {
+                if hist[owner] == ContactHistory::default() {
+                    hist[owner] = hist[k];
                 }
+                seen.push((k, owner));
             }
             None => {
                 accepted.push((k, c));
                 keep[k] = true;
+                seen.push((k, k));
             }
         }
     }
