@@ -178,10 +178,10 @@ impl MeshCandidates {
     /// (`id`), for carrying histories through an edit of the spheres.
     pub fn histories_by_id(&self, id: &[u64]) -> HashMap<(u64, u32, u32), ContactHistory> {
         let mut map = HashMap::new();
-        for a in 0..self.row.len().saturating_sub(1) {
+        for (a, &id) in id.iter().enumerate().take(self.row.len().saturating_sub(1)) {
             for k in self.row_of(a) {
                 if self.history[k] != ContactHistory::default() {
-                    map.insert((id[a], self.mesh[k], self.facet[k]), self.history[k]);
+                    map.insert((id, self.mesh[k], self.facet[k]), self.history[k]);
                 }
             }
         }
@@ -190,9 +190,9 @@ impl MeshCandidates {
 
     /// Sets each candidate's history from `by_id` (see [`MeshCandidates::histories_by_id`]).
     pub fn take_histories(&mut self, id: &[u64], by_id: &HashMap<(u64, u32, u32), ContactHistory>) {
-        for a in 0..self.row.len().saturating_sub(1) {
+        for (a, &id) in id.iter().enumerate().take(self.row.len().saturating_sub(1)) {
             for k in self.row_of(a) {
-                let key = (id[a], self.mesh[k], self.facet[k]);
+                let key = (id, self.mesh[k], self.facet[k]);
                 self.history[k] = by_id.get(&key).copied().unwrap_or_default();
             }
         }
