@@ -130,9 +130,11 @@ impl Particles {
     }
 
     /// Whether any sphere is frozen. The soft engine's loops are compiled twice, and a
-    /// system without frozen spheres runs the copy with no test per sphere or pair.
+    /// system without frozen spheres runs the copy with no test per sphere or pair. The
+    /// scan is branch-free (no early exit), so the compiler vectorises it: the soft engine
+    /// asks three times a step.
     pub fn has_fixed(&self) -> bool {
-        self.fixed.contains(&true)
+        self.fixed.iter().fold(false, |any, &f| any | f)
     }
 
     /// Translational kinetic energy Σ m v²/2 of the free spheres.

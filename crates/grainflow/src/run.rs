@@ -270,18 +270,27 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
             .min(t + chunk)
             .min(end);
         sim.run_to(target);
-        if let Some(message) = sim.failure_found() {
-            return Err(Error::Stopped {
-                path: out.to_path_buf(),
-                message: message.to_string(),
-            });
-        }
         let engine = sim.engine();
         let new_rows = sim.thermo().rows.len() > rows;
         let (snapshot, checkpoint) = (
             outputs.snapshot.fired_since(engine, t),
             outputs.checkpoint.fired_since(engine, t),
         );
+        // Nothing non-finite reaches a file: the state is scanned before a snapshot or a
+        // checkpoint (a new thermo row was scanned when it was taken, and the periodic
+        // scans of the simulation stop a run in between).
+        let failure = if snapshot || checkpoint || outputs.wall_checkpoint_due() {
+            sim.check_failure()
+        } else {
+            sim.failure_found()
+        };
+        if let Some(message) = failure {
+            return Err(Error::Stopped {
+                path: out.to_path_buf(),
+                message: message.to_string(),
+            });
+        }
+        let engine = sim.engine();
         if outputs.profile.fired_since(engine, t) {
             if let Some(series) = outputs.profiles.as_mut() {
                 series.sample(&state.simulation);
@@ -306,6 +315,12 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
             interrupted = !state.simulation.finished();
             break;
         }
+    }
+    if let Some(message) = state.simulation.check_failure() {
+        return Err(Error::Stopped {
+            path: out.to_path_buf(),
+            message: message.to_string(),
+        });
     }
     let mut summary = state.simulation.summary();
     summary.interrupted = interrupted;

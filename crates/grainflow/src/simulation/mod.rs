@@ -148,11 +148,22 @@ pub struct Simulation {
     wall_seconds: f64,
     #[serde(skip)]
     session: Option<Session>,
-    /// [`Simulation::failure`] as found at the end of the last segment of advancing (one
-    /// scan of the spheres per segment; recomputed, not stored, in a checkpoint).
+    /// [`Simulation::failure`] as found by the last scan (recomputed, not stored, in a
+    /// checkpoint).
     #[serde(skip)]
     failed: Option<String>,
+    /// The engine's work (`Engine::work`) when the spheres were last scanned for a
+    /// non-finite state; `None` before the first scan of this session.
+    #[serde(skip)]
+    scanned_at: Option<f64>,
 }
+
+/// Work of advancing, per sphere, between two scans of the spheres for a non-finite state
+/// besides those at every thermo row and before every file is written: 64 time steps
+/// (soft) or 64 collisions per sphere (hard). A scan reads every sphere, about a tenth of
+/// a time step's cost; one per step would slow a 10⁶-sphere run, whose progress chunks
+/// are one step long, by as much.
+const SCAN_WORK_PER_SPHERE: f64 = 64.0;
 
 impl Simulation {
     /// The simulation a scenario describes, at time 0, with its first thermo row.
@@ -206,6 +217,7 @@ impl Simulation {
             wall_seconds: 0.0,
             session: None,
             failed: None,
+            scanned_at: None,
             schedule,
             engine,
         };
@@ -599,13 +611,33 @@ impl Simulation {
         if row_due {
             self.record_row();
         }
-        self.failed = self.failure();
+        let scan_due = self.scanned_at.is_none_or(|at| {
+            let since = self.engine().work().amount - at;
+            since >= SCAN_WORK_PER_SPHERE * self.particles().len() as f64
+        });
+        if row_due || scan_due {
+            self.check_failure();
+        } else if let Some(stall) = self.hard().and_then(HardEngine::stalled) {
+            self.failed = Some(stall.to_string());
+        }
         self.failed.is_none() && left(self) > 0 && self.engine().time_reached_by(target) > now
     }
 
-    /// The failure found at the end of the last segment of advancing (what
-    /// [`Simulation::failure`] said then), without scanning the spheres again.
+    /// The failure found by the last scan (what [`Simulation::failure`] said then, at
+    /// the last thermo row or within [`SCAN_WORK_PER_SPHERE`] of work ago), without
+    /// scanning the spheres again.
     pub(crate) fn failure_found(&self) -> Option<&str> {
+        self.failed.as_deref()
+    }
+
+    /// [`Simulation::failure`] of the state now, scanning the spheres unless they were
+    /// scanned at this state already; what is written to files is checked by this first.
+    pub(crate) fn check_failure(&mut self) -> Option<&str> {
+        let work = self.engine().work().amount;
+        if self.failed.is_none() && self.scanned_at != Some(work) {
+            self.failed = self.failure();
+            self.scanned_at = Some(work);
+        }
         self.failed.as_deref()
     }
 

@@ -442,12 +442,22 @@ impl SoftEngine {
         );
     }
 
+    /// Whether listed pair `k` may touch now: false only when the last force pass, which
+    /// every step and every edit ends with, found it apart (`pair_active`), so the
+    /// measurements can skip the many listed pairs that are apart.
+    fn may_touch(&self, k: usize) -> bool {
+        self.pair_active.get(k).copied().unwrap_or(true)
+    }
+
     /// Number of sphere–sphere pairs now touching (those [`SoftEngine::pair_contacts`]
     /// lists), counted without collecting them.
     pub fn touching_pair_count(&self) -> usize {
         let images = self.domain.images();
         (0..self.list.len())
             .filter(|&k| {
+                if !self.may_touch(k) {
+                    return false;
+                }
                 let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
                 forces::pair_kinematics::<true>(&self.particles, &images, a, b, 0.0).is_some()
             })
@@ -459,6 +469,9 @@ impl SoftEngine {
         let images = self.domain.images();
         (0..self.list.len())
             .filter_map(|k| {
+                if !self.may_touch(k) {
+                    return None;
+                }
                 let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
                 let (kin, _, _) =
                     forces::pair_kinematics::<true>(&self.particles, &images, a, b, 0.0)?;
@@ -597,6 +610,9 @@ impl SoftEngine {
             .into_par_iter()
             .map(|k| {
                 let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
+                if !self.may_touch(k) {
+                    return (0.0, 0.0);
+                }
                 match forces::pair_kinematics::<true>(p, &images, a, b, 0.0) {
                     None => (0.0, 0.0),
                     Some((kin, _, _)) => {

@@ -298,15 +298,27 @@ pub fn gather_and_kick(
     surfaces: SurfaceSlots,
     h: f64,
 ) {
-    if p.has_fixed() {
-        gather_and_kick_with::<true>(p, domain, list, pair_slots, active, surfaces, h);
-    } else {
-        gather_and_kick_with::<false>(p, domain, list, pair_slots, active, surfaces, h);
+    let with_surfaces = !domain.walls.is_empty() || !surfaces.meshes.row.is_empty();
+    match (p.has_fixed(), with_surfaces) {
+        (false, false) => {
+            gather_and_kick_with::<false, false>(p, domain, list, pair_slots, active, surfaces, h)
+        }
+        (false, true) => {
+            gather_and_kick_with::<false, true>(p, domain, list, pair_slots, active, surfaces, h)
+        }
+        (true, false) => {
+            gather_and_kick_with::<true, false>(p, domain, list, pair_slots, active, surfaces, h)
+        }
+        (true, true) => {
+            gather_and_kick_with::<true, true>(p, domain, list, pair_slots, active, surfaces, h)
+        }
     }
 }
 
-/// [`gather_and_kick`], with the frozen-sphere test compiled in only when `FROZEN`.
-fn gather_and_kick_with<const FROZEN: bool>(
+/// [`gather_and_kick`], with the frozen-sphere test compiled in only when `FROZEN` and the
+/// wall and mesh slots read only when `SURFACES` (the system has walls or meshes): a
+/// periodic gas runs a loop with neither.
+fn gather_and_kick_with<const FROZEN: bool, const SURFACES: bool>(
     p: &mut Particles,
     domain: &Domain,
     list: &VerletList,
@@ -357,19 +369,18 @@ fn gather_and_kick_with<const FROZEN: bool>(
                             ti += pair_slots[j].torque_b;
                         }
                     }
-                    if nw != 0 {
+                    if SURFACES {
                         let i = base + k;
                         for s in &wall_slots[i * nw..(i + 1) * nw] {
                             fi -= s.force;
                             ti += s.torque_a;
                         }
-                    }
-                    if !mesh_rows.is_empty() {
-                        let i = base + k;
-                        let row = mesh_rows[i] as usize..mesh_rows[i + 1] as usize;
-                        for s in &surfaces.mesh_slots[row] {
-                            fi -= s.force;
-                            ti += s.torque_a;
+                        if !mesh_rows.is_empty() {
+                            let row = mesh_rows[i] as usize..mesh_rows[i + 1] as usize;
+                            for s in &surfaces.mesh_slots[row] {
+                                fi -= s.force;
+                                ti += s.torque_a;
+                            }
                         }
                     }
                     force[k] = fi;
