@@ -104,12 +104,13 @@ impl CellGrid {
     }
 
     /// The cells whose particles may be within range of a particle in cell `c`, each listed
-    /// once, in ascending order. Across a sheared y face the x window widens by one cell and
-    /// slides with the Lees–Edwards offset.
-    pub fn stencil(&self, domain: &Domain, c: usize) -> Vec<usize> {
+    /// once, in ascending order, written into `cells` (cleared first, so that a caller
+    /// visiting many cells reuses one buffer). Across a sheared y face the x window widens
+    /// by one cell and slides with the Lees–Edwards offset.
+    pub fn stencil(&self, domain: &Domain, c: usize, cells: &mut Vec<usize>) {
         let [nx, ny, nz] = self.dims;
         let (ci, cj, ck) = (c % nx, (c / nx) % ny, c / (nx * ny));
-        let mut cells = Vec::with_capacity(36);
+        cells.clear();
         for dk in -1i64..=1 {
             let Some(k) = wrap_index(ck as i64 + dk, nz, domain.periodic[2]) else {
                 continue;
@@ -138,12 +139,6 @@ impl CellGrid {
         }
         cells.sort_unstable();
         cells.dedup();
-        cells
-    }
-
-    /// Number of cells.
-    pub fn len(&self) -> usize {
-        self.start.len() - 1
     }
 }
 

@@ -314,6 +314,11 @@ impl SoftEngine {
     /// Rebuilds the neighbour list and the mesh candidates, the meshes being where they are
     /// at time `t`.
     fn rebuild(&mut self, t: f64) {
+        // The force pass after a rebuild rewrites every pair slot (all pairs are marked
+        // active), so the old slots go first: the new list and its carried histories are
+        // built beside the old ones, and that peak is then the smaller one.
+        self.pair_slots = Vec::new();
+        self.pair_active = Vec::new();
         let list = VerletList::build(&self.particles, &self.domain, self.settings.skin);
         self.history = list.carry_history(&self.list, &self.history);
         self.list = list;
