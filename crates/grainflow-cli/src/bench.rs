@@ -142,6 +142,7 @@ pub fn run(args: &BenchArgs) -> grainflow::Result<ExitCode> {
             RunOptions {
                 out_dir: out.clone(),
                 resume: false,
+                allow_changes: false,
                 interrupt: None,
                 on_progress: None,
             },

@@ -20,7 +20,6 @@ mod bench;
 mod collide;
 mod new;
 mod outdir;
-mod physics;
 mod progress;
 mod run;
 mod signals;
@@ -56,6 +55,8 @@ enum Command {
         after_help = "Examples:\n  grainflow run examples/settling-bed.toml -o bed\n  \
                             grainflow run examples/settling-bed.toml -o bed --resume   \
                             # after Ctrl-C, SIGTERM or a kill\n  \
+                            grainflow run tilted.toml -o bed --resume --allow-changes   \
+                            # continue under new gravity\n  \
                             grainflow run other.toml -o bed --force   # replace bed's files\n\n\
                             Exit status: 0 done, 2 user error, 130 stopped by SIGINT/SIGTERM/SIGHUP \
                             (checkpoint and summary written)."

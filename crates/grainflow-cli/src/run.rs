@@ -1,12 +1,12 @@
-//! `grainflow run [SCENARIO] [-o DIR] [--resume] [--force]`.
+//! `grainflow run [SCENARIO] [-o DIR] [--resume [--allow-changes]] [--force]`.
 
-use crate::physics::{changes, physics, physics_fingerprint};
 use crate::progress::Reporter;
 use crate::{outdir, signals};
 use clap::Args;
 use grainflow::io::checkpoint::read_fingerprint;
 use grainflow::io::write_atomic;
 use grainflow::run::{execute, RunOptions, CHECKPOINT_FILE};
+use grainflow::scenario::changes::{compare, physics_fingerprint, Change};
 use grainflow::scenario::{Scenario, DEFAULT_SCENARIO, DEFAULT_SCENARIO_NAME};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -20,9 +20,16 @@ pub struct RunArgs {
     #[arg(short, long, default_value = "grainflow-out")]
     out: PathBuf,
     /// Continue the run whose checkpoint is in the output directory. The scenario may
-    /// differ from the one that wrote it in comments, outputs and end time only.
+    /// differ from the one that wrote it in comments, outputs and end time (the run
+    /// continues bit for bit), and with --allow-changes in gravity, the thermo grid and
+    /// the steady-state stop.
     #[arg(long)]
     resume: bool,
+    /// With --resume: continue the checkpoint under an edited scenario whose physical
+    /// changes a running state can honour (`domain.gravity`, `output.thermo_*`,
+    /// `run.until_steady`), the spheres and their contact histories carried over.
+    #[arg(long, requires = "resume")]
+    allow_changes: bool,
     /// Replace the files of another run in the output directory (files a run does not
     /// own are kept).
     #[arg(long, conflicts_with = "resume")]
@@ -49,34 +56,66 @@ pub fn load(path: Option<&PathBuf>) -> grainflow::Result<(Scenario, String)> {
 /// Name of the copy of the scenario text kept in the output directory.
 const SCENARIO_COPY: &str = "scenario.toml";
 
-/// Why `--resume` with `scenario` cannot continue the checkpoint in `out`: the physical
-/// keys that changed since the run that wrote it (from its `scenario.toml`).
-fn resume_refusal(scenario: &Scenario, fingerprint: u64, out: &Path) -> Option<String> {
-    let written = read_fingerprint(&out.join(CHECKPOINT_FILE))?;
+/// Whether `--resume` with `scenario` can continue the checkpoint in `out`: `Ok(false)`
+/// when its physics is the checkpoint's (bit-exact), `Ok(true)` when it changed in
+/// honoured keys only and `allow` is given, otherwise the refusal listing the changed
+/// keys (compared against the run's `scenario.toml`) with their old and new values.
+fn resume_check(
+    scenario: &Scenario,
+    fingerprint: u64,
+    out: &Path,
+    allow: bool,
+) -> Result<bool, String> {
+    let checkpoint = out.join(CHECKPOINT_FILE);
+    let Some(written) = read_fingerprint(&checkpoint) else {
+        // No readable checkpoint: the run itself says what is wrong with it.
+        return Ok(false);
+    };
     if written == fingerprint {
-        return None;
+        return Ok(false);
     }
     let copy = out.join(SCENARIO_COPY);
-    let listed = std::fs::read_to_string(&copy)
+    let old = std::fs::read_to_string(&copy)
         .ok()
-        .and_then(|text| Scenario::parse(&text, &copy).ok())
-        .map(|old| changes(&physics(&old), &physics(scenario)))
-        .filter(|c| !c.is_empty());
-    Some(match listed {
-        Some(list) => format!(
-            "{}: the checkpoint was written by a scenario with other physics; changed:\n  {}\n\
-             only comments, outputs (snapshot_*, checkpoint_*, formats) and the end time \
-             (run.time, run.steps) may change for --resume",
-            out.join(CHECKPOINT_FILE).display(),
-            list.join("\n  ")
-        ),
-        None => format!(
-            "{}: the checkpoint was written by a scenario with other physics (no {} to list \
-             the changes)",
-            out.join(CHECKPOINT_FILE).display(),
+        .and_then(|text| Scenario::parse(&text, &copy).ok());
+    let changed = old.map(|old| compare(&old, scenario)).unwrap_or_default();
+    if changed.is_empty() {
+        return Err(format!(
+            "{}: the checkpoint was written by a scenario with other physics (no readable {} \
+             to list the changes)",
+            checkpoint.display(),
             SCENARIO_COPY
-        ),
-    })
+        ));
+    }
+    let list = |c: &[&Change]| c.iter().map(|c| format!("\n  {c}")).collect::<String>();
+    let (honoured, refused): (Vec<&Change>, Vec<&Change>) =
+        changed.iter().partition(|c| c.honoured);
+    if !refused.is_empty() {
+        return Err(format!(
+            "{}: the checkpoint was written by a scenario with other physics; these changes \
+             cannot be honoured by a continued run:{}{}\n\
+             only comments, outputs (snapshot_*, checkpoint_*, formats, profile) and the end \
+             time (run.time, run.steps) may change for --resume, and with --allow-changes \
+             domain.gravity, output.thermo_* and run.until_steady; start a new run otherwise",
+            checkpoint.display(),
+            list(&refused),
+            if honoured.is_empty() {
+                String::new()
+            } else {
+                format!("\n(these could be:{})", list(&honoured))
+            }
+        ));
+    }
+    if !allow {
+        return Err(format!(
+            "{}: the checkpoint was written by a scenario with other physics; changed:{}\n\
+             a continued run can honour these: add --allow-changes to continue under them \
+             (the state is carried over; the result is no longer that of one straight run)",
+            checkpoint.display(),
+            list(&honoured)
+        ));
+    }
+    Ok(true)
 }
 
 /// Runs `grainflow run`.
@@ -92,9 +131,11 @@ pub fn run(args: &RunArgs) -> grainflow::Result<ExitCode> {
         Ok(lock) => lock,
         Err(message) => return refuse(message),
     };
+    let mut allow_changes = false;
     if args.resume {
-        if let Some(message) = resume_refusal(&scenario, fingerprint, &args.out) {
-            return refuse(message);
+        match resume_check(&scenario, fingerprint, &args.out, args.allow_changes) {
+            Ok(changed) => allow_changes = changed,
+            Err(message) => return refuse(message),
         }
     } else if let Err(message) = outdir::prepare_fresh(&args.out, fingerprint, args.force) {
         return refuse(message);
@@ -109,6 +150,7 @@ pub fn run(args: &RunArgs) -> grainflow::Result<ExitCode> {
         RunOptions {
             out_dir: args.out.clone(),
             resume: args.resume,
+            allow_changes,
             interrupt: Some(&interrupt),
             on_progress: Some(&mut report),
         },

@@ -350,14 +350,78 @@ fn resume_accepts_comment_output_and_end_time_changes_and_lists_physical_ones() 
         .replace("restitution = 0.8", "restitution = 0.7")
         .replace("gravity = [0.0, 0.0, 0.0]", "gravity = [0.0, 0.0, -9.81]");
     std::fs::write(dir.path().join("a.toml"), physical).unwrap();
-    let refused = grainflow(&["run", "a.toml", "-o", "r", "--resume", "-q"], dir.path());
+    let refused = grainflow(
+        &[
+            "run",
+            "a.toml",
+            "-o",
+            "r",
+            "--resume",
+            "--allow-changes",
+            "-q",
+        ],
+        dir.path(),
+    );
     assert_eq!(refused.status.code(), Some(2));
     let err = stderr(&refused);
     assert!(
-        err.contains("interactions[0].normal.restitution: 0.8 → 0.7"),
+        err.contains("cannot be honoured")
+            && err.contains("interactions[0].normal.restitution: 0.8 → 0.7"),
         "{err}"
     );
-    assert!(err.contains("domain.gravity"), "{err}");
+    assert!(
+        err.contains("domain.gravity: [0.0,0.0,0.0] → [0.0,0.0,-9.81]"),
+        "{err}"
+    );
+    let one_sphere = longer.replace(
+        "  { pos = [0.007, 0.005, 0.005], vel = [-0.5, 0.0, 0.0], diameter = 2e-3 },\n",
+        "",
+    );
+    assert_ne!(one_sphere, longer);
+    std::fs::write(dir.path().join("a.toml"), one_sphere).unwrap();
+    let refused = grainflow(
+        &[
+            "run",
+            "a.toml",
+            "-o",
+            "r",
+            "--resume",
+            "--allow-changes",
+            "-q",
+        ],
+        dir.path(),
+    );
+    assert_says(&refused, 2, "particles[0].spheres: [");
+    // Fill → tilt: gravity alone is honoured, with the flag only.
+    let tilted = longer
+        .replace("time = 6e-3 ", "time = 7e-3 ")
+        .replace("gravity = [0.0, 0.0, 0.0]", "gravity = [0.0, 0.0, -9.81]");
+    std::fs::write(dir.path().join("a.toml"), &tilted).unwrap();
+    let refused = grainflow(&["run", "a.toml", "-o", "r", "--resume", "-q"], dir.path());
+    assert_says(&refused, 2, "--allow-changes");
+    assert_says(
+        &refused,
+        2,
+        "domain.gravity: [0.0,0.0,0.0] → [0.0,0.0,-9.81]",
+    );
+    let tilt = grainflow(
+        &[
+            "run",
+            "a.toml",
+            "-o",
+            "r",
+            "--resume",
+            "--allow-changes",
+            "-q",
+        ],
+        dir.path(),
+    );
+    assert!(tilt.status.success(), "{}", stderr(&tilt));
+    let summary = json(&dir.path().join("r/summary.json"));
+    assert!((summary["simulated_time"].as_f64().unwrap() - 7e-3).abs() < 1e-12);
+    // Continued once under the new scenario, it resumes under it without the flag.
+    let again = grainflow(&["run", "a.toml", "-o", "r", "--resume", "-q"], dir.path());
+    assert!(again.status.success(), "{}", stderr(&again));
 }
 
 #[test]

@@ -123,4 +123,9 @@ pub trait Engine {
         &mut self,
         edit: &mut dyn FnMut(&mut Particles),
     ) -> Result<(), InvalidParameter>;
+    /// Sets the gravitational acceleration from now on (a run continued under an edited
+    /// scenario): the soft engine's forces of this instant and the event engine's
+    /// predicted flights (parabolas) are brought up to date; positions, velocities and
+    /// contact histories stay as they are.
+    fn set_gravity(&mut self, gravity: glam::DVec3);
 }

@@ -60,6 +60,11 @@ pub struct RunOptions<'a> {
     pub out_dir: PathBuf,
     /// Continue from `out_dir/checkpoint.bin` instead of starting afresh.
     pub resume: bool,
+    /// With `resume`: continue a checkpoint written under another scenario, taking over
+    /// the changes a running state can honour ([`Simulation::apply_changes`]; the rest is
+    /// refused). Without it a checkpoint continues only under a scenario with its physics
+    /// ([`crate::scenario::changes::physics_fingerprint`]).
+    pub allow_changes: bool,
     /// Set from outside (Ctrl-C) to stop after the current chunk, writing a checkpoint.
     pub interrupt: Option<&'a AtomicBool>,
     /// Called after every chunk of work.
@@ -204,7 +209,8 @@ impl Outputs<'_> {
     }
 }
 
-/// Runs the scenario `built` (whose file text hashes to `fingerprint`) into `options.out_dir`.
+/// Runs the scenario `built` (whose physics hashes to `fingerprint`,
+/// [`crate::scenario::changes::physics_fingerprint`]) into `options.out_dir`.
 pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<RunReport> {
     let out = options.out_dir.as_path();
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
@@ -226,12 +232,21 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
     let end_time = built.run.end_time();
     let mut state = if options.resume {
         let path = out.join(CHECKPOINT_FILE);
-        let mut state = checkpoint::load::<RunState>(&path, fingerprint)?;
+        let written = options
+            .allow_changes
+            .then(|| checkpoint::read_fingerprint(&path))
+            .flatten()
+            .unwrap_or(fingerprint);
+        let mut state = checkpoint::load::<RunState>(&path, written)?;
         let e = state.simulation.engine();
         checkpoint::check_particles(e.particles(), e.domain(), Some(built.particles.len()))
             .map_err(|message| Error::Checkpoint { path, message })?;
-        // The scenario may ask for a longer (or shorter) run than the one checkpointed.
-        state.simulation.set_end_time(end_time);
+        if written == fingerprint {
+            // The scenario may ask for a longer (or shorter) run than the one checkpointed.
+            state.simulation.set_end_time(end_time);
+        } else {
+            state.simulation.apply_changes(&built)?;
+        }
         state
     } else {
         let mut state = RunState {

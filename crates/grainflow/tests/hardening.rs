@@ -212,6 +212,7 @@ fn run_dir(text: &str, dir: &Path, resume: bool, fingerprint: u64) -> grainflow:
         RunOptions {
             out_dir: dir.to_path_buf(),
             resume,
+            allow_changes: false,
             interrupt: None,
             on_progress: None,
         },

@@ -70,6 +70,7 @@ fn options(dir: &Path) -> RunOptions<'static> {
     RunOptions {
         out_dir: dir.into(),
         resume: false,
+        allow_changes: false,
         interrupt: None,
         on_progress: None,
     }

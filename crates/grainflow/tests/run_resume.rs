@@ -20,6 +20,7 @@ fn plain(dir: &Path, resume: bool) -> RunOptions<'static> {
     RunOptions {
         out_dir: dir.into(),
         resume,
+        allow_changes: false,
         interrupt: None,
         on_progress: None,
     }

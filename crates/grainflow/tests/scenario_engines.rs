@@ -95,6 +95,7 @@ fn hard_scenario_without_interactions_runs() {
     let options = RunOptions {
         out_dir: dir.path().into(),
         resume: false,
+        allow_changes: false,
         interrupt: None,
         on_progress: None,
     };

@@ -44,6 +44,7 @@ fn run_into(text: &str, dir: &Path, resume: bool, stop_after: Option<usize>) -> 
         RunOptions {
             out_dir: dir.into(),
             resume,
+            allow_changes: false,
             interrupt: Some(&flag),
             on_progress: Some(&mut on_progress),
         },
@@ -71,6 +72,7 @@ fn sheared_run_reports_averaged_stress_with_errors() {
         RunOptions {
             out_dir: out.path().into(),
             resume: false,
+            allow_changes: false,
             interrupt: None,
             on_progress: None,
         },

@@ -32,6 +32,7 @@ fn a_simulation_driven_in_memory_equals_the_file_driven_run() {
     let options = RunOptions {
         out_dir: dir.path().into(),
         resume: false,
+        allow_changes: false,
         interrupt: None,
         on_progress: None,
     };

@@ -847,4 +847,13 @@ impl Engine for HardEngine {
                 .expect("the state before the edit was valid");
         })
     }
+
+    fn set_gravity(&mut self, gravity: DVec3) {
+        // The flights so far are parabolas under the old gravity: ended here, new ones
+        // start from this instant.
+        self.sync_all();
+        self.domain.gravity = gravity;
+        self.start_flights()
+            .expect("the state the engine is in was valid");
+    }
 }

@@ -6,7 +6,7 @@
 //! |---|---|
 //! | 14 | magic `GRAINFLOW-CKPT` |
 //! | 4 | format version ([`FORMAT_VERSION`]) |
-//! | 8 | scenario fingerprint ([`fingerprint`] of the scenario text) |
+//! | 8 | scenario fingerprint ([`fingerprint`] of the scenario's physics, [`crate::scenario::changes::physics_fingerprint`]) |
 //! | 8 | payload length |
 //! | 8 | FNV-1a 64 checksum of the payload |
 //! | … | payload: the state in postcard encoding |

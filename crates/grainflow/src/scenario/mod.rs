@@ -39,6 +39,7 @@
 //! ```
 
 mod build;
+pub mod changes;
 mod diameter;
 mod given;
 mod grid;

@@ -258,6 +258,102 @@ impl Simulation {
         self.schedule.end_time = end_time;
     }
 
+    /// Continues this simulation under the edited scenario `built`, taking over what a
+    /// running state can honour (the keys [`crate::scenario::changes`] lists as
+    /// honoured): gravity ([`Engine::set_gravity`]), the thermo grid, the steady-state
+    /// stop and the end time. The spheres, their contact histories, the samples and
+    /// thermo rows so far are kept. A scenario that describes another system — sphere
+    /// count, box, periodicity, shear rate, walls, meshes, engine, contact laws or
+    /// operators, time step or skin — is refused with an [`Error::Invalid`] naming the
+    /// first difference, and nothing is changed.
+    pub fn apply_changes(&mut self, built: &Built) -> Result<()> {
+        let refuse = |key: &str, old: String, new: String| Error::Invalid {
+            path: built.source.clone(),
+            invalid: InvalidParameter::new(
+                key,
+                format!("{old} → {new}"),
+                "cannot change in a continued run (it describes another system); start a new run",
+            ),
+        };
+        let (d, n) = (self.domain(), &built.domain);
+        let count = (self.particles().len(), built.particles.len());
+        if count.0 != count.1 {
+            return Err(refuse(
+                "particles",
+                count.0.to_string(),
+                count.1.to_string(),
+            ));
+        }
+        for (key, old, new) in [("domain.lo", d.lo, n.lo), ("domain.hi", d.hi, n.hi)] {
+            if old != new {
+                return Err(refuse(key, format!("{old}"), format!("{new}")));
+            }
+        }
+        if d.periodic != n.periodic {
+            let show = |p: [bool; 3]| format!("{p:?}");
+            return Err(refuse(
+                "domain.periodic",
+                show(d.periodic),
+                show(n.periodic),
+            ));
+        }
+        if d.shear_rate() != n.shear_rate() {
+            let (old, new) = (d.shear_rate(), n.shear_rate());
+            return Err(refuse(
+                "domain.shear.rate",
+                old.to_string(),
+                new.to_string(),
+            ));
+        }
+        if d.walls != n.walls || d.meshes.len() != n.meshes.len() {
+            let walls = |d: &Domain| format!("{} walls, {} meshes", d.walls.len(), d.meshes.len());
+            return Err(refuse("walls", walls(d), walls(n)));
+        }
+        let same_engine = match (&self.engine, &built.engine) {
+            (EngineState::Soft(e), EngineSetup::Soft { laws, settings }) => {
+                if e.settings() != settings {
+                    let show = |s: &crate::soft::SoftSettings| {
+                        format!("timestep {:e}, skin {:e}", s.dt, s.skin)
+                    };
+                    return Err(refuse("run", show(e.settings()), show(settings)));
+                }
+                e.laws() == laws
+            }
+            (EngineState::Hard(e), EngineSetup::Hard(config)) => {
+                // The resolved operator table is rebuilt on load (not stored): compare the
+                // keys it is resolved from.
+                let keys = |c: &crate::hard::HardConfig| crate::hard::HardConfig {
+                    operators: None,
+                    ..c.clone()
+                };
+                keys(e.config()) == keys(config)
+            }
+            (e, _) => {
+                let other = if e.get().name() == "soft" {
+                    "hard"
+                } else {
+                    "soft"
+                };
+                return Err(refuse("run.engine", e.get().name().into(), other.into()));
+            }
+        };
+        if !same_engine {
+            let key = if self.soft().is_some() {
+                "interactions"
+            } else {
+                "hard"
+            };
+            return Err(refuse(key, "one set of laws".into(), "another".into()));
+        }
+        if self.domain().gravity != built.domain.gravity {
+            self.engine.get_mut().set_gravity(built.domain.gravity);
+        }
+        self.schedule.thermo = Trigger::every(built.output.thermo_every.time(built.run.timestep));
+        self.schedule.until_steady = built.run.until_steady;
+        self.schedule.end_time = built.run.end_time();
+        Ok(())
+    }
+
     /// Simulated time now.
     pub fn time(&self) -> f64 {
         self.engine().time()

@@ -724,6 +724,14 @@ impl Engine for SoftEngine {
         Ok(())
     }
 
+    fn set_gravity(&mut self, gravity: DVec3) {
+        // The forces of this instant carry m g: re-evaluated as an edit does, histories
+        // untouched.
+        self.domain.gravity = gravity;
+        let now = self.particles.clone();
+        self.rebuild_after_edit(&now);
+    }
+
     fn time_reached_by(&self, t: f64) -> f64 {
         (t / self.settings.dt).round() * self.settings.dt
     }

@@ -124,6 +124,7 @@ impl Study {
             RunOptions {
                 out_dir: dir.to_path_buf(),
                 resume,
+                allow_changes: false,
                 interrupt,
                 on_progress: None,
             },

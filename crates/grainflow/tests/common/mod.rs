@@ -168,6 +168,7 @@ pub fn run_into_temp(text: &str) -> tempfile::TempDir {
     let options = grainflow::run::RunOptions {
         out_dir: dir.path().into(),
         resume: false,
+        allow_changes: false,
         interrupt: None,
         on_progress: None,
     };
