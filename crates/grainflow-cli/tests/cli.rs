@@ -31,7 +31,7 @@ fn default_run_writes_outputs_a_person_can_open() {
     }
     let thermo = std::fs::read_to_string(out_dir.join("thermo.csv")).unwrap();
     assert!(thermo.starts_with(
-        "step,time,kinetic_energy,rotational_energy,elastic_energy,contacts,max_overlap_ratio"
+        "time,kinetic_energy,rotational_energy,p_xx,p_yy,p_zz,p_xy,temperature,step,elastic_energy,contacts,max_overlap_ratio"
     ));
     assert!(thermo.lines().count() > 50);
     let pvd = std::fs::read_to_string(out_dir.join("snapshots.pvd")).unwrap();

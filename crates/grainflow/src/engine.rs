@@ -102,9 +102,10 @@ pub trait Engine {
     /// The contact sum of eq. 25.6: at this instant (soft) or accumulated since the
     /// previous call (hard, which then starts a new interval).
     fn contact_virial(&mut self) -> ContactVirial;
-    /// Engine-native columns of a thermo row (energies, counters), as (column name,
-    /// value) pairs; the set and order of columns never changes during a run. The
-    /// measured stress and temperature are appended by the caller.
+    /// Engine-specific columns of a thermo row (counters, contact energies), as (column
+    /// name, value) pairs; the set and order of columns never changes during a run. They
+    /// follow the columns both engines share (time, kinetic energies, the measured stress
+    /// and temperature), which the caller writes first.
     fn thermo(&self) -> Vec<(&'static str, f64)>;
     /// The engine's counters for the summary.
     fn report(&self) -> EngineReport;

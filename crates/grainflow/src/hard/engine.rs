@@ -813,7 +813,6 @@ impl Engine for HardEngine {
     fn thermo(&self) -> Vec<(&'static str, f64)> {
         let c = &self.counters;
         vec![
-            ("time", self.time),
             ("collisions", c.collisions as f64),
             ("events", c.events() as f64),
             (

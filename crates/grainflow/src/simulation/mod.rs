@@ -727,12 +727,11 @@ impl Simulation {
         }
     }
 
-    /// Appends a thermo row: the engine's columns, then the stress and temperature of the
-    /// row's sample (soft: this instant or the interval's mean, recorded; event engine:
-    /// the latest interval sample, or the kinetic part alone before the first).
+    /// Appends a thermo row ([`thermo_columns`] of the row's sample — soft: this instant
+    /// or the interval's mean, recorded; event engine: the latest interval sample, or the
+    /// kinetic part alone before the first — then the wall loads).
     fn record_row(&mut self) {
         let time = self.time();
-        let mut row: Vec<(&str, f64)> = self.engine().thermo();
         let sample = match self.schedule.sampling {
             Sampling::ThermoRows { .. } => {
                 let sample = self
@@ -746,11 +745,31 @@ impl Simulation {
                 Sample::kinetic_only(self.engine().particles(), self.engine().domain(), time)
             }),
         };
-        row.extend(sample.thermo_columns());
+        let mut row = thermo_columns(self.engine(), Some(&sample));
         let loads = wall_load_columns(self.engine());
         row.extend(loads.iter().map(|(name, value)| (name.as_str(), *value)));
         self.thermo.push(&row);
     }
+}
+
+/// The columns of a thermo row before the wall loads: first those both engines share,
+/// with the same names, order and units (`time`, `kinetic_energy`, `rotational_energy`,
+/// then `sample`'s pressure tensor `p_xx p_yy p_zz p_xy` of eq. 25.6 and granular
+/// `temperature`), then the engine's own ([`Engine::thermo`]: the soft engine's `step`,
+/// elastic energy, contacts and overlap; the event engine's collision and event counts).
+pub(crate) fn thermo_columns(
+    engine: &dyn Engine,
+    sample: Option<&Sample>,
+) -> Vec<(&'static str, f64)> {
+    let p = engine.particles();
+    let mut row = vec![
+        ("time", engine.time()),
+        ("kinetic_energy", p.kinetic_energy()),
+        ("rotational_energy", p.rotational_energy()),
+    ];
+    row.extend(sample.map(Sample::thermo_columns).into_iter().flatten());
+    row.extend(engine.thermo());
+    row
 }
 
 /// Thermo columns `NAME_fx`, `NAME_fy`, `NAME_fz`, `NAME_tx`, `NAME_ty`, `NAME_tz` of the

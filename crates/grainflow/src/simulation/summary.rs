@@ -126,16 +126,8 @@ impl Summary {
                 average_time,
                 reached: sim.steady_long_enough(),
             }),
-            last: e
-                .thermo()
+            last: super::thermo_columns(e, sim.samples().last())
                 .into_iter()
-                .chain(
-                    sim.samples()
-                        .last()
-                        .map(|s| s.thermo_columns())
-                        .into_iter()
-                        .flatten(),
-                )
                 .map(|(k, v)| (k.to_string(), v))
                 .collect(),
             units: serde_json::Map::new(),

@@ -740,9 +740,6 @@ impl Engine for SoftEngine {
         let (elastic, max_overlap) = self.contact_energy_and_overlap();
         vec![
             ("step", self.step as f64),
-            ("time", self.time()),
-            ("kinetic_energy", self.particles.kinetic_energy()),
-            ("rotational_energy", self.particles.rotational_energy()),
             ("elastic_energy", elastic),
             ("contacts", self.contact_count() as f64),
             ("max_overlap_ratio", max_overlap),
