@@ -33,6 +33,7 @@ pub fn owned(name: &str) -> bool {
             | "scenario.toml"
             | "profile.csv"
             | "profile.png"
+            | "profile.svg"
     ) || name == THERMO_COLUMNS_FILE
         || name == FINAL_DATA_FILE
         || (name.starts_with("snapshot.") && name.ends_with(".vtu"))

@@ -62,7 +62,7 @@ fn plot(figure: &str, runs: &[String]) -> std::io::Result<()> {
             SeriesStyle::LineAndMarkers,
         ));
     }
-    fig.save_png(std::path::Path::new(figure), 900, 600)
+    fig.save(std::path::Path::new(figure), 900, 600)
         .map_err(std::io::Error::other)
 }
 

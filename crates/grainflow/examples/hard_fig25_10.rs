@@ -45,7 +45,7 @@ fn slice(
         value_label: "depth z (diameters)".into(),
         value_range: Some((d.lo.z, z_max)),
     }
-    .save_png(&out.join(format!("{name}.png")), 900, 760)
+    .save(&out.join(format!("{name}.png")), 900, 760)
     .map_err(std::io::Error::other)
 }
 
@@ -120,7 +120,7 @@ fn main() -> std::io::Result<()> {
     );
     fig.series
         .push(Series::new("", clustering, SeriesStyle::Line));
-    fig.save_png(&out.join("clustering.png"), 900, 600)
+    fig.save(&out.join("clustering.png"), 900, 600)
         .map_err(std::io::Error::other)?;
     let mut fig = Figure::new("Radial distribution function", "r / d", "g(r)");
     fig.series
@@ -130,7 +130,7 @@ fn main() -> std::io::Result<()> {
         gr_end,
         SeriesStyle::Line,
     ));
-    fig.save_png(&out.join("gr.png"), 900, 600)
+    fig.save(&out.join("gr.png"), 900, 600)
         .map_err(std::io::Error::other)?;
     eprintln!(
         "wrote {} ({} collisions)",

@@ -28,7 +28,7 @@ fn collide(op: &Operator, ratio: f64) -> (f64, f64) {
 }
 
 fn save(fig: &Figure, path: &std::path::Path) -> std::io::Result<()> {
-    fig.save_png(path, 900, 600).map_err(std::io::Error::other)
+    fig.save(path, 900, 600).map_err(std::io::Error::other)
 }
 
 fn main() -> std::io::Result<()> {

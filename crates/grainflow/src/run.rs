@@ -13,7 +13,7 @@
 //! `snapshots.pvd` + `snapshot.*.vtu` + `box.vtu` (ParaView; sheared, also `box.pvd` +
 //! `box.*.vtu`, the moving cell), `dump.*.lammpstrj` (OVITO), `contacts.*.lammpstrj` (the contact network),
 //! `final.data` (the state at the end as a LAMMPS data file),
-//! `profile.csv` + `profile.png` with `[output.profile]` (its frames are kept in memory
+//! `profile.csv` + `profile.png` + `profile.svg` with `[output.profile]` (its frames are kept in memory
 //! only: a resumed run averages the frames taken since it resumed).
 
 use crate::error::{Error, Result};

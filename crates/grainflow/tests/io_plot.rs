@@ -53,11 +53,74 @@ fn log_log_figure_with_error_bars_is_a_png() {
             SeriesStyle::LineAndMarkers,
         ),
     ];
-    figure.save_png(&path, 800, 600).unwrap();
+    figure.save(&path, 800, 600).unwrap();
     let (w, h, pixels) = decode(&path);
     assert_eq!((w, h), (800, 600));
     // White background, black text and axes, three series colours and anti-aliased text.
     assert!(distinct_colours(&pixels) > 10);
+    // The SVG twin: well-formed XML, its text as text, the legend beside the axes.
+    let svg = std::fs::read_to_string(dir.path().join("restitution.svg")).unwrap();
+    assert!(
+        svg.contains("<svg") && svg.contains("width=\"800\""),
+        "{}",
+        &svg[..200]
+    );
+    let texts = well_formed(&svg);
+    for text in [
+        "impact speed [m/s]",
+        "Coefficient of restitution",
+        "measured",
+        "Hertz model",
+    ] {
+        assert!(
+            texts.iter().any(|t| t == text),
+            "the SVG lacks the text `{text}`: {texts:?}"
+        );
+    }
+    // Markers: the first series' are 12-gons, drawn as polygons (one per point drawn).
+    assert!(
+        svg.matches("<polygon").count() >= 12,
+        "markers are polygons"
+    );
+}
+
+/// Panics unless `xml` is one well-formed element tree: every tag closed in order, no
+/// stray `<` or `>` outside tags (a check independent of the writer). Returns the text
+/// between tags, trimmed, where there is some.
+fn well_formed(xml: &str) -> Vec<String> {
+    let mut texts = Vec::new();
+    let mut open: Vec<&str> = Vec::new();
+    let mut rest = xml;
+    let mut roots = 0;
+    while let Some(start) = rest.find('<') {
+        let text = rest[..start].trim();
+        if !text.is_empty() {
+            texts.push(text.to_string());
+        }
+        assert!(
+            !rest[..start].contains('>'),
+            "stray `>` before {}",
+            &rest[start..][..40.min(rest.len() - start)]
+        );
+        let tag_end = rest[start..].find('>').expect("an unclosed tag") + start;
+        let tag = &rest[start + 1..tag_end];
+        assert!(!tag.contains('<'), "`<` inside the tag {tag}");
+        if tag.starts_with('?') || tag.starts_with('!') {
+        } else if let Some(name) = tag.strip_prefix('/') {
+            assert_eq!(open.pop(), Some(name.trim()), "closing tag out of order");
+        } else {
+            if open.is_empty() {
+                roots += 1;
+            }
+            if !tag.ends_with('/') {
+                open.push(tag.split_whitespace().next().unwrap());
+            }
+        }
+        rest = &rest[tag_end + 1..];
+    }
+    assert!(open.is_empty(), "unclosed elements {open:?}");
+    assert_eq!(roots, 1, "one root element");
+    texts
 }
 
 #[test]
@@ -70,7 +133,7 @@ fn linear_figure_of_one_point_has_a_usable_range() {
         vec![(2.0, 2.0)],
         SeriesStyle::LineAndMarkers,
     ));
-    figure.save_png(&path, 320, 240).unwrap();
+    figure.save(&path, 320, 240).unwrap();
     assert_eq!(decode(&path).0, 320);
 }
 
@@ -95,7 +158,7 @@ fn disk_plot_is_a_png_coloured_by_value() {
         value_label: "speed [m/s]".into(),
         value_range: None,
     };
-    plot.save_png(&path, 900, 560).unwrap();
+    plot.save(&path, 900, 560).unwrap();
     let (w, h, pixels) = decode(&path);
     assert_eq!((w, h), (900, 560));
     assert!(distinct_colours(&pixels) > 50);

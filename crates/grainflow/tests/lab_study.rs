@@ -51,7 +51,12 @@ fn a_study_writes_its_table_and_figure() {
     let text = format!("traces = true\n{SMALL}");
     let study = Study::parse(&text, Path::new("small.toml")).unwrap();
     let written = study.prepare().unwrap().run(dir.path()).unwrap();
-    let names = ["collisions.csv", "restitution.png", "traces.csv"];
+    let names = [
+        "collisions.csv",
+        "restitution.png",
+        "restitution.svg",
+        "traces.csv",
+    ];
     assert_eq!(written, names.map(|n| dir.path().join(n)).to_vec());
     let csv = std::fs::read_to_string(&written[0]).unwrap();
     let mut lines = csv.lines();

@@ -72,14 +72,14 @@ pub fn write_profile_csv(path: &Path, series: &ProfileSeries) -> Result<()> {
 
 /// Plots the solid fraction, the temperature and the diagonal stresses of `series`
 /// against position, each normalised by its largest magnitude so that one figure holds
-/// them (the values are in `profile.csv`), as a PNG at `path`.
+/// them (the values are in `profile.csv`), as a PNG at `path` and an SVG beside it.
 pub fn write_profile_png(path: &Path, series: &ProfileSeries) -> Result<()> {
     let rows = series.averages();
     let axis = AXES[series.slabs.axis];
     let mut figure = Figure::new(
         "time-averaged profiles (each over its largest magnitude)",
-        format!("{axis} (slab centre)"),
-        "value / max |value|",
+        format!("{axis} of the slab centre [L]"),
+        "value ÷ max |value| [1]",
     );
     let mut add = |label: String, f: &dyn Fn(usize) -> Estimate| {
         let values: Vec<Estimate> = (0..rows.len()).map(f).collect();
@@ -116,12 +116,12 @@ pub fn write_profile_png(path: &Path, series: &ProfileSeries) -> Result<()> {
         );
     };
     add("solid fraction".into(), &|b| rows[b].solid_fraction);
-    add("T".into(), &|b| rows[b].temperature);
+    add("granular temperature T".into(), &|b| rows[b].temperature);
     for (k, a) in AXES.iter().enumerate() {
         add(format!("P_{a}{a}"), &|b| rows[b].stress[k][k]);
     }
     if figure.series.is_empty() || rows.is_empty() {
         return Ok(());
     }
-    figure.save_png(path, 800, 600)
+    figure.save(path, 800, 600)
 }

@@ -87,7 +87,7 @@ impl Study {
         for plot in &self.spec.plots {
             for y in &plot.y {
                 let path = out.join(format!("{}_vs_{}.png", file_safe(y), file_safe(&plot.x)));
-                self.figure(plot, y, &rows).save_png(&path, 800, 600)?;
+                self.figure(plot, y, &rows).save(&path, 800, 600)?;
                 written.push(path);
             }
         }

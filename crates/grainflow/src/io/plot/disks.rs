@@ -9,7 +9,7 @@ use plotters::prelude::{
 use plotters::style::{Color, IntoFont, BLACK};
 
 use super::colour::viridis;
-use super::render::{save_png, DrawResult};
+use super::render::{save_png, save_svg, svg_beside, DrawResult};
 use crate::error::Result;
 
 /// Sides of the polygon that stands for each disk (so radii are exact in data units).
@@ -46,9 +46,11 @@ pub struct DiskPlot {
 }
 
 impl DiskPlot {
-    /// Draws the plot as a `width` × `height` pixel PNG at `path`, atomically.
-    pub fn save_png(&self, path: &Path, width: u32, height: u32) -> Result<()> {
-        save_png(path, width, height, |root| self.draw(root))
+    /// Draws the plot as a `width` × `height` pixel PNG at `path` and as SVG beside it
+    /// ([`super::svg_beside`]), atomically.
+    pub fn save(&self, path: &Path, width: u32, height: u32) -> Result<()> {
+        save_png(path, width, height, |root| self.draw(root))?;
+        save_svg(&svg_beside(path), width, height, |root| self.draw(root))
     }
 
     fn value_range(&self) -> (f64, f64) {

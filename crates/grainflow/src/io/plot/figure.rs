@@ -1,4 +1,5 @@
-//! x–y figures: lines and markers, error bars, linear or logarithmic axes, a legend.
+//! x–y figures: lines and markers (a shape per series as well as a colour), error bars,
+//! linear or logarithmic axes, a legend in its own margin right of the axes.
 
 use std::ops::Range;
 use std::path::Path;
@@ -6,13 +7,13 @@ use std::path::Path;
 use plotters::coord::ranged1d::{AsRangedCoord, Ranged, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::{
-    ChartBuilder, Circle, DrawingArea, DrawingBackend, EmptyElement, IntoLogRange, LineSeries,
-    PathElement, SeriesLabelPosition,
+    ChartBuilder, DrawingArea, DrawingBackend, EmptyElement, IntoLogRange, LineSeries, PathElement,
+    Polygon, Text,
 };
 use plotters::style::{Color, IntoFont, RGBColor, BLACK, WHITE};
 
 use super::colour::series_colour;
-use super::render::{save_png, DrawResult};
+use super::render::{save_png, save_svg, svg_beside, DrawResult};
 use crate::error::Result;
 
 /// How a [`Series`] is drawn.
@@ -20,7 +21,7 @@ use crate::error::Result;
 pub enum SeriesStyle {
     /// Points joined in order by a line.
     Line,
-    /// A filled circle at each point.
+    /// A filled marker at each point (circle, square, triangle, diamond, … by series).
     Markers,
     /// Both.
     LineAndMarkers,
@@ -100,11 +101,12 @@ impl Figure {
         }
     }
 
-    /// Draws the figure as a `width` × `height` pixel PNG at `path`, atomically.
+    /// Draws the figure as a `width` × `height` pixel PNG at `path` and as SVG beside it
+    /// ([`super::svg_beside`]: the same name, extension `svg`), atomically.
     ///
     /// # Panics
     /// If a series has `y_err` of a different length than its points.
-    pub fn save_png(&self, path: &Path, width: u32, height: u32) -> Result<()> {
+    pub fn save(&self, path: &Path, width: u32, height: u32) -> Result<()> {
         for s in &self.series {
             if let Some(e) = &s.y_err {
                 assert_eq!(
@@ -130,12 +132,36 @@ impl Figure {
             }),
             self.y_log,
         );
-        save_png(path, width, height, |area| match (self.x_log, self.y_log) {
+        let (xr, yr) = (x.clone(), y.clone());
+        save_png(path, width, height, |area| self.draw_scaled(area, xr, yr))?;
+        save_svg(&svg_beside(path), width, height, |area| {
+            self.draw_scaled(area, x, y)
+        })
+    }
+
+    fn draw_scaled<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        x: Range<f64>,
+        y: Range<f64>,
+    ) -> DrawResult<DB> {
+        match (self.x_log, self.y_log) {
             (false, false) => self.draw(area, x, y),
             (true, false) => self.draw(area, x.log_scale(), y),
             (false, true) => self.draw(area, x, y.log_scale()),
             (true, true) => self.draw(area, x.log_scale(), y.log_scale()),
-        })
+        }
+    }
+
+    /// Pixel width of the legend margin: room for the longest label (none without labels).
+    fn legend_width(&self, width: u32) -> u32 {
+        let longest = self
+            .series
+            .iter()
+            .map(|s| s.label.chars().count())
+            .max()
+            .filter(|&n| n > 0);
+        longest.map_or(0, |n| (48 + 8 * n as u32).min(width * 2 / 5))
     }
 
     fn draw<DB, X, Y>(&self, area: &DrawingArea<DB, Shift>, x: X, y: Y) -> DrawResult<DB>
@@ -146,7 +172,9 @@ impl Figure {
         X::CoordDescType: ValueFormatter<f64>,
         Y::CoordDescType: ValueFormatter<f64>,
     {
-        let mut chart = ChartBuilder::on(area)
+        let (width, _) = area.dim_in_pixel();
+        let (plot, legend) = area.split_horizontally(width - self.legend_width(width));
+        let mut chart = ChartBuilder::on(&plot)
             .caption(&self.title, ("sans-serif", 24).into_font())
             .margin(16)
             .x_label_area_size(48)
@@ -171,32 +199,17 @@ impl Figure {
         let drawable = |&(px, py): &(f64, f64)| {
             px.is_finite() && py.is_finite() && (!x_log || px > 0.0) && (!y_log || py > 0.0)
         };
-        let mut any_label = false;
         for (k, s) in self.series.iter().enumerate() {
             let colour = series_colour(k);
             let points: Vec<(f64, f64)> = s.points.iter().copied().filter(drawable).collect();
-            let with_line = s.style != SeriesStyle::Markers;
-            let with_markers = s.style != SeriesStyle::Line;
-            let markers = || points.iter().map(|&p| Circle::new(p, 3, colour.filled()));
-            let annotation = if with_line {
-                chart.draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))?
-            } else {
-                chart.draw_series(markers())?
-            };
-            if !s.label.is_empty() {
-                any_label = true;
-                let line_style = colour
-                    .mix(if with_line { 1.0 } else { 0.0 })
-                    .stroke_width(2);
-                let marker_style = colour.mix(if with_markers { 1.0 } else { 0.0 }).filled();
-                annotation.label(s.label.as_str()).legend(move |(lx, ly)| {
-                    EmptyElement::at((lx, ly))
-                        + PathElement::new(vec![(0, 0), (20, 0)], line_style)
-                        + Circle::new((10, 0), 3, marker_style)
-                });
+            if s.style != SeriesStyle::Markers {
+                chart.draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))?;
             }
-            if with_line && with_markers {
-                chart.draw_series(markers())?;
+            if s.style != SeriesStyle::Line {
+                let shape = marker_shape(k);
+                chart.draw_series(points.iter().map(|&p| {
+                    EmptyElement::at(p) + Polygon::new(shape.clone(), colour.filled())
+                }))?;
             }
             if s.y_err.is_some() {
                 let bars = s.points.iter().enumerate().filter(|(_, p)| drawable(p));
@@ -208,16 +221,73 @@ impl Figure {
                 }
             }
         }
-        if any_label {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .label_font(("sans-serif", 14))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.4))
-                .draw()?;
+        self.draw_legend(&legend)
+    }
+
+    /// The legend, one line per labelled series (line sample, marker, label), in its own
+    /// margin.
+    fn draw_legend<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> DrawResult<DB> {
+        let labelled = self
+            .series
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| !s.label.is_empty());
+        for (row, (k, s)) in labelled.enumerate() {
+            let colour = series_colour(k);
+            let y = 56 + 24 * row as i32;
+            if s.style != SeriesStyle::Markers {
+                area.draw(&PathElement::new(
+                    vec![(4, y), (32, y)],
+                    colour.stroke_width(2),
+                ))?;
+            }
+            if s.style != SeriesStyle::Line {
+                area.draw(
+                    &(EmptyElement::at((18, y)) + Polygon::new(marker_shape(k), colour.filled())),
+                )?;
+            }
+            area.draw(&Text::new(
+                s.label.as_str(),
+                (40, y - 8),
+                ("sans-serif", 14).into_font(),
+            ))?;
         }
         Ok(())
+    }
+}
+
+/// The marker of the `index`-th series as a polygon in pixels about the point: circle,
+/// square, triangle, diamond, inverted triangle, plus, then again (with ten colours, the
+/// first thirty series differ in colour or shape).
+fn marker_shape(index: usize) -> Vec<(i32, i32)> {
+    match index % 6 {
+        0 => (0..12)
+            .map(|k| {
+                let a = std::f64::consts::PI * k as f64 / 6.0;
+                (
+                    (4.0 * a.cos()).round() as i32,
+                    (4.0 * a.sin()).round() as i32,
+                )
+            })
+            .collect(),
+        1 => vec![(-3, -3), (3, -3), (3, 3), (-3, 3)],
+        2 => vec![(0, -5), (4, 3), (-4, 3)],
+        3 => vec![(0, -5), (4, 0), (0, 5), (-4, 0)],
+        4 => vec![(0, 5), (4, -3), (-4, -3)],
+        _ => vec![
+            (-1, -5),
+            (1, -5),
+            (1, -1),
+            (5, -1),
+            (5, 1),
+            (1, 1),
+            (1, 5),
+            (-1, 5),
+            (-1, 1),
+            (-5, 1),
+            (-5, -1),
+            (-1, -1),
+        ],
     }
 }
 

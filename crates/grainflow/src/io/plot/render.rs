@@ -1,16 +1,17 @@
-//! Shared rendering: embedded font, in-memory bitmap, PNG encoding, atomic write.
+//! Shared rendering: embedded font, in-memory bitmap and PNG encoding, SVG text, atomic
+//! writes.
 
 use std::path::Path;
 use std::sync::Once;
 
 use plotters::coord::Shift;
 use plotters::prelude::{
-    BitMapBackend, DrawingArea, DrawingAreaErrorKind, DrawingBackend, IntoDrawingArea,
+    BitMapBackend, DrawingArea, DrawingAreaErrorKind, DrawingBackend, IntoDrawingArea, SVGBackend,
 };
 use plotters::style::{register_font, FontStyle, WHITE};
 
 use crate::error::{Error, Result};
-use crate::io::atomic::write_atomic_with;
+use crate::io::atomic::{write_atomic, write_atomic_with};
 
 /// DejaVu Sans, registered with plotters as the `sans-serif` family.
 static FONT: &[u8] = include_bytes!("../../../assets/DejaVuSans.ttf");
@@ -44,12 +45,7 @@ where
             .fill(&WHITE)
             .and_then(|()| draw(&root))
             .and_then(|()| root.present());
-        drawn.map_err(|e| {
-            Error::io(
-                path,
-                std::io::Error::other(format!("drawing the figure failed: {e}")),
-            )
-        })?;
+        drawn.map_err(|e| drawing_failed(path, e))?;
     }
     write_atomic_with(path, |w| {
         let mut encoder = png::Encoder::new(w, width, height);
@@ -61,4 +57,34 @@ where
             .map_err(std::io::Error::other)?;
         writer.finish().map_err(std::io::Error::other)
     })
+}
+
+/// Draws with `draw` on a white `width` × `height` canvas and writes it to `path` as SVG
+/// (vector lines, text as `<text>` elements a journal's editor can restyle), atomically.
+pub(super) fn save_svg<F>(path: &Path, width: u32, height: u32, draw: F) -> Result<()>
+where
+    F: for<'a> FnOnce(&DrawingArea<SVGBackend<'a>, Shift>) -> DrawResult<SVGBackend<'a>>,
+{
+    register_embedded_font();
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, (width, height)).into_drawing_area();
+        root.fill(&WHITE)
+            .and_then(|()| draw(&root))
+            .and_then(|()| root.present())
+            .map_err(|e| drawing_failed(path, e))?;
+    }
+    write_atomic(path, text.as_bytes())
+}
+
+/// The SVG twin of the PNG at `png`: the same name with extension `svg`.
+pub fn svg_beside(png: &Path) -> std::path::PathBuf {
+    png.with_extension("svg")
+}
+
+fn drawing_failed(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::io(
+        path,
+        std::io::Error::other(format!("drawing the figure failed: {e}")),
+    )
 }

@@ -25,13 +25,17 @@ pub(super) fn figure_of(
 ) -> Figure {
     let groups = by_label(rows);
     let (x_label, y_label) = match experiment {
-        Experiment::ContactTime => ("impact speed v", "contact time τ"),
-        Experiment::Restitution => ("impact speed v", "coefficient of restitution e"),
-        Experiment::Recoil | Experiment::Loop => ("tan incidence v_s/v_n", "tan recoil −v_s'/v_n'"),
+        Experiment::ContactTime => ("impact speed v [L T⁻¹]", "contact time τ [T]"),
+        Experiment::Restitution => ("impact speed v [L T⁻¹]", "coefficient of restitution e [1]"),
+        Experiment::Recoil | Experiment::Loop => {
+            ("tan incidence vₛ/vₙ [1]", "tan recoil −vₛ′/vₙ′ [1]")
+        }
     };
     let mut f = Figure::new("", x_label, y_label);
-    // Contact times span less than a decade, where a log axis would carry no labels.
+    // Speeds span decades; the contact time is a power of the speed (Hertz: τ ∝ v^−1/5,
+    // eq. 25.10), a straight line on log–log axes.
     f.x_log = experiment != Experiment::Recoil;
+    f.y_log = experiment == Experiment::ContactTime;
     for (label, g) in &groups {
         let xy = |x: fn(&Row) -> f64, y: fn(&Row) -> f64| {
             g.iter().map(|r| (x(r), y(r))).collect::<Vec<_>>()

@@ -129,8 +129,9 @@ impl Prepared {
         let mut figure = figure;
         figure.title = s.title.clone().unwrap_or_else(|| name.replace('_', " "));
         let png = out.join(format!("{name}.png"));
-        figure.save_png(&png, 900, 650)?;
-        written.splice(0..0, [table, png]);
+        figure.save(&png, 900, 650)?;
+        let svg = crate::io::plot::svg_beside(&png);
+        written.splice(0..0, [table, png, svg]);
         Ok(written)
     }
 }
