@@ -12,7 +12,8 @@
 //! `thermo.columns.csv` (each column's dimension), `checkpoint.bin`,
 //! `snapshots.pvd` + `snapshot.*.vtu` + `box.vtu` (ParaView; sheared, also `box.pvd` +
 //! `box.*.vtu`, the moving cell), `dump.*.lammpstrj` (OVITO), `contacts.*.lammpstrj` (the contact network),
-//! `final.data` (the state at the end as a LAMMPS data file),
+//! `final.data` (the state of the latest checkpoint — at the end, the final state — as a
+//! LAMMPS data file),
 //! `profile.csv` + `profile.png` + `profile.svg` with `[output.profile]` (its frames are kept in memory
 //! only: a resumed run averages the frames taken since it resumed).
 
@@ -21,6 +22,7 @@ use crate::io::atomic::write_atomic;
 use crate::io::lammps_data::{write_lammps_data, FINAL_DATA_FILE};
 use crate::io::vtk::PvdCollection;
 use crate::io::{checkpoint, contact_dump, dump, numbered_file_name, profile, summary, vtk};
+use crate::material::Material;
 use crate::measure::network::{contact_counts, contact_records};
 use crate::measure::profile::{ProfileSeries, Slabs};
 use crate::scenario::{Built, OutputSettings, SnapshotFormat};
@@ -98,6 +100,7 @@ const THERMO_WRITE_SECONDS: f64 = 2.0;
 struct Outputs<'a> {
     dir: &'a Path,
     settings: &'a OutputSettings,
+    materials: &'a [Material],
     snapshot: Trigger,
     checkpoint: Trigger,
     profile: Trigger,
@@ -181,10 +184,19 @@ impl Outputs<'_> {
         Ok(())
     }
 
-    /// Writes thermo.csv and the checkpoint, so the two always agree.
+    /// Writes thermo.csv, the checkpoint and final.data (its state as a LAMMPS data file),
+    /// so the three always agree.
     fn checkpoint(&mut self, state: &RunState) -> Result<()> {
         self.thermo(state)?;
         checkpoint::save(&self.dir.join(CHECKPOINT_FILE), state, self.fingerprint)?;
+        let e = state.simulation.engine();
+        write_lammps_data(
+            &self.dir.join(FINAL_DATA_FILE),
+            e.particles(),
+            e.domain(),
+            self.materials,
+            e.time(),
+        )?;
         self.checkpoint_written = Instant::now();
         Ok(())
     }
@@ -220,6 +232,7 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
     let mut outputs = Outputs {
         dir: out,
         settings: &settings,
+        materials: &materials,
         snapshot: Trigger::every(settings.snapshot_every.time(dt)),
         checkpoint: Trigger::every(settings.checkpoint_every.time(dt)),
         profile: Trigger::every(settings.profile.and_then(|p| p.every.time(dt))),
@@ -327,14 +340,6 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
     if !(finished_before && out.join("summary.json").exists()) {
         outputs.checkpoint(&state)?;
         summary::write_json(&out.join("summary.json"), &summary)?;
-        let e = state.simulation.engine();
-        write_lammps_data(
-            &out.join(FINAL_DATA_FILE),
-            e.particles(),
-            e.domain(),
-            &materials,
-            e.time(),
-        )?;
         if let Some(series) = &outputs.profiles {
             profile::write_profile_csv(&out.join("profile.csv"), series)?;
             profile::write_profile_png(&out.join("profile.png"), series)?;

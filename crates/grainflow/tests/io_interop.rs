@@ -120,6 +120,49 @@ fn final_data_read_back_gives_the_final_state_bit_for_bit() {
 }
 
 #[test]
+fn every_checkpoint_writes_final_data_of_its_state() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = GAS
+        .replace("{run}", "")
+        .replace("{shear}", "")
+        .replace(
+            "thermo_every = 50",
+            "thermo_every = 50\ncheckpoint_every = 100",
+        )
+        .replace("{particles}", RANDOM_SETS);
+    let built = build_in(dir.path(), "first.toml", &text).unwrap();
+    let out = dir.path().join("out");
+    // Looked at mid-run, when the first periodic checkpoint (step 100 of 300) is on disk.
+    let mut seen = None;
+    let mut look = |p: &grainflow::run::Progress| {
+        if seen.is_none() && out.join(CHECKPOINT_FILE).exists() {
+            let state: RunState =
+                grainflow::io::checkpoint::load(&out.join(CHECKPOINT_FILE), 9).unwrap();
+            let data = std::fs::read_to_string(out.join(FINAL_DATA_FILE))
+                .expect("final.data beside the checkpoint");
+            seen = Some((p.step, state, read_lammps_data(&data).unwrap()));
+        }
+    };
+    let options = RunOptions {
+        on_progress: Some(&mut look),
+        ..options(&out)
+    };
+    execute(built, 9, options).unwrap();
+    let (step, state, atoms) = seen.expect("a checkpoint during the run");
+    assert!(step < 300, "looked before the end, at step {step}");
+    let p = state.simulation.engine().particles();
+    assert!(
+        state.simulation.time() < 0.03 - 1e-9,
+        "a mid-run checkpoint"
+    );
+    assert_eq!(atoms.len(), p.len());
+    for (a, i) in atoms.iter().zip(0..) {
+        assert_eq!(a.pos.to_array(), p.pos[i].to_array(), "pos {i}");
+        assert_eq!(a.vel.to_array(), p.vel[i].to_array(), "vel {i}");
+    }
+}
+
+#[test]
 fn final_data_of_a_sheared_box_holds_the_tilt_and_the_tilted_cell() {
     let dir = tempfile::tempdir().unwrap();
     // Shear rate 1 over 0.03: offset δ = γ̇ L_y t = 0.18 (well inside ±L_x/2).

@@ -1,7 +1,7 @@
 //! LAMMPS data files (`atom_style sphere`): `final.data` out, `kind = "lammps_data"` in.
 //!
 //! LAMMPS (and LIGGGHTS) start a run from a data file with `read_data`; grainflow writes
-//! one at the end of every run, `final.data`, and reads one as a `[[particles]]` set.
+//! one with every checkpoint of a run (the last at its end), `final.data`, and reads one as a `[[particles]]` set.
 //! Layout, per the LAMMPS `read_data` documentation for `atom_style sphere`:
 //!
 //! ```text
