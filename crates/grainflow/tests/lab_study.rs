@@ -76,7 +76,7 @@ fn a_study_writes_its_table_and_figure() {
     assert_eq!(&png[1..4], b"PNG");
     // The traces: every impact, from first contact; the force never pulls and peaks at
     // K1 α_max on the loading line.
-    let traces = std::fs::read_to_string(&written[2]).unwrap();
+    let traces = std::fs::read_to_string(&written[3]).unwrap();
     let points: Vec<(f64, f64)> = traces
         .lines()
         .skip(1)
