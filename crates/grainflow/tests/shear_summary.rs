@@ -82,7 +82,8 @@ fn sheared_run_reports_averaged_stress_with_errors() {
     let csv = std::fs::read_to_string(out.path().join("thermo.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(
-        header.ends_with(",p_xx,p_yy,p_zz,p_xy,temperature"),
+        header
+            .starts_with("time,kinetic_energy,rotational_energy,p_xx,p_yy,p_zz,p_xy,temperature,"),
         "{header}"
     );
     let rows = csv.lines().count() - 1;
