@@ -12,8 +12,9 @@
 //! `thermo.columns.csv` (each column's dimension), `checkpoint.bin`,
 //! `snapshots.pvd` + `snapshot.*.vtu` + `box.vtu` (ParaView; sheared, also `box.pvd` +
 //! `box.*.vtu`, the moving cell), `dump.*.lammpstrj` (OVITO), `contacts.*.lammpstrj` (the contact network),
-//! `final.data` (the state at the end as a LAMMPS data file),
-//! `profile.csv` + `profile.png` with `[output.profile]` (its frames are kept in memory
+//! `final.data` (the state of the latest checkpoint — at the end, the final state — as a
+//! LAMMPS data file),
+//! `profile.csv` + `profile.png` + `profile.svg` with `[output.profile]` (its frames are kept in memory
 //! only: a resumed run averages the frames taken since it resumed).
 
 use crate::error::{Error, Result};
@@ -21,6 +22,7 @@ use crate::io::atomic::write_atomic;
 use crate::io::lammps_data::{write_lammps_data, FINAL_DATA_FILE};
 use crate::io::vtk::PvdCollection;
 use crate::io::{checkpoint, contact_dump, dump, numbered_file_name, profile, summary, vtk};
+use crate::material::Material;
 use crate::measure::network::{contact_counts, contact_records};
 use crate::measure::profile::{ProfileSeries, Slabs};
 use crate::scenario::{Built, OutputSettings, SnapshotFormat};
@@ -60,6 +62,11 @@ pub struct RunOptions<'a> {
     pub out_dir: PathBuf,
     /// Continue from `out_dir/checkpoint.bin` instead of starting afresh.
     pub resume: bool,
+    /// With `resume`: continue a checkpoint written under another scenario, taking over
+    /// the changes a running state can honour ([`Simulation::apply_changes`]; the rest is
+    /// refused). Without it a checkpoint continues only under a scenario with its physics
+    /// ([`crate::scenario::changes::physics_fingerprint`]).
+    pub allow_changes: bool,
     /// Set from outside (Ctrl-C) to stop after the current chunk, writing a checkpoint.
     pub interrupt: Option<&'a AtomicBool>,
     /// Called after every chunk of work.
@@ -93,6 +100,7 @@ const THERMO_WRITE_SECONDS: f64 = 2.0;
 struct Outputs<'a> {
     dir: &'a Path,
     settings: &'a OutputSettings,
+    materials: &'a [Material],
     snapshot: Trigger,
     checkpoint: Trigger,
     profile: Trigger,
@@ -176,10 +184,19 @@ impl Outputs<'_> {
         Ok(())
     }
 
-    /// Writes thermo.csv and the checkpoint, so the two always agree.
+    /// Writes thermo.csv, the checkpoint and final.data (its state as a LAMMPS data file),
+    /// so the three always agree.
     fn checkpoint(&mut self, state: &RunState) -> Result<()> {
         self.thermo(state)?;
         checkpoint::save(&self.dir.join(CHECKPOINT_FILE), state, self.fingerprint)?;
+        let e = state.simulation.engine();
+        write_lammps_data(
+            &self.dir.join(FINAL_DATA_FILE),
+            e.particles(),
+            e.domain(),
+            self.materials,
+            e.time(),
+        )?;
         self.checkpoint_written = Instant::now();
         Ok(())
     }
@@ -204,7 +221,8 @@ impl Outputs<'_> {
     }
 }
 
-/// Runs the scenario `built` (whose file text hashes to `fingerprint`) into `options.out_dir`.
+/// Runs the scenario `built` (whose physics hashes to `fingerprint`,
+/// [`crate::scenario::changes::physics_fingerprint`]) into `options.out_dir`.
 pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<RunReport> {
     let out = options.out_dir.as_path();
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
@@ -214,6 +232,7 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
     let mut outputs = Outputs {
         dir: out,
         settings: &settings,
+        materials: &materials,
         snapshot: Trigger::every(settings.snapshot_every.time(dt)),
         checkpoint: Trigger::every(settings.checkpoint_every.time(dt)),
         profile: Trigger::every(settings.profile.and_then(|p| p.every.time(dt))),
@@ -226,12 +245,21 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
     let end_time = built.run.end_time();
     let mut state = if options.resume {
         let path = out.join(CHECKPOINT_FILE);
-        let mut state = checkpoint::load::<RunState>(&path, fingerprint)?;
+        let written = options
+            .allow_changes
+            .then(|| checkpoint::read_fingerprint(&path))
+            .flatten()
+            .unwrap_or(fingerprint);
+        let mut state = checkpoint::load::<RunState>(&path, written)?;
         let e = state.simulation.engine();
         checkpoint::check_particles(e.particles(), e.domain(), Some(built.particles.len()))
             .map_err(|message| Error::Checkpoint { path, message })?;
-        // The scenario may ask for a longer (or shorter) run than the one checkpointed.
-        state.simulation.set_end_time(end_time);
+        if written == fingerprint {
+            // The scenario may ask for a longer (or shorter) run than the one checkpointed.
+            state.simulation.set_end_time(end_time);
+        } else {
+            state.simulation.apply_changes(&built)?;
+        }
         state
     } else {
         let mut state = RunState {
@@ -327,14 +355,6 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
     if !(finished_before && out.join("summary.json").exists()) {
         outputs.checkpoint(&state)?;
         summary::write_json(&out.join("summary.json"), &summary)?;
-        let e = state.simulation.engine();
-        write_lammps_data(
-            &out.join(FINAL_DATA_FILE),
-            e.particles(),
-            e.domain(),
-            &materials,
-            e.time(),
-        )?;
         if let Some(series) = &outputs.profiles {
             profile::write_profile_csv(&out.join("profile.csv"), series)?;
             profile::write_profile_png(&out.join("profile.png"), series)?;

@@ -813,7 +813,6 @@ impl Engine for HardEngine {
     fn thermo(&self) -> Vec<(&'static str, f64)> {
         let c = &self.counters;
         vec![
-            ("time", self.time),
             ("collisions", c.collisions as f64),
             ("events", c.events() as f64),
             (
@@ -846,5 +845,14 @@ impl Engine for HardEngine {
             self.start_flights()
                 .expect("the state before the edit was valid");
         })
+    }
+
+    fn set_gravity(&mut self, gravity: DVec3) {
+        // The flights so far are parabolas under the old gravity: ended here, new ones
+        // start from this instant.
+        self.sync_all();
+        self.domain.gravity = gravity;
+        self.start_flights()
+            .expect("the state the engine is in was valid");
     }
 }

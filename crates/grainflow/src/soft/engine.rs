@@ -745,6 +745,14 @@ impl Engine for SoftEngine {
         Ok(())
     }
 
+    fn set_gravity(&mut self, gravity: DVec3) {
+        // The forces of this instant carry m g: re-evaluated as an edit does, histories
+        // untouched.
+        self.domain.gravity = gravity;
+        let now = self.particles.clone();
+        self.rebuild_after_edit(&now);
+    }
+
     fn time_reached_by(&self, t: f64) -> f64 {
         (t / self.settings.dt).round() * self.settings.dt
     }
@@ -753,9 +761,6 @@ impl Engine for SoftEngine {
         let (elastic, max_overlap) = self.contact_energy_and_overlap();
         vec![
             ("step", self.step as f64),
-            ("time", self.time()),
-            ("kinetic_energy", self.particles.kinetic_energy()),
-            ("rotational_energy", self.particles.rotational_energy()),
             ("elastic_energy", elastic),
             ("contacts", self.contact_count() as f64),
             ("max_overlap_ratio", max_overlap),
