@@ -92,6 +92,13 @@ pub trait Engine {
     fn time_reached_by(&self, t: f64) -> f64 {
         t
     }
+    /// Checks the engine's own state as decoded from a checkpoint, beyond the spheres
+    /// (`io::checkpoint::check_particles`): every index into the spheres, walls and
+    /// meshes in range, every list as long as the spheres need, the orderings the engine
+    /// relies on, every stored number finite. A checkpoint whose checksum holds may still
+    /// have been edited: this is what keeps it from an index panic, a hang or a silently
+    /// different run. The message names the first violation.
+    fn validate_restored(&self) -> Result<(), String>;
     /// Native steps so far: time steps (soft) or pair collisions (hard). Numbers the
     /// LAMMPS dump frames.
     fn step_count(&self) -> u64;

@@ -140,6 +140,14 @@ impl ContactHistory {
     pub fn tangential<H: StoredIn<TangentialHistory>>(&self) -> H {
         H::load(&self.tangential)
     }
+
+    /// Whether every stored number is finite (a restored checkpoint is checked with it).
+    pub(crate) fn is_finite(&self) -> bool {
+        let t = &self.tangential;
+        self.normal.scalars.iter().all(|x| x.is_finite())
+            && t.vector.is_finite()
+            && t.scalars.iter().all(|x| x.is_finite())
+    }
 }
 
 /// The force on b of one contact, split into its parts.

@@ -143,6 +143,102 @@ impl Calendar {
         c
     }
 
+    /// Checks a calendar restored from a checkpoint for `n` spheres at time `now` in a
+    /// domain with `walls` walls: one event per sphere, none before `now` and none NaN,
+    /// partners, walls and axes in range; and the queue's own structure — each sphere
+    /// filed exactly once, in the heap (ordered, its position recorded, bucket ≤ the
+    /// current one) or in the list of its bucket (later than the current one) or, at
+    /// t = ∞, in the "never" list, with consistent links. Walks every list at most `n`
+    /// steps, so a corrupted link cannot hang it. The message names the first violation.
+    pub(crate) fn validate(&self, n: usize, now: f64, walls: usize) -> Result<(), String> {
+        let fail = |m: String| Err(format!("event calendar: {m}"));
+        if self.events.len() != n || self.place.len() != n || self.link.len() != n {
+            return fail(format!(
+                "{} events, {} places and {} links for {n} spheres",
+                self.events.len(),
+                self.place.len(),
+                self.link.len()
+            ));
+        }
+        if self.head.len() < 2 || self.width.is_nan() || self.width <= 0.0 {
+            return fail(format!(
+                "{} lists and bucket width {}: needs a ring and a width > 0",
+                self.head.len(),
+                self.width
+            ));
+        }
+        for (i, ev) in self.events.iter().enumerate() {
+            let kind_ok = match ev.kind {
+                EventKind::Pair { partner, .. } => (partner as usize) < n && partner as usize != i,
+                EventKind::Wall { wall } => (wall as usize) < walls,
+                EventKind::Cell { axis, .. } => axis < 3,
+                EventKind::Horizon => true,
+            };
+            if ev.time.is_nan() || ev.time < now || !kind_ok {
+                return fail(format!(
+                    "sphere {i} has the event {:?} at t = {}: must be at or after t = {now} \
+                     with partners below {n} and walls below {walls}",
+                    ev.kind, ev.time
+                ));
+            }
+        }
+        let mut seen = vec![false; n];
+        for (pos, &(t, i)) in self.heap.iter().enumerate() {
+            let i = i as usize;
+            let ordered = pos == 0 || !less((t, i as u32), self.heap[(pos - 1) / 2]);
+            if i >= n
+                || seen[i]
+                || self.place[i] != IN_HEAP
+                || self.link[i].0 as usize != pos
+                || t.to_bits() != self.events[i].time.to_bits()
+                || !t.is_finite()
+                || self.bucket(t) > self.current
+                || !ordered
+            {
+                return fail(format!("heap entry {pos} (sphere {i}, t = {t}) is inconsistent"));
+            }
+            seen[i] = true;
+        }
+        let ring = self.ring();
+        let mut waiting = 0;
+        for list in 0..=ring {
+            let (mut j, mut prev, mut steps) = (self.head[list], NONE, 0);
+            while j != NONE {
+                let i = j as usize;
+                steps += 1;
+                if i >= n || seen[i] || steps > n {
+                    return fail(format!("list {list} links sphere {i} twice or out of range"));
+                }
+                let t = self.events[i].time;
+                let filed_right = if list == ring {
+                    t == f64::INFINITY
+                } else {
+                    t.is_finite()
+                        && self.bucket(t) > self.current
+                        && (self.bucket(t) % ring as u64) as usize == list
+                };
+                if self.place[i] as usize != list || self.link[i].1 != prev || !filed_right {
+                    return fail(format!(
+                        "sphere {i} (t = {t}) is filed in list {list} inconsistently"
+                    ));
+                }
+                seen[i] = true;
+                waiting += usize::from(list < ring);
+                (prev, j) = (j, self.link[i].0);
+            }
+        }
+        if let Some(i) = seen.iter().position(|s| !s) {
+            return fail(format!("sphere {i}'s event is filed nowhere"));
+        }
+        if waiting != self.waiting {
+            return fail(format!(
+                "{} events counted as waiting, {waiting} in the lists",
+                self.waiting
+            ));
+        }
+        Ok(())
+    }
+
     /// Number of ring buckets (the "never" list follows them in `head`).
     #[inline]
     fn ring(&self) -> usize {

@@ -82,6 +82,74 @@ impl Cells {
         Ok(cells)
     }
 
+    /// Checks cells restored from a checkpoint against `fresh`, the grid
+    /// [`Cells::new`] builds for the same domain and spheres: the same geometry, every
+    /// sphere `i < n` in exactly one cell list (walked at most n steps, so a corrupted
+    /// link cannot hang it) with consistent back links, the cell its `of` entry names, and
+    /// its position `pos[i]` inside that cell (to 10⁻⁶ of a cell; beyond the outer faces
+    /// of a closed axis, where the outer cells reach). The message names the first
+    /// violation.
+    pub(crate) fn validate(&self, fresh: &Cells, pos: &[DVec3]) -> Result<(), String> {
+        let n = pos.len();
+        let same_grid = self.n == fresh.n
+            && self.size.to_array().map(f64::to_bits) == fresh.size.to_array().map(f64::to_bits)
+            && self.lo.to_array().map(f64::to_bits) == fresh.lo.to_array().map(f64::to_bits)
+            && self.periodic == fresh.periodic
+            && self.sheared == fresh.sheared
+            && self.head.len() == fresh.head.len();
+        if !same_grid {
+            return Err(format!(
+                "cells: a grid of {:?} cells of {} where the box and spheres give {:?} of {}",
+                self.n, self.size, fresh.n, fresh.size
+            ));
+        }
+        if self.next.len() != n || self.prev.len() != n || self.of.len() != n {
+            return Err(format!(
+                "cells: {} next, {} previous links and {} cells for {n} spheres",
+                self.next.len(),
+                self.prev.len(),
+                self.of.len()
+            ));
+        }
+        let mut seen = vec![false; n];
+        for (k, &first) in self.head.iter().enumerate() {
+            let (mut j, mut prev, mut steps) = (first, NONE, 0);
+            while j != NONE {
+                let i = j as usize;
+                steps += 1;
+                if i >= n || seen[i] || steps > n {
+                    return Err(format!("cells: cell {k} lists sphere {i} twice or out of range"));
+                }
+                let c = self.of[i];
+                let named = (0..3).all(|a| (c[a] as usize) < self.n[a]) && self.index(c) == k;
+                if !named || self.prev[i] != prev {
+                    return Err(format!(
+                        "cells: sphere {i} is listed in cell {k}, its record says {c:?}"
+                    ));
+                }
+                let inside = (0..3).all(|a| {
+                    let (lo, hi) = self.faces(c[a], a);
+                    let tol = 1e-6 * self.size[a];
+                    let outer_lo = !self.periodic[a] && c[a] == 0;
+                    let outer_hi = !self.periodic[a] && c[a] as usize + 1 == self.n[a];
+                    (outer_lo || pos[i][a] >= lo - tol) && (outer_hi || pos[i][a] <= hi + tol)
+                });
+                if !inside {
+                    return Err(format!(
+                        "cells: sphere {i} at {} is not in its cell {c:?}",
+                        pos[i]
+                    ));
+                }
+                seen[i] = true;
+                (prev, j) = (j, self.next[i]);
+            }
+        }
+        match seen.iter().position(|s| !s) {
+            Some(i) => Err(format!("cells: sphere {i} is in no cell")),
+            None => Ok(()),
+        }
+    }
+
     /// Cell coordinate of position `x` along `axis`, clamped into the grid.
     #[inline]
     pub fn coordinate(&self, x: f64, axis: usize) -> u32 {

@@ -834,6 +834,127 @@ impl Engine for HardEngine {
         }
     }
 
+    /// The settings as [`HardEngine::new`] checks them, one flight per sphere at the
+    /// current time agreeing bit for bit with the spheres (the engine keeps them in step
+    /// between calls), the Lees–Edwards offset and horizon the clock gives, per-sphere
+    /// counters and stored pair events in range, the cells ([`Cells::validate`]) and the
+    /// calendar ([`Calendar::validate`]), the open measurement interval inside the run,
+    /// and no overlap beyond what [`HardEngine::new`] accepts.
+    fn validate_restored(&self) -> Result<(), String> {
+        let (p, n) = (&self.particles, self.particles.len());
+        self.config.validate().map_err(|e| e.to_string())?;
+        if n == 0 || !p.is_consistent() {
+            return Err(format!("{n} spheres with inconsistent arrays or repeated ids"));
+        }
+        let materials = self.operators.materials();
+        let wall_materials = self.domain.walls.iter().map(|w| w.material());
+        if let Some(m) = p.material.iter().copied().chain(wall_materials).find(|&m| {
+            usize::from(m) >= materials
+        }) {
+            return Err(format!(
+                "material {m} outside the {materials} materials of the operator table"
+            ));
+        }
+        let t = self.time;
+        let clock = [t, self.start_time, self.offset0, self.interval.start];
+        if !clock.iter().all(|x| x.is_finite())
+            || !(0.0 <= self.start_time
+                && self.start_time <= self.interval.start
+                && self.interval.start <= t)
+        {
+            return Err(format!(
+                "time {t}, counters started at {}, measurement interval at {}: must be finite \
+                 with 0 ≤ counters ≤ interval ≤ time",
+                self.start_time, self.interval.start
+            ));
+        }
+        let l = self.domain.lengths();
+        let gamma = self.domain.shear_rate();
+        let horizon = if gamma != 0.0 {
+            0.25 * l.x / (gamma.abs() * l.y)
+        } else {
+            f64::INFINITY
+        };
+        let offset = self.domain.lees_edwards.map(|le| {
+            let now = if t == 0.0 {
+                self.offset0
+            } else {
+                (self.offset0 + le.shear_rate * l.y * t).rem_euclid(l.x)
+            };
+            (le.offset.to_bits(), now.to_bits())
+        });
+        if horizon.to_bits() != self.horizon.to_bits() || offset.is_some_and(|(a, b)| a != b) {
+            return Err(format!(
+                "the Lees–Edwards offset or horizon ({:?}, {}) is not the one the shear rate \
+                 and the time give",
+                self.domain.lees_edwards, self.horizon
+            ));
+        }
+        let lengths = [
+            ("flights", self.flight.len()),
+            ("collision counters", self.count.len()),
+            ("last collision times", self.last_collision.len()),
+            ("stored pair events", self.best_pair.len()),
+        ];
+        if let Some((what, len)) = lengths.iter().find(|(_, len)| *len != n) {
+            return Err(format!("{len} {what} for {n} spheres"));
+        }
+        for (i, f) in self.flight.iter().enumerate() {
+            let same = |a: DVec3, b: DVec3| a.to_array().map(f64::to_bits) == b.to_array().map(f64::to_bits);
+            if f.t.to_bits() != t.to_bits()
+                || !same(f.x, p.pos[i])
+                || !same(f.v, p.vel[i])
+                || f.r.to_bits() != p.radius[i].to_bits()
+            {
+                return Err(format!(
+                    "the flight of sphere {i} (position {} at t = {}) disagrees with the spheres \
+                     (position {} at t = {t})",
+                    f.x, f.t, p.pos[i]
+                ));
+            }
+        }
+        if let Some(i) = self.last_collision.iter().position(|c| c.is_nan() || *c > t) {
+            return Err(format!(
+                "sphere {i} last collided at t = {}, after the time now {t}",
+                self.last_collision[i]
+            ));
+        }
+        if let Some(i) = self.best_pair.iter().position(|e| {
+            e.time.is_nan()
+                || match e.kind {
+                    EventKind::Pair { partner, .. } => partner as usize >= n,
+                    _ => false,
+                }
+        }) {
+            return Err(format!(
+                "sphere {i}'s stored pair event {:?} is out of range",
+                self.best_pair[i]
+            ));
+        }
+        let diameter = 2.0 * p.max_radius();
+        let fresh = Cells::new(&self.domain, diameter * (1.0 + 1e-9), &p.pos)?;
+        self.cells.validate(&fresh, &p.pos)?;
+        self.calendar.validate(n, t, self.domain.walls.len())?;
+        let (c, iv) = (&self.counters, &self.interval);
+        if iv.collisions > c.collisions
+            || iv.wall_collisions > c.wall_collisions
+            || !iv.virial.is_finite()
+        {
+            return Err(format!(
+                "the open measurement interval counts {} collisions and {} at walls, more \
+                 than the run's {} and {}, or its impulse sum is not finite",
+                iv.collisions, iv.wall_collisions, c.collisions, c.wall_collisions
+            ));
+        }
+        let overlap = self.max_overlap();
+        if overlap > 1e-9 {
+            return Err(format!(
+                "spheres overlap by {overlap:.3e} of a contact distance"
+            ));
+        }
+        Ok(())
+    }
+
     fn edit_particles(
         &mut self,
         edit: &mut dyn FnMut(&mut Particles),

@@ -259,12 +259,16 @@ pub fn check_particles(
         ("mass", p.mass.len()),
         ("inertia", p.inertia.len()),
         ("material", p.material.len()),
+        ("fixed", p.fixed.len()),
         ("id", p.id.len()),
     ];
     if let Some((name, len)) = lengths.iter().find(|(_, len)| *len != n) {
         return Err(format!(
             "inconsistent state: {len} {name} entries for {n} spheres"
         ));
+    }
+    if !p.is_consistent() {
+        return Err("inconsistent state: two spheres have the same id".into());
     }
     if let Some(want) = expected.filter(|&want| want != n) {
         return Err(format!(

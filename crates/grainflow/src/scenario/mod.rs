@@ -62,6 +62,7 @@ pub use schema::{
     WallKind, WallSpec,
 };
 pub use settings::{Interval, OutputSettings, RunLength, RunSettings};
+pub(crate) use settings::MAX_OUTPUTS;
 pub use timestep::{impact_speed, shortest_contact_time, MIN_SPEED_PER_STEP, STEPS_PER_CONTACT};
 pub use validate::PERIODIC_CELLS;
 pub use velocity::VelocitySpec;

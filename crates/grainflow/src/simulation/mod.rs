@@ -504,16 +504,90 @@ impl Simulation {
         checkpoint::encode(self, 0)
     }
 
-    /// The simulation saved by [`Simulation::to_bytes`].
+    /// The simulation saved by [`Simulation::to_bytes`], checked
+    /// ([`Simulation::validate_restored`]) before it is used.
     pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
         let sim: Self = checkpoint::decode(bytes, 0, "(bytes)".as_ref())?;
-        checkpoint::check_particles(sim.particles(), sim.domain(), None).map_err(|message| {
-            Error::Checkpoint {
+        sim.validate_restored(None)
+            .map_err(|message| Error::Checkpoint {
                 path: "(bytes)".into(),
                 message,
-            }
-        })?;
+            })?;
         Ok(sim)
+    }
+
+    /// Checks a simulation decoded from a checkpoint (whose checksum holds, but which may
+    /// have been edited) before it is used: the spheres
+    /// ([`checkpoint::check_particles`], `expected` of them when given), the engine's own
+    /// state ([`Engine::validate_restored`]), and the schedule and sampling state — output
+    /// intervals that advance the clock and give at most
+    /// 10⁷ outputs (`MAX_OUTPUTS`), the next sample due within one interval
+    /// from now, samples and the open averaging interval not after now, thermo rows as
+    /// wide as their columns. The message names the first violation.
+    pub fn validate_restored(&self, expected: Option<usize>) -> std::result::Result<(), String> {
+        let engine = self.engine();
+        checkpoint::check_particles(engine.particles(), engine.domain(), expected)?;
+        engine.validate_restored()?;
+        let (now, s) = (self.time(), &self.schedule);
+        let most = crate::scenario::MAX_OUTPUTS as f64;
+        let period_ok = |every: f64| {
+            every.is_finite()
+                && engine.time_reached_by(every) > 0.0
+                && (s.end_time.is_infinite() || s.end_time / every <= most)
+                && now / every <= most
+        };
+        let steady_ok = s.until_steady.is_none_or(|t| t.is_finite() && t > 0.0);
+        if s.end_time.is_nan() || s.end_time <= 0.0 || !steady_ok {
+            return Err(format!(
+                "schedule: end time {} and until_steady {:?}: must be > 0",
+                s.end_time, s.until_steady
+            ));
+        }
+        if let Some(every) = s.thermo.period().filter(|&e| !period_ok(e)) {
+            return Err(format!(
+                "schedule: a thermo row every {every} does not advance the clock or gives more \
+                 than {most} rows"
+            ));
+        }
+        let next_ok = match s.sampling {
+            Sampling::ThermoRows { .. } => self.next_sample == f64::INFINITY,
+            Sampling::Interval(every) => {
+                period_ok(every) && self.next_sample >= now && self.next_sample <= now + every
+            }
+        };
+        let averaging = matches!(s.sampling, Sampling::ThermoRows { average_every } if average_every > 0);
+        if !next_ok
+            || !(self.interval.start.is_finite() && self.interval.start <= now)
+            || (self.interval.count > 0 && !averaging)
+        {
+            return Err(format!(
+                "sampling: {:?} with the next sample at {} and the open interval from {} \
+                 ({} samples) at t = {now}",
+                s.sampling, self.next_sample, self.interval.start, self.interval.count
+            ));
+        }
+        if let Some(k) = self
+            .samples
+            .windows(2)
+            .position(|w| !(w[0].time <= w[1].time))
+            .or_else(|| self.samples.last().filter(|l| !(l.time <= now)).map(|_| self.samples.len() - 1))
+        {
+            return Err(format!(
+                "sampling: sample {k} at t = {} is out of time order or after now ({now})",
+                self.samples[k].time
+            ));
+        }
+        let width = self.thermo.columns.len();
+        if let Some(k) = self.thermo.rows.iter().position(|r| r.len() != width) {
+            return Err(format!(
+                "thermo row {k} has {} values for {width} columns",
+                self.thermo.rows[k].len()
+            ));
+        }
+        if !(self.wall_seconds.is_finite() && self.wall_seconds >= 0.0) {
+            return Err(format!("wall time {} is not finite", self.wall_seconds));
+        }
+        Ok(())
     }
 
     /// Wall-clock seconds spent advancing, over all sessions.

@@ -728,6 +728,78 @@ impl Engine for SoftEngine {
         (t / self.settings.dt).round() * self.settings.dt
     }
 
+    /// The spheres as [`SoftEngine::new`] checks them, the neighbour list
+    /// ([`VerletList::validate`]) and mesh candidates for these spheres, one history per
+    /// listed pair, per sphere–wall pair and per mesh candidate, no more force slots than
+    /// contacts, and every history, displacement, force and rebuild bound finite.
+    fn validate_restored(&self) -> Result<(), String> {
+        let (p, s) = (&self.particles, self.settings);
+        let (n, nw) = (p.len(), self.domain.walls.len());
+        if !(s.dt.is_finite() && s.dt > 0.0 && s.skin.is_finite() && s.skin >= 0.0) {
+            return Err(format!(
+                "time step {} and skin {}: must be finite, Δt > 0 and skin ≥ 0",
+                s.dt, s.skin
+            ));
+        }
+        check_spheres(p, &self.domain, &self.laws, s.skin).map_err(|e| e.to_string())?;
+        self.list.validate(n, 2.0 * p.max_radius() + s.skin)?;
+        self.mesh_candidates.validate(n, &self.domain.meshes)?;
+        let lengths = [
+            ("contact histories", self.history.len(), self.list.len()),
+            ("wall histories", self.wall_history.len(), n * nw),
+            ("peculiar displacements", self.peculiar_displacement.len(), n),
+        ];
+        if let Some((what, len, want)) = lengths.iter().find(|(_, len, want)| len != want) {
+            return Err(format!("{len} {what} where the state needs {want}"));
+        }
+        let slots = [
+            ("pair", self.pair_slots.len(), self.list.len()),
+            ("wall", self.wall_slots.len(), n * nw),
+            ("mesh", self.mesh_slots.len(), self.mesh_candidates.len()),
+        ];
+        if let Some((what, len, most)) = slots.iter().find(|(_, len, most)| len > most) {
+            return Err(format!(
+                "a {what} contact force at slot {} of only {most} {what} contacts",
+                len - 1
+            ));
+        }
+        if let Some(k) = self.history.iter().position(|h| !h.is_finite()) {
+            let (a, b) = (self.list.first[k], self.list.second[k]);
+            return Err(format!("the contact history of pair {k} ({a}, {b}) is not finite"));
+        }
+        if let Some(k) = self.wall_history.iter().position(|h| !h.is_finite()) {
+            return Err(format!(
+                "the history of sphere {} at wall {} is not finite",
+                k / nw,
+                k % nw
+            ));
+        }
+        if let Some(i) = self.peculiar_displacement.iter().position(|d| !d.is_finite()) {
+            return Err(format!("the displacement of sphere {i} since the last rebuild is not finite"));
+        }
+        let forces = self.pair_slots.iter().chain(&self.wall_slots).chain(&self.mesh_slots);
+        if forces.into_iter().any(|slot| !slot.force.is_finite()) {
+            return Err("a stored contact force is not finite".into());
+        }
+        let mesh_speed = self
+            .domain
+            .meshes
+            .iter()
+            .map(|m| m.fastest_point_speed())
+            .fold(0.0, f64::max);
+        let bounds = [self.streaming_approach, self.mesh_travel];
+        if !bounds.iter().all(|b| b.is_finite() && *b >= 0.0)
+            || mesh_speed.to_bits() != self.mesh_speed.to_bits()
+        {
+            return Err(format!(
+                "rebuild bounds {bounds:?} and mesh speed {} (the meshes give {mesh_speed}): \
+                 must be finite and ≥ 0",
+                self.mesh_speed
+            ));
+        }
+        Ok(())
+    }
+
     fn thermo(&self) -> Vec<(&'static str, f64)> {
         let (elastic, max_overlap) = self.contact_energy_and_overlap();
         vec![

@@ -148,6 +148,60 @@ impl MeshCandidates {
         self.mesh.len()
     }
 
+    /// Checks candidates restored from a checkpoint for `n` spheres and the domain's
+    /// `meshes`: none without meshes, else n + 1 monotone row offsets over as many
+    /// candidates as histories, every (mesh, facet) in range, strictly ascending within a
+    /// row (the order [`MeshCandidates::carry_history`] merges by), every history finite.
+    pub(crate) fn validate(&self, n: usize, meshes: &[Mesh]) -> Result<(), String> {
+        let count = self.mesh.len();
+        if self.facet.len() != count || self.history.len() != count {
+            return Err(format!(
+                "mesh candidates: {count} meshes, {} facets and {} histories",
+                self.facet.len(),
+                self.history.len()
+            ));
+        }
+        if meshes.is_empty() {
+            return match (self.row.is_empty(), count) {
+                (true, 0) => Ok(()),
+                _ => Err(format!(
+                    "mesh candidates: {count} candidates in a domain without meshes"
+                )),
+            };
+        }
+        if self.row.len() != n + 1 || self.row[0] != 0 || self.row[n] as usize != count {
+            return Err(format!(
+                "mesh candidates: {} row offsets ending at {:?} for {n} spheres and {count} candidates",
+                self.row.len(),
+                self.row.last()
+            ));
+        }
+        for a in 0..n {
+            if self.row[a] > self.row[a + 1] {
+                return Err(format!("mesh candidates: row {a} ends before it starts"));
+            }
+            let mut last = None;
+            for k in self.row_of(a) {
+                let key = (self.mesh[k], self.facet[k]);
+                let facets = meshes.get(key.0 as usize).map_or(0, |m| m.facets.len());
+                if key.1 as usize >= facets || last.is_some_and(|l| l >= key) {
+                    return Err(format!(
+                        "mesh candidates: candidate {k} of sphere {a} is facet {} of mesh {}: \
+                         must name a facet of one of the {} meshes, each row ascending",
+                        key.1,
+                        key.0,
+                        meshes.len()
+                    ));
+                }
+                last = Some(key);
+            }
+        }
+        if let Some(k) = self.history.iter().position(|h| !h.is_finite()) {
+            return Err(format!("mesh candidates: history {k} is not finite"));
+        }
+        Ok(())
+    }
+
     /// Candidates of sphere `a`.
     pub fn row_of(&self, a: usize) -> std::ops::Range<usize> {
         self.row[a] as usize..self.row[a + 1] as usize

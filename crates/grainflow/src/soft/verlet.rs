@@ -118,6 +118,60 @@ impl VerletList {
         }
     }
 
+    /// Checks a list restored from a checkpoint against the invariants the force loops
+    /// index by, for `n` spheres and listing distance `range`: `row` the n + 1 monotone
+    /// offsets of `first`, every pair i < j < n, each row's partners strictly ascending
+    /// (the order [`VerletList::carry_history`] merges by), and the reverse index exactly
+    /// the one [`VerletList::build`] derives. The message names the first violation.
+    pub(crate) fn validate(&self, n: usize, range: f64) -> Result<(), String> {
+        let pairs = self.second.len();
+        if self.row.len() != n + 1 || self.first.len() != pairs {
+            return Err(format!(
+                "neighbour list: {} row offsets and {} first spheres for {n} spheres and {pairs} pairs",
+                self.row.len(),
+                self.first.len()
+            ));
+        }
+        if self.row[0] != 0 || self.row[n] as usize != pairs {
+            return Err(format!(
+                "neighbour list: row offsets run from {} to {}, not 0 to the {pairs} pairs",
+                self.row[0], self.row[n]
+            ));
+        }
+        for i in 0..n {
+            let (start, end) = (self.row[i] as usize, self.row[i + 1] as usize);
+            if start > end {
+                return Err(format!("neighbour list: row {i} ends before it starts"));
+            }
+            let mut last = i as u32;
+            for k in start..end {
+                let (a, b) = (self.first[k], self.second[k]);
+                if a as usize != i || b <= last || b as usize >= n {
+                    return Err(format!(
+                        "neighbour list: pair {k} is ({a}, {b}) in row {i}: pairs must be \
+                         (i, j) with i < j < {n}, each row's j ascending"
+                    ));
+                }
+                last = b;
+            }
+        }
+        let mut reverse = VerletList {
+            second: self.second.clone(),
+            ..Default::default()
+        };
+        reverse.build_reverse(n);
+        if reverse.rev_row != self.rev_row || reverse.rev_pair != self.rev_pair {
+            return Err("neighbour list: the reverse index does not match the pairs".into());
+        }
+        if self.range.to_bits() != range.to_bits() {
+            return Err(format!(
+                "neighbour list: listing distance {} where the spheres and skin give {range}",
+                self.range
+            ));
+        }
+        Ok(())
+    }
+
     /// Number of pairs.
     pub fn len(&self) -> usize {
         self.second.len()
