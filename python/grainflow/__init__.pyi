@@ -65,8 +65,12 @@ class Simulation:
     def save(self, path: Union[str, PathLike[str]]) -> None:
         """Write the complete state (contact histories, neighbour list, thermo rows,
         samples) to ``path`` atomically (a temporary file, then a rename)."""
-    def step(self, n: int = 1) -> None:
-        """Advance ``n`` native steps: time steps (soft) or pair collisions (hard)."""
+    def step(self, n: int = 1) -> int:
+        """Advance ``n`` native steps: time steps (soft) or pair collisions (hard).
+
+        Returns the steps taken: the hard engine stops at the scenario's end time when
+        its collisions run out before it (a gas at rest, spheres moving in step).
+        """
     def advance_to(self, t: float) -> None:
         """Advance to simulated time ``t`` (the soft engine to its nearest whole step)."""
     def run(self) -> bool:

@@ -110,19 +110,29 @@ impl PySimulation {
         write_atomic(&path, &bytes).map_err(py_err)
     }
 
-    /// Advances `n` native steps: time steps (soft engine) or pair collisions (hard).
+    /// Advances `n` native steps: time steps (soft engine) or pair collisions (hard);
+    /// returns how many were taken. The event engine stops at the scenario's end time
+    /// when collisions run out before it (`Simulation::advance_steps`).
     #[pyo3(signature = (n = 1))]
-    fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
+    fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<u64> {
         let chunk = self.step_chunk();
-        let target = self.sim.engine().step_count().saturating_add(n);
+        let start = self.sim.engine().step_count();
+        let target = start.saturating_add(n);
+        // Set when a chunk took fewer steps than asked: no more will come before the end.
+        let short = std::sync::atomic::AtomicBool::new(false);
+        let relaxed = std::sync::atomic::Ordering::Relaxed;
         self.advance_chunks(
             py,
             |sim| {
                 let now = sim.engine().step_count();
-                (now < target).then(|| (target - now).min(chunk) as f64)
+                (now < target && !short.load(relaxed)).then(|| (target - now).min(chunk) as f64)
             },
-            |sim, count| sim.advance_steps(count as u64),
-        )
+            |sim, count| {
+                let count = count as u64;
+                short.store(sim.advance_steps(count) < count, relaxed);
+            },
+        )?;
+        Ok(self.sim.engine().step_count() - start)
     }
 
     /// Advances to simulated time `t` (the soft engine to its nearest whole step).

@@ -85,7 +85,9 @@ pub trait Engine {
     fn advance_to(&mut self, t: f64);
     /// Advances until `count` more native steps are done — time steps (soft) or pair
     /// collisions (hard), see [`Engine::step_count`] — or time `t_max` is reached,
-    /// whichever comes first.
+    /// whichever comes first. The event engine, whose collisions may never come, also
+    /// stops with `t_max` = ∞ when nothing more can happen or nothing collides for a long
+    /// while ([`crate::hard::HardEngine::run_collisions`]).
     fn advance_steps(&mut self, count: u64, t_max: f64);
     /// The time [`Engine::advance_to`]`(t)` would stop at: `t`, or the soft engine's nearest
     /// whole step.

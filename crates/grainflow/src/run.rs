@@ -227,9 +227,9 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
     let mut state = if options.resume {
         let path = out.join(CHECKPOINT_FILE);
         let mut state = checkpoint::load::<RunState>(&path, fingerprint)?;
-        state
-            .simulation
-            .validate_restored(Some(built.particles.len()))
+        let sim = &state.simulation;
+        sim.validate_restored(Some(built.particles.len()))
+            .and_then(|()| sim.check_scenario(&built))
             .map_err(|message| Error::Checkpoint { path, message })?;
         // The scenario may ask for a longer (or shorter) run than the one checkpointed.
         state.simulation.set_end_time(end_time);

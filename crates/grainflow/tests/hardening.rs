@@ -320,3 +320,95 @@ velocity = { distribution = "gaussian", std = 100.0, zero_momentum = true }
         "{thermo}"
     );
 }
+
+/// Two hard spheres moving in opposite directions on parallel lines two diameters apart,
+/// in a periodic box without gravity: they cross cells forever and never collide.
+const NEVER_COLLIDE: &str = r#"
+[run]
+engine = "hard"
+time = 5.0
+seed = 1
+
+[output]
+thermo_interval = 1.0
+
+[domain]
+lo = [0.0, 0.0, 0.0]
+hi = [6.0, 6.0, 6.0]
+periodic = [true, true, true]
+
+[[materials]]
+name = "g"
+density = 1.909859317102744
+
+[[particles]]
+kind = "list"
+material = "g"
+spheres = [
+  { pos = [1.0, 1.0, 1.0], vel = [1.0, 0.0, 0.0], diameter = 1.0 },
+  { pos = [4.0, 3.0, 1.0], vel = [-1.0, 0.0, 0.0], diameter = 1.0 },
+]
+
+[hard]
+restitution = 1.0
+sample_interval = 0.1
+"#;
+
+#[test]
+fn hard_steps_that_never_come_stop_at_the_end_time() {
+    // The old `advance_steps` sampled every 0.1 forever, waiting for a collision.
+    let (taken, time, samples, stepped) = within(60, || {
+        let built = Scenario::parse(NEVER_COLLIDE, "apart.toml".as_ref())
+            .and_then(|s| s.build())
+            .unwrap();
+        let mut sim = Simulation::new(built).unwrap();
+        let taken = sim.advance_steps(10);
+        let stepped = sim.step();
+        (taken, sim.time(), sim.samples().len(), stepped)
+    });
+    assert_eq!(taken, 0);
+    assert!(!stepped, "no step after the end either");
+    assert_eq!(time, 5.0, "the clock is at the scenario's end");
+    assert_eq!(samples, 50, "one sample every 0.1 up to the end");
+}
+
+#[test]
+fn hard_steps_without_an_end_time_stop_when_nothing_can_collide() {
+    use glam::DVec3;
+    use grainflow::hard::{HardConfig, HardEngine};
+    use grainflow::simulation::Schedule;
+    use grainflow::{Domain, Particles};
+    let spheres = |moving: bool| {
+        let mut p = Particles::default();
+        let v = if moving { DVec3::X } else { DVec3::ZERO };
+        p.push(DVec3::splat(1.0), v, 0.5, 1.0, 0);
+        p.push(DVec3::new(4.0, 3.0, 1.0), -v, 0.5, 1.0, 0);
+        p
+    };
+    let domain = Domain::new(DVec3::ZERO, DVec3::splat(6.0), [true; 3], 0);
+    // At rest: no event is pending at all; returns at once, the clock where it was.
+    let at_rest = HardEngine::new(spheres(false), domain.clone(), HardConfig::smooth(1.0)).unwrap();
+    let mut sim = Simulation::from_engine(at_rest, Schedule::sampled_every(0.1));
+    assert_eq!(
+        within(60, move || (sim.advance_steps(5), sim.time())),
+        (0, 0.0)
+    );
+    // Moving in step: cell crossings but no collision; stops after the quiet window of
+    // events, with and without interval samples.
+    for schedule in [Schedule::sampled_every(0.1), Schedule::default()] {
+        let engine =
+            HardEngine::new(spheres(true), domain.clone(), HardConfig::smooth(1.0)).unwrap();
+        let window = engine.quiet_window();
+        let mut sim = Simulation::from_engine(engine, schedule);
+        let (taken, events, time) = within(120, move || {
+            let taken = sim.advance_steps(5);
+            let h = sim.hard().unwrap();
+            (taken, h.counters().events(), sim.time())
+        });
+        assert_eq!(taken, 0);
+        assert!(
+            events >= window && time.is_finite() && time > 0.0,
+            "{events} {time}"
+        );
+    }
+}

@@ -195,7 +195,9 @@ impl Calendar {
                 || self.bucket(t) > self.current
                 || !ordered
             {
-                return fail(format!("heap entry {pos} (sphere {i}, t = {t}) is inconsistent"));
+                return fail(format!(
+                    "heap entry {pos} (sphere {i}, t = {t}) is inconsistent"
+                ));
             }
             seen[i] = true;
         }
@@ -207,7 +209,9 @@ impl Calendar {
                 let i = j as usize;
                 steps += 1;
                 if i >= n || seen[i] || steps > n {
-                    return fail(format!("list {list} links sphere {i} twice or out of range"));
+                    return fail(format!(
+                        "list {list} links sphere {i} twice or out of range"
+                    ));
                 }
                 let t = self.events[i].time;
                 let filed_right = if list == ring {
@@ -260,6 +264,11 @@ impl Calendar {
         }
         let i = self.heap[0].1 as usize;
         Some((i, self.events[i]))
+    }
+
+    /// Whether any sphere has an event that happens (t < ∞).
+    pub fn has_pending(&self) -> bool {
+        !self.heap.is_empty() || self.waiting > 0
     }
 
     /// The pending event of sphere `i`.

@@ -118,7 +118,9 @@ impl Cells {
                 let i = j as usize;
                 steps += 1;
                 if i >= n || seen[i] || steps > n {
-                    return Err(format!("cells: cell {k} lists sphere {i} twice or out of range"));
+                    return Err(format!(
+                        "cells: cell {k} lists sphere {i} twice or out of range"
+                    ));
                 }
                 let c = self.of[i];
                 let named = (0..3).all(|a| (c[a] as usize) < self.n[a]) && self.index(c) == k;

@@ -354,6 +354,20 @@ impl HardEngine {
         &self.config
     }
 
+    /// Whether this engine runs with the settings `config` (as [`HardEngine::new`] was
+    /// given them): the same settings, and the same operator table when `config` has one.
+    pub(crate) fn is_built_from(&self, config: &HardConfig) -> bool {
+        let kept = HardConfig {
+            operators: None,
+            ..config.clone()
+        };
+        kept == self.config
+            && config
+                .operators
+                .as_ref()
+                .is_none_or(|table| *table == self.operators)
+    }
+
     /// Event and collision totals.
     pub fn counters(&self) -> &Counters {
         &self.counters
@@ -694,10 +708,41 @@ impl HardEngine {
 
     /// Runs until `collisions` more pair collisions have happened (to the event that makes
     /// the count), or simulated time `t_max`, whichever comes first; returns the time.
+    ///
+    /// A gas may never collide (spheres at rest, or moving in step): with a finite `t_max`
+    /// it then stops there; with `t_max` = ∞ it stops as soon as no event is pending at all
+    /// (nothing will ever happen), or after [`HardEngine::quiet_window`] events without a
+    /// pair collision. The caller sees fewer collisions than asked for.
     pub fn run_collisions(&mut self, collisions: u64, t_max: f64) -> f64 {
-        let target = self.counters.collisions + collisions;
-        self.run(t_max, |e| e.counters.collisions >= target);
+        let target = self.counters.collisions.saturating_add(collisions);
+        let window = if t_max.is_finite() {
+            u64::MAX
+        } else {
+            self.quiet_window()
+        };
+        // (collisions, events) at the last pair collision seen.
+        let last = std::cell::Cell::new((self.counters.collisions, self.counters.events()));
+        self.run(t_max, |e| {
+            let (collisions, events) = (e.counters.collisions, e.counters.events());
+            if collisions != last.get().0 {
+                last.set((collisions, events));
+            }
+            collisions >= target || events - last.get().1 >= window
+        });
         self.time
+    }
+
+    /// Whether any sphere has an event to come (false: nothing will ever happen, e.g.
+    /// spheres at rest without gravity).
+    pub fn has_pending_event(&self) -> bool {
+        self.calendar.has_pending()
+    }
+
+    /// Events without a pair collision after which [`HardEngine::run_collisions`] with no
+    /// time bound gives up: [`STALL_EVENTS_PER_SPHERE`] × N + [`STALL_EVENTS_FLOOR`], the
+    /// stall window (10⁴ cell crossings or wall bounces per sphere with not one collision).
+    pub fn quiet_window(&self) -> u64 {
+        STALL_EVENTS_PER_SPHERE * self.flight.len() as u64 + STALL_EVENTS_FLOOR
     }
 
     fn run(&mut self, t_end: f64, stop: impl Fn(&Self) -> bool) {
@@ -726,7 +771,13 @@ impl HardEngine {
                 }
                 (window_time, window_events) = (self.time, events);
             }
-            let (i, ev) = self.calendar.first().unwrap_or((0, Event::NEVER));
+            let Some((i, ev)) = self.calendar.first() else {
+                // Nothing will ever happen: the clock jumps to a finite end, or stays.
+                if t_end.is_finite() {
+                    self.set_time(t_end);
+                }
+                break;
+            };
             if ev.time > t_end {
                 self.set_time(t_end);
                 break;
@@ -844,24 +895,29 @@ impl Engine for HardEngine {
         let (p, n) = (&self.particles, self.particles.len());
         self.config.validate().map_err(|e| e.to_string())?;
         if n == 0 || !p.is_consistent() {
-            return Err(format!("{n} spheres with inconsistent arrays or repeated ids"));
+            return Err(format!(
+                "{n} spheres with inconsistent arrays or repeated ids"
+            ));
         }
         let materials = self.operators.materials();
         let wall_materials = self.domain.walls.iter().map(|w| w.material());
-        if let Some(m) = p.material.iter().copied().chain(wall_materials).find(|&m| {
-            usize::from(m) >= materials
-        }) {
+        if let Some(m) = p
+            .material
+            .iter()
+            .copied()
+            .chain(wall_materials)
+            .find(|&m| usize::from(m) >= materials)
+        {
             return Err(format!(
                 "material {m} outside the {materials} materials of the operator table"
             ));
         }
         let t = self.time;
         let clock = [t, self.start_time, self.offset0, self.interval.start];
-        if !clock.iter().all(|x| x.is_finite())
-            || !(0.0 <= self.start_time
-                && self.start_time <= self.interval.start
-                && self.interval.start <= t)
-        {
+        let ordered = 0.0 <= self.start_time
+            && self.start_time <= self.interval.start
+            && self.interval.start <= t;
+        if !(clock.iter().all(|x| x.is_finite()) && ordered) {
             return Err(format!(
                 "time {t}, counters started at {}, measurement interval at {}: must be finite \
                  with 0 ≤ counters ≤ interval ≤ time",
@@ -900,7 +956,9 @@ impl Engine for HardEngine {
             return Err(format!("{len} {what} for {n} spheres"));
         }
         for (i, f) in self.flight.iter().enumerate() {
-            let same = |a: DVec3, b: DVec3| a.to_array().map(f64::to_bits) == b.to_array().map(f64::to_bits);
+            let same = |a: DVec3, b: DVec3| {
+                a.to_array().map(f64::to_bits) == b.to_array().map(f64::to_bits)
+            };
             if f.t.to_bits() != t.to_bits()
                 || !same(f.x, p.pos[i])
                 || !same(f.v, p.vel[i])
@@ -913,7 +971,11 @@ impl Engine for HardEngine {
                 ));
             }
         }
-        if let Some(i) = self.last_collision.iter().position(|c| c.is_nan() || *c > t) {
+        if let Some(i) = self
+            .last_collision
+            .iter()
+            .position(|c| c.is_nan() || *c > t)
+        {
             return Err(format!(
                 "sphere {i} last collided at t = {}, after the time now {t}",
                 self.last_collision[i]
@@ -969,3 +1031,7 @@ impl Engine for HardEngine {
         })
     }
 }
+
+#[cfg(test)]
+#[path = "engine_restore_tests.rs"]
+mod restore_tests;

@@ -61,8 +61,8 @@ pub use schema::{
     RunSpec, ScenarioSpec, ShearSpec, SnapshotFormat, SphereSpec, TimestepSpec, UntilSteadySpec,
     WallKind, WallSpec,
 };
-pub use settings::{Interval, OutputSettings, RunLength, RunSettings};
 pub(crate) use settings::MAX_OUTPUTS;
+pub use settings::{Interval, OutputSettings, RunLength, RunSettings};
 pub use timestep::{impact_speed, shortest_contact_time, MIN_SPEED_PER_STEP, STEPS_PER_CONTACT};
 pub use validate::PERIODIC_CELLS;
 pub use velocity::VelocitySpec;

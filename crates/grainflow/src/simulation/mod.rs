@@ -114,6 +114,23 @@ impl Default for Schedule {
 }
 
 impl Schedule {
+    /// The schedule the scenario `built` gives its run.
+    fn of(built: &Built) -> Self {
+        let sampling = match &built.engine {
+            EngineSetup::Soft { .. } => Sampling::ThermoRows {
+                average_every: built.output.sample_every,
+            },
+            EngineSetup::Hard(config) => Sampling::Interval(config.sample_interval),
+        };
+        Schedule {
+            end_time: built.run.end_time(),
+            until_steady: built.run.until_steady,
+            thermo: Trigger::every(built.output.thermo_every.time(built.run.timestep)),
+            sampling,
+            seed: built.run.seed,
+        }
+    }
+
     /// No thermo rows, no end: samples every `interval` of simulated time (for scripts
     /// and tests that drive the simulation step by step).
     pub fn sampled_every(interval: f64) -> Self {
@@ -157,8 +174,7 @@ pub struct Simulation {
 impl Simulation {
     /// The simulation a scenario describes, at time 0, with its first thermo row.
     pub fn new(built: Built) -> Result<Self> {
-        let dt = built.run.timestep;
-        let thermo = built.output.thermo_every.time(dt);
+        let schedule = Schedule::of(&built);
         let fail = |invalid: InvalidParameter| Error::Invalid {
             path: built.source.clone(),
             invalid,
@@ -173,20 +189,58 @@ impl Simulation {
                 .map_err(fail)?
                 .into(),
         };
-        let sampling = match &engine {
-            EngineState::Soft(_) => Sampling::ThermoRows {
-                average_every: built.output.sample_every,
-            },
-            EngineState::Hard(h) => Sampling::Interval(h.config().sample_interval),
-        };
-        let schedule = Schedule {
-            end_time: built.run.end_time(),
-            until_steady: built.run.until_steady,
-            thermo: Trigger::every(thermo),
-            sampling,
-            seed: built.run.seed,
-        };
         Ok(Simulation::from_engine(engine, schedule))
+    }
+
+    /// Checks that this simulation (restored from a checkpoint) is a run of the scenario
+    /// `built`: the same engine with the same settings and laws, the same box and walls
+    /// (the Lees–Edwards offset moves), the same spheres by index (radius, mass, inertia,
+    /// material, frozen), the same thermo and sampling schedule (the end time may change).
+    /// A checkpoint edited into another run's physics would otherwise continue silently.
+    pub(crate) fn check_scenario(&self, built: &Built) -> std::result::Result<(), String> {
+        let engine = match (&self.engine, &built.engine) {
+            (EngineState::Soft(e), EngineSetup::Soft { laws, settings }) => {
+                e.laws() == laws && e.settings() == settings
+            }
+            (EngineState::Hard(e), EngineSetup::Hard(config)) => e.is_built_from(config),
+            _ => false,
+        };
+        if !engine {
+            return Err(format!(
+                "the {} engine's settings or laws are not the scenario's",
+                self.engine().name()
+            ));
+        }
+        let mut domain = built.domain.clone();
+        if let (Some(le), Some(now)) = (domain.lees_edwards.as_mut(), self.domain().lees_edwards) {
+            le.offset = now.offset;
+        }
+        if domain != *self.domain() {
+            return Err("the box, walls or gravity are not the scenario's".into());
+        }
+        let (p, q) = (self.particles(), &built.particles);
+        let same = p.radius == q.radius
+            && p.mass == q.mass
+            && p.inertia == q.inertia
+            && p.material == q.material
+            && p.fixed == q.fixed;
+        if !same {
+            return Err(
+                "the spheres' radii, masses, materials or frozen flags are not the scenario's"
+                    .into(),
+            );
+        }
+        let schedule = Schedule {
+            end_time: self.schedule.end_time,
+            ..Schedule::of(built)
+        };
+        if schedule != self.schedule {
+            return Err(format!(
+                "the thermo and sampling schedule {:?} is not the scenario's {schedule:?}",
+                self.schedule
+            ));
+        }
+        Ok(())
     }
 
     /// A simulation of an engine built in code (its constructor validated it), with its
@@ -229,6 +283,12 @@ impl Simulation {
     /// The engine, by kind (for what only one engine offers).
     pub fn engine_state(&self) -> &EngineState {
         &self.engine
+    }
+
+    /// The engine by kind, mutably (tests corrupt a restored state through it).
+    #[cfg(test)]
+    pub(crate) fn engine_state_mut(&mut self) -> &mut EngineState {
+        &mut self.engine
     }
 
     /// The soft engine, if that is what runs.
@@ -323,22 +383,59 @@ impl Simulation {
         Sample::measure(self.engine.get_mut())
     }
 
-    /// One native step: a time step (soft) or a pair collision (hard).
-    pub fn step(&mut self) {
-        self.advance_steps(1);
+    /// One native step: a time step (soft) or a pair collision (hard); returns whether it
+    /// was taken (see [`Simulation::advance_steps`]).
+    pub fn step(&mut self) -> bool {
+        self.advance_steps(1) == 1
     }
 
-    /// Advances `count` native steps (time steps or pair collisions), measuring on the way.
-    pub fn advance_steps(&mut self, count: u64) {
-        let target = self.engine().step_count().saturating_add(count);
+    /// Advances `count` native steps (time steps or pair collisions), measuring on the
+    /// way, and returns how many were taken.
+    ///
+    /// A soft step always takes Δt, so all are taken (unless the state fails, see
+    /// [`Simulation::failure`]). A collision may never come (spheres at rest, or moving in
+    /// step), so the event engine stops short: at the schedule's end time (a scenario's
+    /// `run.time`), where it has then advanced the clock to; with no end time (a schedule
+    /// built in code) as soon as no event is pending, or after
+    /// [`HardEngine::quiet_window`] events without a collision. Fewer steps than asked for
+    /// say which happened: the time is then the end time, or the clock stopped.
+    pub fn advance_steps(&mut self, count: u64) -> u64 {
+        let start = self.engine().step_count();
+        let target = start.saturating_add(count);
+        let hard = self.hard().map(HardEngine::quiet_window);
+        let end = if hard.is_some() {
+            self.schedule.end_time
+        } else {
+            f64::INFINITY
+        };
         self.timed(|sim| {
+            // (steps, events) at the last step seen, for the quiet window without an end.
+            let events = |sim: &Self| sim.hard().map_or(0, |h| h.counters().events());
+            let mut last = (start, events(sim));
             while sim.engine().step_count() < target {
                 let left = target - sim.engine().step_count();
-                if !sim.advance_segment(f64::INFINITY, Some(left), false) {
+                // Without an end, the event engine goes from sample to sample, each a
+                // segment bounded in time, so a gas that never collides is noticed.
+                let until = if end.is_infinite() && hard.is_some() {
+                    sim.next_sample
+                } else {
+                    end
+                };
+                let before = (sim.time(), sim.engine().step_count());
+                let more = sim.advance_segment(until, Some(left), false);
+                let now = (sim.time(), sim.engine().step_count());
+                if now.1 != last.0 {
+                    last = (now.1, events(sim));
+                }
+                let quiet = end.is_infinite()
+                    && (hard.is_some_and(|window| events(sim) - last.1 >= window)
+                        || sim.hard().is_some_and(|h| !h.has_pending_event()));
+                if (!more && until == end) || now == before || quiet {
                     break;
                 }
             }
         });
+        self.engine().step_count() - start
     }
 
     /// Advances to simulated time `t` (the soft engine to its nearest whole step),
@@ -555,22 +652,23 @@ impl Simulation {
                 period_ok(every) && self.next_sample >= now && self.next_sample <= now + every
             }
         };
-        let averaging = matches!(s.sampling, Sampling::ThermoRows { average_every } if average_every > 0);
-        if !next_ok
-            || !(self.interval.start.is_finite() && self.interval.start <= now)
-            || (self.interval.count > 0 && !averaging)
-        {
+        let averaging =
+            matches!(s.sampling, Sampling::ThermoRows { average_every } if average_every > 0);
+        let open_ok = self.interval.start.is_finite()
+            && self.interval.start <= now
+            && (self.interval.count == 0 || averaging);
+        if !(next_ok && open_ok) {
             return Err(format!(
                 "sampling: {:?} with the next sample at {} and the open interval from {} \
                  ({} samples) at t = {now}",
                 s.sampling, self.next_sample, self.interval.start, self.interval.count
             ));
         }
-        if let Some(k) = self
-            .samples
+        // Each sample's time, then now: the sequence must not decrease (nor be NaN).
+        let times: Vec<f64> = self.samples.iter().map(|s| s.time).chain([now]).collect();
+        if let Some(k) = times
             .windows(2)
-            .position(|w| !(w[0].time <= w[1].time))
-            .or_else(|| self.samples.last().filter(|l| !(l.time <= now)).map(|_| self.samples.len() - 1))
+            .position(|w| w[0].partial_cmp(&w[1]).is_none_or(|o| o.is_gt()))
         {
             return Err(format!(
                 "sampling: sample {k} at t = {} is out of time order or after now ({now})",
@@ -750,3 +848,6 @@ fn wall_load_columns(engine: &dyn Engine) -> Vec<(String, f64)> {
     }
     columns
 }
+
+#[cfg(test)]
+mod restore_tests;

@@ -747,7 +747,11 @@ impl Engine for SoftEngine {
         let lengths = [
             ("contact histories", self.history.len(), self.list.len()),
             ("wall histories", self.wall_history.len(), n * nw),
-            ("peculiar displacements", self.peculiar_displacement.len(), n),
+            (
+                "peculiar displacements",
+                self.peculiar_displacement.len(),
+                n,
+            ),
         ];
         if let Some((what, len, want)) = lengths.iter().find(|(_, len, want)| len != want) {
             return Err(format!("{len} {what} where the state needs {want}"));
@@ -765,7 +769,9 @@ impl Engine for SoftEngine {
         }
         if let Some(k) = self.history.iter().position(|h| !h.is_finite()) {
             let (a, b) = (self.list.first[k], self.list.second[k]);
-            return Err(format!("the contact history of pair {k} ({a}, {b}) is not finite"));
+            return Err(format!(
+                "the contact history of pair {k} ({a}, {b}) is not finite"
+            ));
         }
         if let Some(k) = self.wall_history.iter().position(|h| !h.is_finite()) {
             return Err(format!(
@@ -774,10 +780,20 @@ impl Engine for SoftEngine {
                 k % nw
             ));
         }
-        if let Some(i) = self.peculiar_displacement.iter().position(|d| !d.is_finite()) {
-            return Err(format!("the displacement of sphere {i} since the last rebuild is not finite"));
+        if let Some(i) = self
+            .peculiar_displacement
+            .iter()
+            .position(|d| !d.is_finite())
+        {
+            return Err(format!(
+                "the displacement of sphere {i} since the last rebuild is not finite"
+            ));
         }
-        let forces = self.pair_slots.iter().chain(&self.wall_slots).chain(&self.mesh_slots);
+        let forces = self
+            .pair_slots
+            .iter()
+            .chain(&self.wall_slots)
+            .chain(&self.mesh_slots);
         if forces.into_iter().any(|slot| !slot.force.is_finite()) {
             return Err("a stored contact force is not finite".into());
         }
@@ -925,3 +941,7 @@ mod touching_forces {
         Ok(slots)
     }
 }
+
+#[cfg(test)]
+#[path = "engine_restore_tests.rs"]
+mod restore_tests;
