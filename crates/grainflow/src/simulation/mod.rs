@@ -22,6 +22,7 @@ use crate::engine::EngineReport;
 use crate::error::{Error, InvalidParameter, Result};
 use crate::hard::HardEngine;
 use crate::io::checkpoint;
+use crate::io::number::Exact;
 use crate::io::thermo::ThermoTable;
 use crate::measure::{series, Averages, Sample, SampleSum};
 use crate::scenario::{Built, EngineSetup};
@@ -193,24 +194,11 @@ impl Simulation {
     }
 
     /// Checks that this simulation (restored from a checkpoint) is a run of the scenario
-    /// `built`: the same engine with the same settings and laws, the same box and walls
-    /// (the Lees–Edwards offset moves), the same spheres by index (radius, mass, inertia,
-    /// material, frozen), the same thermo and sampling schedule (the end time may change).
+    /// `built`: the same box and walls (the Lees–Edwards offset moves), the same spheres
+    /// by index (radius, mass, inertia, material, frozen), the same engine with the same
+    /// settings and laws, the same thermo and sampling schedule (the end time may change).
     /// A checkpoint edited into another run's physics would otherwise continue silently.
     pub(crate) fn check_scenario(&self, built: &Built) -> std::result::Result<(), String> {
-        let engine = match (&self.engine, &built.engine) {
-            (EngineState::Soft(e), EngineSetup::Soft { laws, settings }) => {
-                e.laws() == laws && e.settings() == settings
-            }
-            (EngineState::Hard(e), EngineSetup::Hard(config)) => e.is_built_from(config),
-            _ => false,
-        };
-        if !engine {
-            return Err(format!(
-                "the {} engine's settings or laws are not the scenario's",
-                self.engine().name()
-            ));
-        }
         let mut domain = built.domain.clone();
         if let (Some(le), Some(now)) = (domain.lees_edwards.as_mut(), self.domain().lees_edwards) {
             le.offset = now.offset;
@@ -229,6 +217,19 @@ impl Simulation {
                 "the spheres' radii, masses, materials or frozen flags are not the scenario's"
                     .into(),
             );
+        }
+        let engine = match (&self.engine, &built.engine) {
+            (EngineState::Soft(e), EngineSetup::Soft { laws, settings }) => {
+                e.laws() == laws && e.settings() == settings
+            }
+            (EngineState::Hard(e), EngineSetup::Hard(config)) => e.is_built_from(config),
+            _ => false,
+        };
+        if !engine {
+            return Err(format!(
+                "the {} engine's settings or laws are not the scenario's",
+                self.engine().name()
+            ));
         }
         let schedule = Schedule {
             end_time: self.schedule.end_time,
@@ -412,7 +413,8 @@ impl Simulation {
             // (steps, events) at the last step seen, for the quiet window without an end.
             let events = |sim: &Self| sim.hard().map_or(0, |h| h.counters().events());
             let mut last = (start, events(sim));
-            while sim.engine().step_count() < target {
+            let idle = |sim: &Self| sim.hard().is_some_and(|h| !h.has_pending_event());
+            while sim.engine().step_count() < target && !(end.is_infinite() && idle(sim)) {
                 let left = target - sim.engine().step_count();
                 // Without an end, the event engine goes from sample to sample, each a
                 // segment bounded in time, so a gas that never collides is noticed.
@@ -427,9 +429,8 @@ impl Simulation {
                 if now.1 != last.0 {
                     last = (now.1, events(sim));
                 }
-                let quiet = end.is_infinite()
-                    && (hard.is_some_and(|window| events(sim) - last.1 >= window)
-                        || sim.hard().is_some_and(|h| !h.has_pending_event()));
+                let quiet =
+                    end.is_infinite() && hard.is_some_and(|window| events(sim) - last.1 >= window);
                 if (!more && until == end) || now == before || quiet {
                     break;
                 }
@@ -637,13 +638,15 @@ impl Simulation {
         if s.end_time.is_nan() || s.end_time <= 0.0 || !steady_ok {
             return Err(format!(
                 "schedule: end time {} and until_steady {:?}: must be > 0",
-                s.end_time, s.until_steady
+                Exact(s.end_time),
+                s.until_steady
             ));
         }
         if let Some(every) = s.thermo.period().filter(|&e| !period_ok(e)) {
             return Err(format!(
-                "schedule: a thermo row every {every} does not advance the clock or gives more \
-                 than {most} rows"
+                "schedule: a thermo row every {} does not advance the clock or gives more \
+                 than {most} rows",
+                Exact(every)
             ));
         }
         let next_ok = match s.sampling {
@@ -661,7 +664,10 @@ impl Simulation {
             return Err(format!(
                 "sampling: {:?} with the next sample at {} and the open interval from {} \
                  ({} samples) at t = {now}",
-                s.sampling, self.next_sample, self.interval.start, self.interval.count
+                s.sampling,
+                Exact(self.next_sample),
+                Exact(self.interval.start),
+                self.interval.count
             ));
         }
         // Each sample's time, then now: the sequence must not decrease (nor be NaN).
