@@ -113,6 +113,15 @@ fn message(text: &str, e: &serde_path_to_error::Error<toml::de::Error>) -> Strin
     if message.is_empty() {
         message = "a value is missing here (is the file cut short?)";
     }
+    // A table read in two passes (a `[[particles]]` set) reports the path inside it as
+    // "in `sub.path`: …": append it to the table's own path.
+    if let Some((sub, rest)) = message
+        .strip_prefix("in `")
+        .and_then(|m| m.split_once("`: "))
+    {
+        key = format!("{key}.{sub}");
+        message = rest;
+    }
     let mut out = String::new();
     if let Some(span) = e.inner().span() {
         if key == "." {
@@ -170,16 +179,32 @@ fn refine_start(text: &str, start: usize, key: &str, message: &str) -> usize {
         return start;
     };
     let element = lines[h].0;
-    let Some(field) = message
+    // The key to point at: an unknown one the message names, else the first key of the
+    // path inside the element (`spheres` of `particles[1].spheres[0].pos`).
+    let inside = rest
+        .split_once("].")
+        .map(|(_, sub)| sub.split(['.', '[']).next().unwrap_or(sub));
+    let unknown = message
         .strip_prefix("unknown field `")
-        .and_then(|m| m.split('`').next())
-    else {
+        .and_then(|m| m.split('`').next());
+    let Some(field) = unknown.or(inside) else {
         return element;
     };
     lines[h + 1..]
         .iter()
         .take_while(|(_, line)| !line.trim_start().starts_with('['))
-        .find_map(|(at, line)| key_column(line, field).map(|c| at + c))
+        .find_map(|(at, line)| {
+            let c = key_column(line, field)?;
+            // An unknown key is the culprit; otherwise its value is.
+            let value = match unknown {
+                Some(_) => 0,
+                None => {
+                    let eq = c + line[c..].find('=')? + 1;
+                    eq + line[eq..].len() - line[eq..].trim_start().len() - c
+                }
+            };
+            Some(at + c + value)
+        })
         .unwrap_or(element)
 }
 

@@ -114,18 +114,30 @@ fn unknown_keys_name_the_key_path_and_line() {
     // Inside an array of tables the line is the element's, not the first element's.
     assert_parse(
         &edit("diameter = 1e-3 }", "diameter = 1e-3, spin = 1 }"),
-        &["line 35", "in `particles[1]`", "unknown field `spin`"],
+        &[
+            "line 35",
+            "in `particles[1].spheres[0].spin`",
+            "unknown field `spin`",
+        ],
     );
     assert_parse(
         &edit(
             "material = \"glass\"\ndiameter",
             "velocity = { distribution = \"gaussian\", stdd = 1 }\nmaterial = \"glass\"\ndiameter",
         ),
-        &["line 29", "in `particles[0]`", "unknown field `stdd`"],
+        &[
+            "line 29",
+            "in `particles[0].velocity`",
+            "unknown field `stdd`",
+        ],
     );
     assert_parse(
         &edit("distribution = \"uniform\"", "distribution = \"flat\""),
-        &["in `particles[0]`", "unknown variant `flat`", "`lognormal`"],
+        &[
+            "in `particles[0].diameter.distribution`",
+            "unknown variant `flat`",
+            "`lognormal`",
+        ],
     );
     assert_parse(
         &edit("kind = \"list\"", "kind = \"heap\""),

@@ -15,7 +15,10 @@ use super::given::{self, GivenSphere, Origin};
 use super::grid::OverlapGrid;
 use super::insert::{insert_random, InsertFailure, TRIES_PER_SPHERE};
 use super::lattice::Lattice;
-use super::schema::{EngineKind, ParticleSetSpec, Region, ScenarioSpec};
+use super::schema::{
+    CsvSet, EngineKind, LammpsDataSet, LatticeSet, ListSet, ParticleSetSpec, RandomSet, Region,
+    ScenarioSpec,
+};
 use super::settings::{OutputSettings, RunSettings};
 use super::validate::vector;
 use super::velocity::VelocitySpec;
@@ -106,7 +109,7 @@ fn resolve<'a>(
     let index = |name: &str| laws::material_index(materials, &sub("material"), name);
     let mut refuse_overlaps = true;
     let (material, placement, velocity, fixed) = match spec {
-        ParticleSetSpec::Lattice {
+        ParticleSetSpec::Lattice(LatticeSet {
             lattice,
             region,
             spacing,
@@ -115,7 +118,7 @@ fn resolve<'a>(
             material,
             velocity,
             fixed,
-        } => {
+        }) => {
             let d = check_range(&sub("diameter"), *diameter, Range::Positive)?;
             let region = validate::region(&key, *region, domain)?;
             let (spacing_key, given, a) = match (spacing, solid_fraction) {
@@ -175,14 +178,14 @@ fn resolve<'a>(
                 *fixed,
             )
         }
-        ParticleSetSpec::Random {
+        ParticleSetSpec::Random(RandomSet {
             count,
             region,
             diameter,
             material,
             velocity,
             fixed,
-        } => {
+        }) => {
             if *count == 0 {
                 return Err(InvalidParameter::new(sub("count"), 0, "must be ≥ 1"));
             }
@@ -196,11 +199,11 @@ fn resolve<'a>(
                 *fixed,
             )
         }
-        ParticleSetSpec::List {
+        ParticleSetSpec::List(ListSet {
             material,
             spheres,
             fixed,
-        } => {
+        }) => {
             let material = index(material)?;
             let spheres = given::from_list(&key, spheres, material)?;
             (
@@ -210,23 +213,23 @@ fn resolve<'a>(
                 *fixed,
             )
         }
-        ParticleSetSpec::LammpsData {
+        ParticleSetSpec::LammpsData(LammpsDataSet {
             file,
             types,
             fixed,
             allow_overlaps,
-        } => {
+        }) => {
             refuse_overlaps = !allow_overlaps;
             let spheres = given::from_lammps_data(&key, base, file, types, materials)?;
             let origin = Origin::File(file.clone());
             (0, Placement::Given(spheres, origin), None, *fixed)
         }
-        ParticleSetSpec::Csv {
+        ParticleSetSpec::Csv(CsvSet {
             file,
             material,
             fixed,
             allow_overlaps,
-        } => {
+        }) => {
             refuse_overlaps = !allow_overlaps;
             let spheres = given::from_csv(&key, base, file, material.as_deref(), materials)?;
             let origin = Origin::File(file.clone());

@@ -57,9 +57,9 @@ pub use diameter::{DiameterDistribution, DiameterSpec};
 pub use insert::TRIES_PER_SPHERE;
 pub use lattice::Lattice;
 pub use schema::{
-    DomainSpec, EngineKind, InteractionSpec, LatticeKind, OutputSpec, ParticleSetSpec, Region,
-    RunSpec, ScenarioSpec, ShearSpec, SnapshotFormat, SphereSpec, TimestepSpec, UntilSteadySpec,
-    WallKind, WallSpec,
+    CsvSet, DomainSpec, EngineKind, InteractionSpec, LammpsDataSet, LatticeKind, LatticeSet,
+    ListSet, OutputSpec, ParticleSetSpec, RandomSet, Region, RunSpec, ScenarioSpec, ShearSpec,
+    SnapshotFormat, SphereSpec, TimestepSpec, UntilSteadySpec, WallKind, WallSpec,
 };
 pub(crate) use settings::MAX_OUTPUTS;
 pub use settings::{Interval, OutputSettings, RunLength, RunSettings};

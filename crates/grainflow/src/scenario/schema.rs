@@ -244,86 +244,170 @@ pub enum LatticeKind {
     Fcc,
 }
 
-/// One `[[particles]]` set.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+/// One `[[particles]]` set: its `kind` names the variant, the other keys are the
+/// variant's fields.
+///
+/// Read through [`ParticleSetSpec::deserialize`] rather than serde's internally tagged
+/// form, which buffers the table and so loses the key path of an error inside it: a
+/// wrong type at `particles[1].spheres[0].pos` is reported there, not at `particles[1]`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
 pub enum ParticleSetSpec {
     /// Spheres of one diameter on a lattice filling a region.
-    Lattice {
-        /// Lattice type.
-        lattice: LatticeKind,
-        /// Region to fill (default: the box).
-        region: Option<Region>,
-        /// Cell edge; exclusive with `solid_fraction`.
-        spacing: Option<f64>,
-        /// Solid fraction that sets the cell edge; exclusive with `spacing`.
-        solid_fraction: Option<f64>,
-        /// Sphere diameter.
-        diameter: f64,
-        /// Material name.
-        material: String,
-        /// Initial velocities (default: at rest).
-        #[serde(default)]
-        velocity: VelocitySpec,
-        /// Frozen spheres (soft engine only): glued where placed, of infinite mass.
-        #[serde(default)]
-        fixed: bool,
-    },
+    Lattice(LatticeSet),
     /// Spheres at random, non-overlapping positions in a region.
-    Random {
-        /// Number of spheres.
-        count: u64,
-        /// Region of the centres (default: the box).
-        region: Option<Region>,
-        /// Diameter: a number or a distribution.
-        diameter: DiameterSpec,
-        /// Material name.
-        material: String,
-        /// Initial velocities (default: at rest).
-        #[serde(default)]
-        velocity: VelocitySpec,
-        /// Frozen spheres (soft engine only): glued where placed, of infinite mass.
-        #[serde(default)]
-        fixed: bool,
-    },
+    Random(RandomSet),
     /// Spheres given one by one.
-    List {
-        /// Material name.
-        material: String,
-        /// The spheres.
-        spheres: Vec<SphereSpec>,
-        /// Frozen spheres (soft engine only): glued where given, of infinite mass.
-        #[serde(default)]
-        fixed: bool,
-    },
+    List(ListSet),
     /// Spheres read from a LAMMPS data file of `atom_style sphere` (`io::lammps_data`);
     /// velocities are taken as they are, without the shear's streaming profile.
-    LammpsData {
-        /// The data file, relative to the scenario file.
-        file: String,
-        /// Material names of the atom types: type 1 is `types[0]`, and so on.
-        types: Vec<String>,
-        /// Frozen spheres (soft engine only): glued where given, of infinite mass.
-        #[serde(default)]
-        fixed: bool,
-        /// Accept spheres that overlap (a soft run's state, whose contacts overlap).
-        #[serde(default)]
-        allow_overlaps: bool,
-    },
+    LammpsData(LammpsDataSet),
     /// Spheres read from a CSV table (`io::csv_particles`); velocities are taken as
     /// they are, without the shear's streaming profile.
-    Csv {
-        /// The CSV file, relative to the scenario file.
-        file: String,
-        /// Material name of every sphere; exclusive with a `material` column.
-        material: Option<String>,
-        /// Frozen spheres (soft engine only): glued where given, of infinite mass.
-        #[serde(default)]
-        fixed: bool,
-        /// Accept spheres that overlap (a soft run's state, whose contacts overlap).
-        #[serde(default)]
-        allow_overlaps: bool,
-    },
+    Csv(CsvSet),
+}
+
+/// Spheres of one diameter on a lattice filling a region (`kind = "lattice"`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LatticeSet {
+    /// Lattice type.
+    pub lattice: LatticeKind,
+    /// Region to fill (default: the box).
+    pub region: Option<Region>,
+    /// Cell edge; exclusive with `solid_fraction`.
+    pub spacing: Option<f64>,
+    /// Solid fraction that sets the cell edge; exclusive with `spacing`.
+    pub solid_fraction: Option<f64>,
+    /// Sphere diameter.
+    pub diameter: f64,
+    /// Material name.
+    pub material: String,
+    /// Initial velocities (default: at rest).
+    #[serde(default)]
+    pub velocity: VelocitySpec,
+    /// Frozen spheres (soft engine only): glued where placed, of infinite mass.
+    #[serde(default)]
+    pub fixed: bool,
+}
+
+/// Spheres at random, non-overlapping positions in a region (`kind = "random"`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomSet {
+    /// Number of spheres.
+    pub count: u64,
+    /// Region of the centres (default: the box).
+    pub region: Option<Region>,
+    /// Diameter: a number or a distribution.
+    pub diameter: DiameterSpec,
+    /// Material name.
+    pub material: String,
+    /// Initial velocities (default: at rest).
+    #[serde(default)]
+    pub velocity: VelocitySpec,
+    /// Frozen spheres (soft engine only): glued where placed, of infinite mass.
+    #[serde(default)]
+    pub fixed: bool,
+}
+
+/// Spheres given one by one (`kind = "list"`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ListSet {
+    /// Material name.
+    pub material: String,
+    /// The spheres.
+    pub spheres: Vec<SphereSpec>,
+    /// Frozen spheres (soft engine only): glued where given, of infinite mass.
+    #[serde(default)]
+    pub fixed: bool,
+}
+
+/// Spheres read from a LAMMPS data file of `atom_style sphere` (`io::lammps_data`);
+/// velocities are taken as they are, without the shear's streaming profile (`kind = "lammps_data"`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LammpsDataSet {
+    /// The data file, relative to the scenario file.
+    pub file: String,
+    /// Material names of the atom types: type 1 is `types[0]`, and so on.
+    pub types: Vec<String>,
+    /// Frozen spheres (soft engine only): glued where given, of infinite mass.
+    #[serde(default)]
+    pub fixed: bool,
+    /// Accept spheres that overlap (a soft run's state, whose contacts overlap).
+    #[serde(default)]
+    pub allow_overlaps: bool,
+}
+
+/// Spheres read from a CSV table (`io::csv_particles`); velocities are taken as
+/// they are, without the shear's streaming profile (`kind = "csv"`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CsvSet {
+    /// The CSV file, relative to the scenario file.
+    pub file: String,
+    /// Material name of every sphere; exclusive with a `material` column.
+    pub material: Option<String>,
+    /// Frozen spheres (soft engine only): glued where given, of infinite mass.
+    #[serde(default)]
+    pub fixed: bool,
+    /// Accept spheres that overlap (a soft run's state, whose contacts overlap).
+    #[serde(default)]
+    pub allow_overlaps: bool,
+}
+
+impl<'de> Deserialize<'de> for ParticleSetSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let mut table = toml::Table::deserialize(d)?;
+        let kind = match table.remove("kind") {
+            Some(toml::Value::String(kind)) => kind,
+            Some(other) => {
+                return Err(D::Error::custom(format!(
+                    "in `kind`: invalid type: {}, expected a string",
+                    other.type_str()
+                )))
+            }
+            None => return Err(D::Error::missing_field("kind")),
+        };
+        let rest = toml::Value::Table(table);
+        match kind.as_str() {
+            "lattice" => set(rest, ParticleSetSpec::Lattice),
+            "random" => set(rest, ParticleSetSpec::Random),
+            "list" => set(rest, ParticleSetSpec::List),
+            "lammps_data" => set(rest, ParticleSetSpec::LammpsData),
+            "csv" => set(rest, ParticleSetSpec::Csv),
+            other => Err(D::Error::custom(format!(
+                "in `kind`: {}",
+                D::Error::unknown_variant(
+                    other,
+                    &["lattice", "random", "list", "lammps_data", "csv"]
+                )
+            ))),
+        }
+    }
+}
+
+/// The set of one kind in `table` (the set without its `kind`), an error inside it
+/// prefixed "in `key.path`: " (its path within the set), which
+/// `toml_file` appends to the set's own path.
+fn set<T: serde::de::DeserializeOwned, E: serde::de::Error>(
+    table: toml::Value,
+    variant: fn(T) -> ParticleSetSpec,
+) -> Result<ParticleSetSpec, E> {
+    serde_path_to_error::deserialize(table)
+        .map(variant)
+        .map_err(|e| {
+            let path = e.path().to_string();
+            let message = e.into_inner().message().to_string();
+            E::custom(if path == "." {
+                message
+            } else {
+                format!("in `{path}`: {message}")
+            })
+        })
 }
 
 /// One sphere of a `kind = "list"` set.
