@@ -177,3 +177,17 @@ fn operator_recoil_is_the_chapter_two_lines() {
     let gap = operator_recoil(cross, e, mu, Some(b0)) + b0 / e * cross;
     assert!(gap.abs() < 1e-12, "continuous at the crossover");
 }
+
+/// Issue 10: `speeds.from = 1e-300` in the restitution example gave a time step of 0 and
+/// a panic in the engine; it is refused, naming the key.
+#[test]
+fn a_speed_whose_time_step_is_zero_is_refused() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/collide");
+    let path = dir.join("fig25-3_restitution.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("from = 0.01"));
+    let text = text.replace("from = 0.01", "from = 1e-300");
+    let err = Study::parse(&text, &path).unwrap().prepare().unwrap_err();
+    assert_eq!((err.key.as_str(), err.value.as_str()), ("speeds.from", "1e-300"));
+    assert!(err.allowed.contains("time step"), "{err}");
+}

@@ -135,7 +135,29 @@ impl Study {
                     steps_per_contact: self.steps_per_contact,
                 })
             })
-            .collect::<std::result::Result<_, InvalidParameter>>()?;
+            .collect::<std::result::Result<Vec<Collider>, InvalidParameter>>()?;
+        // The time step of the slowest and fastest impact (it is monotone in the speed):
+        // an extreme speed can give a step of 0 or ∞, which no engine can take.
+        if let (Some(s), Experiment::ContactTime | Experiment::Restitution) =
+            (self.speeds, self.experiment)
+        {
+            for (i, c) in colliders.iter().enumerate() {
+                for (end, speed) in [("from", s.from), ("to", s.to)] {
+                    let dt = c.time_step(speed);
+                    if !(dt.is_finite() && dt > 0.0) {
+                        return Err(InvalidParameter::new(
+                            format!("speeds.{end}"),
+                            crate::io::number::Exact(speed),
+                            format!(
+                                "gives series[{i}] a time step of {} (the contact time over \
+                                 `steps_per_contact`): it must be finite and > 0",
+                                crate::io::number::Exact(dt)
+                            ),
+                        ));
+                    }
+                }
+            }
+        }
         Ok(Prepared {
             study: self,
             colliders,
