@@ -188,6 +188,9 @@ fn a_speed_whose_time_step_is_zero_is_refused() {
     assert!(text.contains("from = 0.01"));
     let text = text.replace("from = 0.01", "from = 1e-300");
     let err = Study::parse(&text, &path).unwrap().prepare().unwrap_err();
-    assert_eq!((err.key.as_str(), err.value.as_str()), ("speeds.from", "1e-300"));
+    assert_eq!(
+        (err.key.as_str(), err.value.as_str()),
+        ("speeds.from", "1e-300")
+    );
     assert!(err.allowed.contains("time step"), "{err}");
 }

@@ -61,7 +61,6 @@ pub use schema::{
     ListSet, OutputSpec, ParticleSetSpec, RandomSet, Region, RunSpec, ScenarioSpec, ShearSpec,
     SnapshotFormat, SphereSpec, TimestepSpec, UntilSteadySpec, WallKind, WallSpec,
 };
-pub(crate) use settings::MAX_OUTPUTS;
 pub use settings::{Interval, OutputSettings, RunLength, RunSettings};
 pub use timestep::{impact_speed, shortest_contact_time, MIN_SPEED_PER_STEP, STEPS_PER_CONTACT};
 pub use validate::PERIODIC_CELLS;

@@ -619,7 +619,7 @@ impl Simulation {
     /// ([`checkpoint::check_particles`], `expected` of them when given), the engine's own
     /// state ([`Engine::validate_restored`]), and the schedule and sampling state — output
     /// intervals that advance the clock and give at most
-    /// 10⁷ outputs (`MAX_OUTPUTS`), the next sample due within one interval
+    /// 10¹⁵ outputs (where the clock still resolves them), the next sample due within one interval
     /// from now, samples and the open averaging interval not after now, thermo rows as
     /// wide as their columns. The message names the first violation.
     pub fn validate_restored(&self, expected: Option<usize>) -> std::result::Result<(), String> {
@@ -627,7 +627,9 @@ impl Simulation {
         checkpoint::check_particles(engine.particles(), engine.domain(), expected)?;
         engine.validate_restored()?;
         let (now, s) = (self.time(), &self.schedule);
-        let most = crate::scenario::MAX_OUTPUTS as f64;
+        // Past 10¹⁵ periods the clock no longer resolves k·period: a trigger would spin
+        // (scenarios allow at most `MAX_OUTPUTS`, which resume checks against the scenario).
+        let most = 1e15;
         let period_ok = |every: f64| {
             every.is_finite()
                 && engine.time_reached_by(every) > 0.0
@@ -645,7 +647,7 @@ impl Simulation {
         if let Some(every) = s.thermo.period().filter(|&e| !period_ok(e)) {
             return Err(format!(
                 "schedule: a thermo row every {} does not advance the clock or gives more \
-                 than {most} rows",
+                 than 10¹⁵ rows",
                 Exact(every)
             ));
         }
