@@ -297,3 +297,44 @@ except KeyboardInterrupt:
     words = out.stdout.split()
     assert words[0] == "interrupted", out.stdout
     assert 0 < int(words[1]) < 100_000_000 and int(words[2]) == 10
+
+
+NEVER_COLLIDE = """
+[run]
+engine = "hard"
+time = 5.0
+seed = 1
+
+[output]
+thermo_interval = 1.0
+
+[domain]
+lo = [0.0, 0.0, 0.0]
+hi = [6.0, 6.0, 6.0]
+periodic = [true, true, true]
+
+[[materials]]
+name = "g"
+density = 1.909859317102744
+
+[[particles]]
+kind = "list"
+material = "g"
+spheres = [
+  { pos = [1.0, 1.0, 1.0], vel = [1.0, 0.0, 0.0], diameter = 1.0 },
+  { pos = [4.0, 3.0, 1.0], vel = [-1.0, 0.0, 0.0], diameter = 1.0 },
+]
+
+[hard]
+restitution = 1.0
+sample_interval = 0.1
+"""
+
+
+def test_hard_steps_that_never_come_stop_at_the_end():
+    """Two hard spheres on parallel lines never collide: step returns the steps taken (0)
+    at the scenario's end time instead of waiting forever (issue 10)."""
+    sim = grainflow.Simulation.from_toml(NEVER_COLLIDE)
+    assert sim.step(10) == 0
+    assert sim.time == sim.end_time == 5.0
+    assert sim.step() == 0
