@@ -85,13 +85,22 @@ pub trait Engine {
     fn advance_to(&mut self, t: f64);
     /// Advances until `count` more native steps are done — time steps (soft) or pair
     /// collisions (hard), see [`Engine::step_count`] — or time `t_max` is reached,
-    /// whichever comes first.
+    /// whichever comes first. The event engine, whose collisions may never come, also
+    /// stops with `t_max` = ∞ when nothing more can happen or nothing collides for a long
+    /// while ([`crate::hard::HardEngine::run_collisions`]).
     fn advance_steps(&mut self, count: u64, t_max: f64);
     /// The time [`Engine::advance_to`]`(t)` would stop at: `t`, or the soft engine's nearest
     /// whole step.
     fn time_reached_by(&self, t: f64) -> f64 {
         t
     }
+    /// Checks the engine's own state as decoded from a checkpoint, beyond the spheres
+    /// (`io::checkpoint::check_particles`): every index into the spheres, walls and
+    /// meshes in range, every list as long as the spheres need, the orderings the engine
+    /// relies on, every stored number finite. A checkpoint whose checksum holds may still
+    /// have been edited: this is what keeps it from an index panic, a hang or a silently
+    /// different run. The message names the first violation.
+    fn validate_restored(&self) -> Result<(), String>;
     /// Native steps so far: time steps (soft) or pair collisions (hard). Numbers the
     /// LAMMPS dump frames.
     fn step_count(&self) -> u64;

@@ -251,8 +251,17 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
             .flatten()
             .unwrap_or(fingerprint);
         let mut state = checkpoint::load::<RunState>(&path, written)?;
-        let e = state.simulation.engine();
-        checkpoint::check_particles(e.particles(), e.domain(), Some(built.particles.len()))
+        let sim = &state.simulation;
+        // Under the same physics the state must be the scenario's; under allowed changes
+        // `apply_changes` below checks that it is the same system.
+        sim.validate_restored(Some(built.particles.len()))
+            .and_then(|()| {
+                if written == fingerprint {
+                    sim.check_scenario(&built)
+                } else {
+                    Ok(())
+                }
+            })
             .map_err(|message| Error::Checkpoint { path, message })?;
         if written == fingerprint {
             // The scenario may ask for a longer (or shorter) run than the one checkpointed.
