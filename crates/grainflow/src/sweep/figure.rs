@@ -20,6 +20,13 @@ impl Study {
         unreachable!("plot names were checked against the results")
     }
 
+    /// The axis title of result `name`: its `label`, or its name.
+    fn result_label(&self, name: &str) -> String {
+        let r = self.spec.results.iter().find(|r| r.name == name);
+        r.and_then(|r| r.label.clone())
+            .unwrap_or_else(|| name.to_string())
+    }
+
     /// Result `y` against `plot.x`, one curve per combination of the other `[[vary]]`
     /// tables, `plot.series` first in the legend.
     pub(super) fn figure(&self, plot: &Plot, y: &str, rows: &[Vec<f64>]) -> Figure {
@@ -43,7 +50,8 @@ impl Study {
                 .join(", ");
             let x = number(&self.setting(point, xf)[xk]);
             let p = (x, row[yc], ec.map_or(0.0, |c| row[c]));
-            if !(p.0.is_finite() && p.1.is_finite()) {
+            let on_log_axes = (!plot.x_log || p.0 > 0.0) && (!plot.y_log || p.1 > 0.0);
+            if !(p.0.is_finite() && p.1.is_finite() && on_log_axes) {
                 continue;
             }
             match curves.iter_mut().find(|(l, _)| *l == label) {
@@ -51,7 +59,10 @@ impl Study {
                 None => curves.push((label, vec![p])),
             }
         }
-        let mut figure = Figure::new(format!("{y} vs {}", plot.x), plot.x.clone(), y);
+        let x_label = plot.x_label.clone().unwrap_or_else(|| plot.x.clone());
+        let y_label = self.result_label(y);
+        let mut figure = Figure::new(format!("{y} vs {}", plot.x), x_label, y_label);
+        (figure.x_log, figure.y_log) = (plot.x_log, plot.y_log);
         for (label, mut points) in curves {
             points.sort_by(|a, b| a.0.total_cmp(&b.0));
             let xy = points.iter().map(|p| (p.0, p.1)).collect();
@@ -189,5 +200,39 @@ series = "spring"
                 ("stiff spring, restitution = 0.9", [(0.2, 6.0), (0.3, 7.0)]),
             ],
         );
+    }
+
+    #[test]
+    fn a_plot_takes_its_axis_titles_from_the_study_and_may_be_log_log() {
+        let labelled = STUDY
+            .replace(
+                "path = \"kinetic_energy\"",
+                "path = \"kinetic_energy\"\nlabel = \"kinetic energy E_k [J]\"",
+            )
+            .replace(
+                "series = \"spring\"",
+                "series = \"spring\"\nx_label = \"run time t [s]\"\nx_log = true\ny_log = true",
+            );
+        let dir = tempfile::tempdir().unwrap();
+        let base = include_str!("../../../../examples/studies/head-on-linear.toml");
+        std::fs::write(dir.path().join("head-on-linear.toml"), base).unwrap();
+        let study = Study::parse(&labelled, &dir.path().join("study.toml")).unwrap();
+        // KE = the point's index: point 0 (KE = 0) cannot be drawn on a log axis.
+        let rows: Vec<Vec<f64>> = (0..study.points()).map(|p| vec![p as f64]).collect();
+        let figure = study.figure(&study.spec.plots[1], "KE", &rows);
+        assert_eq!(figure.x_label, "run time t [s]");
+        assert_eq!(figure.y_label, "kinetic energy E_k [J]");
+        assert!(figure.x_log && figure.y_log);
+        let drawn: usize = figure.series.iter().map(|s| s.points.len()).sum();
+        assert_eq!(drawn, study.points() - 1);
+        assert!(figure
+            .series
+            .iter()
+            .all(|s| s.points.iter().all(|p| p.1 > 0.0)));
+        // Without labels the axes are named by the key and the result's name.
+        let plain = study.figure(&study.spec.plots[0], "KE", &rows);
+        assert_eq!(plain.x_label, "interactions.0.normal.restitution");
+        assert_eq!(plain.y_label, "kinetic energy E_k [J]");
+        assert!(!plain.x_log && !plain.y_log);
     }
 }

@@ -15,10 +15,13 @@
 //! name = "P_yy*"
 //! path = "stress_star.yy.value"
 //! error = "stress_star.yy.error"          # optional
-//! [[plots]]                               # one PNG per y: OUT/<y>_vs_<x>.png
+//! label = "P_yy* = p_yy/(ρ_s d² γ̇²)"      # optional: the y axis title of its plots
+//! [[plots]]                               # one PNG (and SVG) per y: OUT/<y>_vs_<x>.png
 //! x = "hard.friction"                     # any varied key, also one of a linked table's keys
 //! y = ["P_yy*"]
 //! series = "model"                        # optional: one curve per row; or a list of tables
+//! x_label = "friction coefficient μ"      # optional: the x axis title (default: the key)
+//! x_log = false                           # optional: logarithmic axes (y_log too)
 //! ```
 //!
 //! Every `[[vary]]` table is one factor of the grid: a single `key` with its `values` (or

@@ -95,6 +95,10 @@ pub struct ResultColumn {
     /// Dotted path of its standard error, if any.
     #[serde(default)]
     pub error: Option<String>,
+    /// The y axis title of its plots, with symbol and units (`"shear stress τ* = −p_xy /
+    /// (ρ_s d² γ̇²)"`); the name when absent.
+    #[serde(default)]
+    pub label: Option<String>,
 }
 
 /// A figure: results against one varied key.
@@ -110,6 +114,17 @@ pub struct Plot {
     /// `[[vary]]` table other than x's are always on separate curves.
     #[serde(default, deserialize_with = "one_or_many")]
     pub series: Vec<String>,
+    /// The x axis title, with symbol and units (`"friction coefficient μ"`); the key when
+    /// absent.
+    #[serde(default)]
+    pub x_label: Option<String>,
+    /// Logarithmic x axis (a power law is then a straight line); points with x ≤ 0 are
+    /// left out of such a plot.
+    #[serde(default)]
+    pub x_log: bool,
+    /// Logarithmic y axis; points with y ≤ 0 are left out of such a plot.
+    #[serde(default)]
+    pub y_log: bool,
 }
 
 /// A name or a list of names.
