@@ -12,11 +12,11 @@ use crate::hard::config::{CollapseKind, OperatorKind};
 use crate::hard::operator::{Beta0, Operator};
 use crate::io::checkpoint::{fingerprint, FORMAT_VERSION};
 use crate::run::RunState;
-use crate::simulation::{EngineState, Sampling};
+use crate::simulation::{EngineState, Rate, Sampling, Shape, Sizes};
 use serde_reflection::{Samples, Tracer, TracerConfig};
 
 /// The format version and the layout hash it was recorded with.
-const RECORDED: (u32, u64) = (8, 0x1fd421480c2b2741);
+const RECORDED: (u32, u64) = (9, 0x1555f676e4d9ba8f);
 
 /// The registry of every container type reachable from `RunState`, as JSON text: a
 /// `BTreeMap` from type name to format (field names, their order and types, enum variants
@@ -40,6 +40,9 @@ fn layout() -> String {
     tracer.trace_type::<Beta0>(&samples).unwrap();
     tracer.trace_type::<OperatorKind>(&samples).unwrap();
     tracer.trace_type::<CollapseKind>(&samples).unwrap();
+    tracer.trace_type::<Shape>(&samples).unwrap();
+    tracer.trace_type::<Rate>(&samples).unwrap();
+    tracer.trace_type::<Sizes>(&samples).unwrap();
     tracer.trace_type::<RunState>(&samples).unwrap();
     let registry = tracer
         .registry()

@@ -149,6 +149,27 @@ const WALL_LOAD: &[(&str, Quantity)] = &[
     ),
 ];
 
+/// Suffixes of the columns of a source (`NAME_inserted`, `NAME_failed`, `NAME_mass`) and
+/// of a sink (`NAME_removed`, `NAME_mass`).
+const FLOW: &[(&str, Quantity)] = &[
+    ("_inserted", q("1", "spheres the source inserted since the start")),
+    (
+        "_failed",
+        q(
+            "1",
+            "spheres the source skipped since the start (no free place found)",
+        ),
+    ),
+    ("_removed", q("1", "spheres the sink removed since the start")),
+    (
+        "_mass",
+        q(
+            "M",
+            "mass the source inserted, or the sink removed, since the start",
+        ),
+    ),
+];
+
 /// The quantity of thermo column `name`, `None` for a column nobody described.
 pub fn thermo_column(name: &str) -> Option<Quantity> {
     THERMO
@@ -157,6 +178,7 @@ pub fn thermo_column(name: &str) -> Option<Quantity> {
         .or_else(|| {
             WALL_LOAD
                 .iter()
+                .chain(FLOW)
                 .find(|(suffix, _)| name.len() > suffix.len() && name.ends_with(suffix))
         })
         .map(|(_, quantity)| *quantity)
@@ -252,6 +274,8 @@ mod tests {
         assert_eq!(thermo_column("floor_fz").unwrap().dimension, "M L T^-2");
         assert_eq!(thermo_column("wall0_ty").unwrap().dimension, ENERGY);
         assert_eq!(thermo_column("p_xy").unwrap().dimension, PRESSURE);
+        assert_eq!(thermo_column("outlet_mass").unwrap().dimension, "M");
+        assert_eq!(thermo_column("fill_inserted").unwrap().dimension, "1");
         assert!(thermo_column("_fx").is_none());
         assert!(thermo_column("no_such_column").is_none());
     }

@@ -19,7 +19,7 @@ use super::schema::{EngineKind, ParticleSetSpec, Region, ScenarioSpec};
 use super::settings::{OutputSettings, RunSettings};
 use super::validate::vector;
 use super::velocity::VelocitySpec;
-use super::{laws, timestep, validate, walls};
+use super::{flows, laws, timestep, validate, walls};
 use crate::contact::PairTable;
 use crate::domain::Domain;
 use crate::error::{check_range, check_size, InvalidParameter, Range, MAX_SPHERES};
@@ -47,6 +47,8 @@ pub struct Built {
     pub output: OutputSettings,
     /// What the chosen engine needs besides the state.
     pub engine: EngineSetup,
+    /// `[[sources]]` and `[[sinks]]`.
+    pub flows: crate::simulation::Flows,
     /// The file the scenario came from, for messages about it.
     pub source: std::path::PathBuf,
 }
@@ -465,7 +467,7 @@ pub fn build(spec: &ScenarioSpec, base: &Path) -> Result<Built, InvalidParameter
     for (i, set) in sets.iter().enumerate() {
         set.place(i, spec.run.seed, &materials, &mut target)?;
     }
-    let max_diameter = 2.0 * particles.max_radius();
+    let max_diameter = (2.0 * particles.max_radius()).max(flows::largest_diameter(&spec.sources)?);
     if let Some(laws) = &laws {
         timestep::check_impact_speed(&particles, &domain, laws, &materials)?;
     }
@@ -478,6 +480,7 @@ pub fn build(spec: &ScenarioSpec, base: &Path) -> Result<Built, InvalidParameter
         .map_err(|e| e.within("run"))?;
     let output = spec.output.settings(&run).map_err(|e| e.within("output"))?;
     validate::periodic_lengths(&domain, max_diameter, run.skin)?;
+    let flows = flows::build(spec, &materials, &domain, &run)?;
     let engine = match laws {
         Some(laws) => {
             if !run.force_timestep {
@@ -512,6 +515,7 @@ pub fn build(spec: &ScenarioSpec, base: &Path) -> Result<Built, InvalidParameter
         run,
         output,
         engine,
+        flows,
         source: std::path::PathBuf::new(),
     })
 }

@@ -40,6 +40,7 @@
 
 mod build;
 mod diameter;
+mod flows;
 mod given;
 mod grid;
 mod insert;
@@ -54,12 +55,13 @@ mod walls;
 
 pub use build::{Built, EngineSetup};
 pub use diameter::{DiameterDistribution, DiameterSpec};
+pub(crate) use grid::OverlapGrid;
 pub use insert::TRIES_PER_SPHERE;
 pub use lattice::Lattice;
 pub use schema::{
-    DomainSpec, EngineKind, InteractionSpec, LatticeKind, OutputSpec, ParticleSetSpec, Region,
-    RunSpec, ScenarioSpec, ShearSpec, SnapshotFormat, SphereSpec, TimestepSpec, UntilSteadySpec,
-    WallKind, WallSpec,
+    CylinderRegion, DomainSpec, EngineKind, InteractionSpec, LatticeKind, OutputSpec,
+    ParticleSetSpec, Region, RunSpec, ScenarioSpec, ShearSpec, SinkSpec, SnapshotFormat,
+    SourceSpec, SphereSpec, TimestepSpec, UntilSteadySpec, WallKind, WallSpec,
 };
 pub use settings::{Interval, OutputSettings, RunLength, RunSettings};
 pub use timestep::{impact_speed, shortest_contact_time, MIN_SPEED_PER_STEP, STEPS_PER_CONTACT};

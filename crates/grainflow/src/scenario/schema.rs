@@ -37,6 +37,13 @@ pub struct ScenarioSpec {
     /// `[hard]`: settings of the event-driven engine.
     #[serde(default)]
     pub hard: HardConfig,
+    /// `[[sources]]`: regions that insert spheres at a rate (soft engine only).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sources: Vec<SourceSpec>,
+    /// `[[sinks]]`: regions that remove the spheres whose centres enter them (soft engine
+    /// only).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sinks: Vec<SinkSpec>,
 }
 
 /// The engine that advances the scenario.
@@ -406,4 +413,62 @@ pub struct WallSpec {
     /// A point of the rotation axis, and the point the wall's torque is reported about
     /// (default: `point`, a rectangle's `centre`, or the centroid of a mesh's vertices).
     pub pivot: Option<DVec3>,
+}
+
+/// A cylindrical region: the points within `radius` of the axis through `point` along
+/// `axis`, between the axial coordinates `extent` measured from `point`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CylinderRegion {
+    /// A point of the axis.
+    pub point: DVec3,
+    /// Axis direction (normalised when built).
+    pub axis: DVec3,
+    /// Radius.
+    pub radius: f64,
+    /// Axial coordinates of the two ends, measured from `point` along `axis`.
+    pub extent: [f64; 2],
+}
+
+/// One `[[sources]]` entry: spheres inserted into a region at a rate. Give exactly one of
+/// `region` and `cylinder`, and exactly one of `rate` and `mass_rate`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SourceSpec {
+    /// Prefix of the source's thermo columns (default `sourceK`, K its index here).
+    pub name: Option<String>,
+    /// A box region the inserted spheres lie in, whole.
+    pub region: Option<Region>,
+    /// A cylindrical region the inserted spheres lie in, whole.
+    pub cylinder: Option<CylinderRegion>,
+    /// Spheres per unit time.
+    pub rate: Option<f64>,
+    /// Mass per unit time.
+    pub mass_rate: Option<f64>,
+    /// Diameter: a number or a distribution (as a `[[particles]]` set's).
+    pub diameter: DiameterSpec,
+    /// Material name.
+    pub material: String,
+    /// Velocity of every inserted sphere (default at rest).
+    #[serde(default)]
+    pub velocity: DVec3,
+    /// Stop after inserting this many spheres (default: never).
+    pub total: Option<u64>,
+    /// Simulated time between insertions (default 100 time steps).
+    pub interval: Option<f64>,
+}
+
+/// One `[[sinks]]` entry: spheres whose centres lie in a region are removed. Give exactly
+/// one of `region` and `cylinder`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SinkSpec {
+    /// Prefix of the sink's thermo columns (default `sinkK`, K its index here).
+    pub name: Option<String>,
+    /// A box region.
+    pub region: Option<Region>,
+    /// A cylindrical region.
+    pub cylinder: Option<CylinderRegion>,
+    /// Simulated time between removals (default 100 time steps).
+    pub interval: Option<f64>,
 }

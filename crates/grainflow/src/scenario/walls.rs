@@ -413,7 +413,9 @@ fn refused_by_hard_engine(key: &str, kind: WallKind) -> InvalidParameter {
 }
 
 /// A wall name: letters, digits and `_`, unique.
-fn checked_name(
+/// `name` at `key` if it can prefix thermo columns and is not in `taken` (the walls',
+/// sources' and sinks' names before it).
+pub(super) fn checked_name(
     key: &str,
     name: &str,
     taken: &[(usize, String)],
@@ -423,14 +425,14 @@ fn checked_name(
         return Err(InvalidParameter::new(
             format!("{key}.name"),
             format!("\"{name}\""),
-            "must be letters, digits and `_` (it names thermo columns NAME_fx … NAME_tz)",
+            "must be letters, digits and `_` (it prefixes thermo column names)",
         ));
     }
     if taken.iter().any(|(_, n)| n == name) {
         return Err(InvalidParameter::new(
             format!("{key}.name"),
             format!("\"{name}\""),
-            "is the name of an earlier wall",
+            "is the name of an earlier wall, source or sink",
         ));
     }
     Ok(name.to_string())

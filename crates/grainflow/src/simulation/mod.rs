@@ -12,9 +12,13 @@
 //! The whole value serialises (postcard), so [`Simulation::to_bytes`] and
 //! [`Simulation::from_bytes`] round-trip a run bit for bit.
 
+mod flows;
 mod summary;
 mod trigger;
 
+pub use flows::{
+    Cadence, Flows, Rate, Shape, Sink, Sizes, Source, SOURCE_STREAM, TRIES_PER_INSERTION,
+};
 pub use summary::{Summary, Throughput, UntilSteadyReport};
 pub use trigger::Trigger;
 
@@ -144,6 +148,8 @@ pub struct Simulation {
     /// Next sampling time (`Sampling::Interval`).
     next_sample: f64,
     thermo: ThermoTable,
+    /// Particle sources and sinks.
+    flows: Flows,
     /// Wall-clock seconds spent advancing, over all sessions.
     wall_seconds: f64,
     #[serde(skip)]
@@ -186,13 +192,16 @@ impl Simulation {
             sampling,
             seed: built.run.seed,
         };
-        Ok(Simulation::from_engine(engine, schedule))
+        Ok(Simulation::assemble(engine, schedule, built.flows))
     }
 
     /// A simulation of an engine built in code (its constructor validated it), with its
     /// first thermo row when `schedule` has rows.
     pub fn from_engine(engine: impl Into<EngineState>, schedule: Schedule) -> Self {
-        let engine = engine.into();
+        Simulation::assemble(engine.into(), schedule, Flows::default())
+    }
+
+    fn assemble(engine: EngineState, schedule: Schedule, flows: Flows) -> Self {
         let time = engine.get().time();
         let next_sample = match schedule.sampling {
             Sampling::Interval(every) => time + every,
@@ -203,6 +212,7 @@ impl Simulation {
             next_sample,
             samples: Vec::new(),
             thermo: ThermoTable::new(),
+            flows,
             wall_seconds: 0.0,
             session: None,
             failed: None,
@@ -280,6 +290,11 @@ impl Simulation {
             EngineState::Soft(e) => e.pair_contacts(),
             EngineState::Hard(_) => Vec::new(),
         }
+    }
+
+    /// The particle sources and sinks, with their counts so far.
+    pub fn flows(&self) -> &Flows {
+        &self.flows
     }
 
     /// The stress samples taken so far, in time order.
@@ -570,7 +585,8 @@ impl Simulation {
             return false;
         }
         let row = self.schedule.thermo.next_after(self.engine(), t);
-        let stop = row.min(target);
+        let flow = self.flows.next_time();
+        let stop = row.min(target).min(flow);
         let limit = steps.map_or(u64::MAX, |n| self.engine().step_count().saturating_add(n));
         let left = |sim: &Self| limit - sim.engine().step_count().min(limit);
         while self.next_sample <= stop && left(self) > 0 {
@@ -590,6 +606,14 @@ impl Simulation {
             self.advance_engine(stop, left(self));
         }
         let now = self.time();
+        if self.engine().time_reached_by(flow) <= now {
+            if let Err(e) = self.flows.apply(self.engine.get_mut()) {
+                self.failed = Some(format!(
+                    "a source or sink could not edit the spheres at t = {now}: {e}"
+                ));
+                return false;
+            }
+        }
         // At the caller's target the soft engine's whole steps may reach the row early.
         let row_due = if stop == target {
             self.schedule.thermo.fired_since(self.engine(), t)
@@ -651,8 +675,9 @@ impl Simulation {
             }),
         };
         row.extend(sample.thermo_columns());
-        let loads = wall_load_columns(self.engine());
-        row.extend(loads.iter().map(|(name, value)| (name.as_str(), *value)));
+        let mut named = wall_load_columns(self.engine());
+        named.extend(self.flows.columns());
+        row.extend(named.iter().map(|(name, value)| (name.as_str(), *value)));
         self.thermo.push(&row);
     }
 }
