@@ -479,8 +479,8 @@ pub fn build(spec: &ScenarioSpec, base: &Path) -> Result<Built, InvalidParameter
         })
         .map_err(|e| e.within("run"))?;
     let output = spec.output.settings(&run).map_err(|e| e.within("output"))?;
-    validate::periodic_lengths(&domain, max_diameter, run.skin)?;
     let flows = flows::build(spec, &materials, &domain, &run)?;
+    validate::periodic_lengths(&domain, max_diameter, run.skin)?;
     let engine = match laws {
         Some(laws) => {
             if !run.force_timestep {
