@@ -121,6 +121,10 @@ fn a_source_has_tried_the_floor_of_rate_times_time_after_each_event() {
     assert_eq!(last[col("fill_inserted")], s.inserted as f64);
     assert_eq!(last[col("fill_failed")], 0.0);
     assert_eq!(last[col("fill_mass")], s.mass);
+    // Unit masses: the summary's mass flow rate is the rate (the slope of ⌊ṅ t⌋ over 31
+    // rows 0.01 apart differs from ṅ by less than 1/(0.3 ṅ) relative).
+    let rate = sim.summary().mass_flow_rate["fill"];
+    assert!((rate - 1234.5).abs() < 0.01 * 1234.5, "{rate}");
 }
 
 #[test]

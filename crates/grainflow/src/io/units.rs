@@ -211,6 +211,7 @@ const SUMMARY: &[(&str, &str)] = &[
     ("coordination_number", "1"),
     ("collision_frequency", "T^-1"),
     ("stress_star", "1"),
+    ("mass_flow_rate", "M T^-1"),
 ];
 
 /// Dimensions inside `steady_state` and `until_steady`.

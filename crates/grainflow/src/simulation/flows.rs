@@ -27,12 +27,14 @@
 //! count changes nothing (the insertion runs on one thread, in a fixed order).
 
 use crate::error::InvalidParameter;
+use crate::io::thermo::ThermoTable;
 use crate::scenario::{DiameterDistribution, DiameterSpec, OverlapGrid};
 use crate::{Domain, Engine, Particles};
 use glam::DVec3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 /// Random centres tried for one inserted sphere before it is skipped.
@@ -535,6 +537,40 @@ impl Flows {
                 );
             }
         })
+    }
+
+    /// The mass flow rate of each source and sink, by name: the least-squares slope of its
+    /// `NAME_mass` column over the thermo rows at or after time `from` (those with at least
+    /// two rows spanning some time).
+    pub fn mass_rates(&self, table: &ThermoTable, from: f64) -> BTreeMap<String, f64> {
+        let column = |name: &str| table.columns.iter().position(|c| c == name);
+        let mut rates = BTreeMap::new();
+        let (Some(time), false) = (column("time"), self.is_empty()) else {
+            return rates;
+        };
+        let names = self.sources.iter().map(|s| &s.name);
+        for name in names.chain(self.sinks.iter().map(|s| &s.name)) {
+            let Some(mass) = column(&format!("{name}_mass")) else {
+                continue;
+            };
+            let points: Vec<(f64, f64)> = table
+                .rows
+                .iter()
+                .filter(|row| row[time] >= from)
+                .map(|row| (row[time], row[mass]))
+                .collect();
+            let n = points.len() as f64;
+            let (t_mean, m_mean) = points
+                .iter()
+                .fold((0.0, 0.0), |(a, b), (t, m)| (a + t / n, b + m / n));
+            let (stt, stm) = points.iter().fold((0.0, 0.0), |(a, b), (t, m)| {
+                (a + (t - t_mean).powi(2), b + (t - t_mean) * (m - m_mean))
+            });
+            if points.len() >= 2 && stt > 0.0 {
+                rates.insert(name.clone(), stm / stt);
+            }
+        }
+        rates
     }
 
     /// Thermo columns: `NAME_inserted`, `NAME_failed`, `NAME_mass` of each source, then

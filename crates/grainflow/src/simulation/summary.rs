@@ -92,6 +92,10 @@ pub struct Summary {
     /// The `until_steady` outcome, when the run asked for one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub until_steady: Option<UntilSteadyReport>,
+    /// Mass per unit time each source inserts and each sink removes over the steady part
+    /// (by name; [`super::Flows::mass_rates`]), absent without sources and sinks.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub mass_flow_rate: BTreeMap<String, f64>,
     /// The engine's thermo columns at the end, and the stress and temperature of the last
     /// sample.
     #[serde(rename = "final")]
@@ -106,6 +110,8 @@ impl Summary {
         let e = sim.engine();
         let (p, domain) = (e.particles(), e.domain());
         let schedule = sim.schedule();
+        let measured = Measured::of(sim.samples(), p, domain);
+        let from = measured.as_ref().map_or(0.0, |m| m.steady_state.from_time);
         let mut summary = Summary {
             engine: e.name(),
             particles: p.len(),
@@ -121,7 +127,8 @@ impl Summary {
             seed: schedule.seed,
             counters: e.report(),
             throughput: sim.throughput(),
-            measured: Measured::of(sim.samples(), p, domain),
+            mass_flow_rate: sim.flows().mass_rates(sim.thermo(), from),
+            measured,
             until_steady: schedule.until_steady.map(|average_time| UntilSteadyReport {
                 average_time,
                 reached: sim.steady_long_enough(),
