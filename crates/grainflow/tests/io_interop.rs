@@ -527,7 +527,7 @@ fn assert_units_complete(dir: &Path) {
 #[test]
 fn every_thermo_column_and_summary_key_of_both_engines_has_a_dimension() {
     let dir = tempfile::tempdir().unwrap();
-    // Soft engine, walls reporting loads, until_steady.
+    // Soft engine, walls reporting loads, a source and a sink, until_steady.
     let walled = GAS
         .replace("{run}", "until_steady = { average_time = 0.01 }")
         .replace("{shear}", "")
@@ -535,19 +535,32 @@ fn every_thermo_column_and_summary_key_of_both_engines_has_a_dimension() {
             "{particles}",
             &format!(
                 "{RANDOM_SETS}\n[[walls]]\ntype = \"plane\"\nname = \"lid\"\nmaterial = \"grain\"\n\
-                 point = [0.0, 0.0, 5.5]\nnormal = [0.0, 0.0, -1.0]\n"
+                 point = [0.0, 0.0, 5.5]\nnormal = [0.0, 0.0, -1.0]\n\
+                 [[sources]]\nname = \"feed\"\nregion = {{ lo = [0.0, 0.0, 3.5], hi = [6.0, 6.0, 5.4] }}\n\
+                 rate = 1000.0\ndiameter = 0.9\nmaterial = \"grain\"\ninterval = 0.005\n\
+                 [[sinks]]\nname = \"hole\"\nregion = {{ lo = [0.0, 0.0, 0.0], hi = [6.0, 6.0, 0.6] }}\n"
             ),
         );
     run(dir.path(), &walled);
     let thermo = std::fs::read_to_string(dir.path().join("out/thermo.csv")).unwrap();
     assert!(
-        thermo.lines().next().unwrap().contains("lid_fz"),
+        [
+            "lid_fz",
+            "feed_inserted",
+            "feed_failed",
+            "feed_mass",
+            "hole_removed",
+            "hole_mass"
+        ]
+        .iter()
+        .all(|c| thermo.lines().next().unwrap().contains(c)),
         "{thermo}"
     );
     assert_units_complete(&dir.path().join("out"));
     let summary = std::fs::read_to_string(dir.path().join("out/summary.json")).unwrap();
     assert!(
-        summary.contains("\"pressure_tensor\": \"M L^-1 T^-2\""),
+        summary.contains("\"pressure_tensor\": \"M L^-1 T^-2\"")
+            && summary.contains("\"mass_flow_rate\": \"M T^-1\""),
         "{summary}"
     );
     // Event-driven engine.

@@ -62,7 +62,11 @@ fn assert_new_spheres_free(p: &Particles, first_new: u64) {
         if p.id[i] < first_new {
             continue;
         }
-        assert!(p.pos[i].z >= p.radius[i], "sphere {} crosses the floor", p.id[i]);
+        assert!(
+            p.pos[i].z >= p.radius[i],
+            "sphere {} crosses the floor",
+            p.id[i]
+        );
         for j in 0..p.len() {
             if j == i {
                 continue;
@@ -173,7 +177,10 @@ total = 150
 "#;
     // `region` and `cylinder` together are refused; the cylinder alone is taken.
     let e = parse(&scenario(extra)).err().unwrap().to_string();
-    assert!(e.contains("sources[0].cylinder") && e.contains("exactly one"), "{e}");
+    assert!(
+        e.contains("sources[0].cylinder") && e.contains("exactly one"),
+        "{e}"
+    );
     let mut sim = simulation(&scenario(
         &extra.replace("region = { lo = [0, 0, 0], hi = [1, 1, 1] }\n", ""),
     ));
@@ -272,7 +279,10 @@ fn a_run_with_a_source_and_a_sink_resumes_bit_for_bit() {
     let mut resumed = Simulation::from_bytes(&first.to_bytes().unwrap()).unwrap();
     resumed.run();
     let a = state(&straight);
-    assert!(straight.flows().sinks[0].removed > 0, "spheres reached the drain");
+    assert!(
+        straight.flows().sinks[0].removed > 0,
+        "spheres reached the drain"
+    );
     // The last event is at 81 × 0.0123 = 0.9963: the mass tried lies within one sphere
     // (≤ 1.2³) of 600 × 0.9963, and none failed in the roomy region.
     let source = &straight.flows().sources[0];
@@ -325,12 +335,18 @@ fn bad_sources_and_sinks_are_refused_with_their_keys() {
     assert_refused(&source("rate = 0"), "sources[0].rate", "> 0");
     assert_refused(&source("rate = -3"), "sources[0].rate", "> 0");
     for bad in ["nan", "inf"] {
-        let e = parse(&scenario(&source(&format!("rate = {bad}")))).err().unwrap();
+        let e = parse(&scenario(&source(&format!("rate = {bad}"))))
+            .err()
+            .unwrap();
         let e = e.to_string();
         assert!(e.contains("sources[0].rate") && e.contains("finite"), "{e}");
     }
     assert_refused(&source("mass_rate = 0"), "sources[0].mass_rate", "> 0");
-    assert_refused(&source("rate = 1\nmass_rate = 1"), "sources[0].rate", "not both");
+    assert_refused(
+        &source("rate = 1\nmass_rate = 1"),
+        "sources[0].rate",
+        "not both",
+    );
     assert_refused(&source(""), "sources[0].rate", "exactly one");
     assert_refused(
         &COUNTED_SOURCE.replace("hi = [10, 10, 20]", "hi = [10, 10, 25]"),
@@ -359,7 +375,10 @@ cylinder = { point = [5, 5, 0], axis = [0, 0, 1], radius = 6, extent = [0, 3] }
 "#;
     assert_refused(cylinder, "sinks[0].cylinder", "inside the box");
     assert_refused(
-        &format!("{COUNTED_SOURCE}{}", cylinder.replace("radius = 6", "radius = 2")),
+        &format!(
+            "{COUNTED_SOURCE}{}",
+            cylinder.replace("radius = 6", "radius = 2")
+        ),
         "sinks[0].name",
         "earlier wall, source or sink",
     );

@@ -152,7 +152,10 @@ const WALL_LOAD: &[(&str, Quantity)] = &[
 /// Suffixes of the columns of a source (`NAME_inserted`, `NAME_failed`, `NAME_mass`) and
 /// of a sink (`NAME_removed`, `NAME_mass`).
 const FLOW: &[(&str, Quantity)] = &[
-    ("_inserted", q("1", "spheres the source inserted since the start")),
+    (
+        "_inserted",
+        q("1", "spheres the source inserted since the start"),
+    ),
     (
         "_failed",
         q(
@@ -160,7 +163,10 @@ const FLOW: &[(&str, Quantity)] = &[
             "spheres the source skipped since the start (no free place found)",
         ),
     ),
-    ("_removed", q("1", "spheres the sink removed since the start")),
+    (
+        "_removed",
+        q("1", "spheres the sink removed since the start"),
+    ),
     (
         "_mass",
         q(

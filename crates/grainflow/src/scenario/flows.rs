@@ -69,8 +69,7 @@ fn shape(
             };
             let (lo, hi) = shape.bounds();
             let tol = BOX_TOLERANCE * domain.lengths().max_element();
-            let inside =
-                (0..3).all(|a| lo[a] >= domain.lo[a] - tol && hi[a] <= domain.hi[a] + tol);
+            let inside = (0..3).all(|a| lo[a] >= domain.lo[a] - tol && hi[a] <= domain.hi[a] + tol);
             if !inside {
                 return Err(InvalidParameter::new(
                     format!("{key}.cylinder"),
@@ -99,7 +98,11 @@ fn shape(
 
 /// The cadence of an entry at `key`: every `interval` (default
 /// [`DEFAULT_INTERVAL_STEPS`] time steps) from time 0.
-fn cadence(key: &str, interval: Option<f64>, run: &RunSettings) -> Result<Cadence, InvalidParameter> {
+fn cadence(
+    key: &str,
+    interval: Option<f64>,
+    run: &RunSettings,
+) -> Result<Cadence, InvalidParameter> {
     let interval = match interval {
         Some(t) => check_range(&format!("{key}.interval"), t, Range::Positive)?,
         None => DEFAULT_INTERVAL_STEPS * run.timestep,
@@ -183,11 +186,7 @@ fn sink(
     run: &RunSettings,
 ) -> Result<Sink, InvalidParameter> {
     let shape = shape(key, spec.region, spec.cylinder, domain)?;
-    Ok(Sink::new(
-        name,
-        shape,
-        cadence(key, spec.interval, run)?,
-    ))
+    Ok(Sink::new(name, shape, cadence(key, spec.interval, run)?))
 }
 
 /// The sources and sinks of `spec` over `domain` (its walls and their names in place).

@@ -200,14 +200,12 @@ impl Sizes {
         match self.clone() {
             Sizes::Fixed(d) => DiameterSpec::Fixed(d),
             Sizes::Uniform(min, max) => DiameterSpec::Distributed(D::Uniform { min, max }),
-            Sizes::Lognormal(median, sigma, min, max) => {
-                DiameterSpec::Distributed(D::Lognormal {
-                    median,
-                    sigma,
-                    min,
-                    max,
-                })
-            }
+            Sizes::Lognormal(median, sigma, min, max) => DiameterSpec::Distributed(D::Lognormal {
+                median,
+                sigma,
+                min,
+                max,
+            }),
             Sizes::Discrete(values, weights) => {
                 DiameterSpec::Distributed(D::Discrete { values, weights })
             }
@@ -387,7 +385,7 @@ impl Source {
             .expect("a source's diameters are checked when it is built");
         let mut rng = self.rng.restore();
         let elapsed = now - self.cadence.start;
-        while self.total.map_or(true, |n| self.inserted < n) {
+        while self.total.is_none_or(|n| self.inserted < n) {
             let Some(d) = self.waiting.or_else(|| sampler.sample(&mut rng)) else {
                 // A cut lognormal whose draws keep missing its bounds: a failure.
                 self.tried += 1;
@@ -511,7 +509,13 @@ impl Flows {
         let (domain, p, now) = (engine.domain(), engine.particles(), engine.time());
         let largest = due
             .iter()
-            .map(|&k| self.sources[k].sizes.spec().sampler().map_or(0.0, |s| s.nominal_max()))
+            .map(|&k| {
+                self.sources[k]
+                    .sizes
+                    .spec()
+                    .sampler()
+                    .map_or(0.0, |s| s.nominal_max())
+            })
             .fold(2.0 * p.max_radius(), f64::max);
         let mut grid = OverlapGrid::new(domain, largest.max(f64::MIN_POSITIVE));
         for (x, r) in p.pos.iter().zip(&p.radius) {
