@@ -399,3 +399,32 @@ fn the_event_engine_refuses_sources() {
         other => panic!("expected the refusal, got {:?}", other.err()),
     }
 }
+
+#[test]
+fn the_silo_example_builds_and_its_source_and_sink_act() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/engineering/silo-discharge.toml");
+    let built = Scenario::load(&path).unwrap().build().unwrap();
+    assert_eq!(built.particles.len(), 1400);
+    let mut sim = Simulation::new(built).unwrap();
+    // A sphere dropped through the middle of the slot (7 < x < 13) falls into the drain.
+    let id = sim
+        .insert(
+            glam::DVec3::new(10.0, 2.5, 4.0),
+            glam::DVec3::new(0.0, 0.0, -10.0),
+            0.5,
+            UNIT_MASS_DENSITY,
+            0,
+        )
+        .unwrap();
+    sim.advance_to(0.2);
+    assert!(!sim.particles().id.contains(&id));
+    let (source, sink) = (&sim.flows().sources[0], &sim.flows().sinks[0]);
+    assert_eq!(source.inserted + source.failed, 60, "⌊300 × 0.2⌋ tried");
+    assert_eq!(sink.removed, 1);
+    assert!(
+        (sink.mass - 1.0).abs() < 1e-12,
+        "a unit sphere: {}",
+        sink.mass
+    );
+}

@@ -92,7 +92,7 @@ impl Shape {
     }
 
     /// Whether a sphere of radius `r` fits in the region at all.
-    pub fn fits(&self, r: f64) -> bool {
+    pub(crate) fn fits(&self, r: f64) -> bool {
         match self {
             Shape::Box { lo, hi } => (0..3).all(|a| hi[a] - lo[a] >= 2.0 * r),
             Shape::Cylinder { radius, extent, .. } => {
@@ -102,7 +102,7 @@ impl Shape {
     }
 
     /// Lower and upper corners of the region's bounding box.
-    pub fn bounds(&self) -> (DVec3, DVec3) {
+    pub(crate) fn bounds(&self) -> (DVec3, DVec3) {
         match self {
             Shape::Box { lo, hi } => (*lo, *hi),
             Shape::Cylinder {
@@ -226,7 +226,7 @@ pub struct Cadence {
 
 impl Cadence {
     /// Events every `interval` from `start`, none yet.
-    pub fn new(start: f64, interval: f64) -> Self {
+    pub(crate) fn new(start: f64, interval: f64) -> Self {
         Cadence {
             start,
             interval,
@@ -333,7 +333,7 @@ impl Source {
     /// A source drawing from stream [`SOURCE_STREAM`] + `index` of `seed`, counting from
     /// `cadence.start`, nothing inserted yet.
     #[allow(clippy::too_many_arguments)]
-    pub fn new(
+    pub(crate) fn new(
         name: String,
         shape: Shape,
         rate: Rate,
@@ -445,7 +445,7 @@ pub struct Sink {
 
 impl Sink {
     /// A sink acting at `cadence`, nothing removed yet.
-    pub fn new(name: String, shape: Shape, cadence: Cadence) -> Self {
+    pub(crate) fn new(name: String, shape: Shape, cadence: Cadence) -> Self {
         Sink {
             name,
             shape,
@@ -472,7 +472,7 @@ impl Flows {
     }
 
     /// Time of the next event of any source or sink (infinite when none).
-    pub fn next_time(&self) -> f64 {
+    pub(crate) fn next_time(&self) -> f64 {
         let sources = self.sources.iter().map(|s| s.cadence.next());
         let sinks = self.sinks.iter().map(|s| s.cadence.next());
         sources.chain(sinks).fold(f64::INFINITY, f64::min)

@@ -6,7 +6,9 @@
 //! measurements the scenario asks for: a thermo row every `thermo_every`, a stress sample
 //! with every row (soft engine: the state at the row, or the mean of the states every
 //! `sample_every` steps since the last row) or every `sample_interval` (event engine,
-//! whose contact stress needs an interval of collisions). Files are not its business:
+//! whose contact stress needs an interval of collisions), and stopping the engine at the
+//! events of its particle sources and sinks ([`Flows`]) to insert and remove spheres.
+//! Files are not its business:
 //! [`crate::run::execute`] is a thin wrapper that writes its state to a directory.
 //!
 //! The whole value serialises (postcard), so [`Simulation::to_bytes`] and
