@@ -22,7 +22,7 @@ use super::schema::{
 use super::settings::{OutputSettings, RunSettings};
 use super::validate::vector;
 use super::velocity::VelocitySpec;
-use super::{laws, timestep, validate, walls};
+use super::{flows, laws, timestep, validate, walls};
 use crate::contact::PairTable;
 use crate::domain::Domain;
 use crate::error::{check_range, check_size, InvalidParameter, Range, MAX_SPHERES};
@@ -50,6 +50,8 @@ pub struct Built {
     pub output: OutputSettings,
     /// What the chosen engine needs besides the state.
     pub engine: EngineSetup,
+    /// `[[sources]]` and `[[sinks]]`.
+    pub flows: crate::simulation::Flows,
     /// The file the scenario came from, for messages about it.
     pub source: std::path::PathBuf,
 }
@@ -468,7 +470,7 @@ pub fn build(spec: &ScenarioSpec, base: &Path) -> Result<Built, InvalidParameter
     for (i, set) in sets.iter().enumerate() {
         set.place(i, spec.run.seed, &materials, &mut target)?;
     }
-    let max_diameter = 2.0 * particles.max_radius();
+    let max_diameter = (2.0 * particles.max_radius()).max(flows::largest_diameter(&spec.sources)?);
     if let Some(laws) = &laws {
         timestep::check_impact_speed(&particles, &domain, laws, &materials)?;
     }
@@ -480,6 +482,7 @@ pub fn build(spec: &ScenarioSpec, base: &Path) -> Result<Built, InvalidParameter
         })
         .map_err(|e| e.within("run"))?;
     let output = spec.output.settings(&run).map_err(|e| e.within("output"))?;
+    let flows = flows::build(spec, &materials, &domain, &run)?;
     validate::periodic_lengths(&domain, max_diameter, run.skin)?;
     let engine = match laws {
         Some(laws) => {
@@ -515,6 +518,7 @@ pub fn build(spec: &ScenarioSpec, base: &Path) -> Result<Built, InvalidParameter
         run,
         output,
         engine,
+        flows,
         source: std::path::PathBuf::new(),
     })
 }

@@ -41,6 +41,7 @@
 mod build;
 pub mod changes;
 mod diameter;
+mod flows;
 mod given;
 mod grid;
 mod insert;
@@ -55,12 +56,14 @@ mod walls;
 
 pub use build::{Built, EngineSetup};
 pub use diameter::{DiameterDistribution, DiameterSpec};
+pub(crate) use grid::OverlapGrid;
 pub use insert::TRIES_PER_SPHERE;
 pub use lattice::Lattice;
 pub use schema::{
-    CsvSet, DomainSpec, EngineKind, InteractionSpec, LammpsDataSet, LatticeKind, LatticeSet,
-    ListSet, OutputSpec, ParticleSetSpec, RandomSet, Region, RunSpec, ScenarioSpec, ShearSpec,
-    SnapshotFormat, SphereSpec, TimestepSpec, UntilSteadySpec, WallKind, WallSpec,
+    CsvSet, CylinderRegion, DomainSpec, EngineKind, InteractionSpec, LammpsDataSet, LatticeKind,
+    LatticeSet, ListSet, OutputSpec, ParticleSetSpec, RandomSet, Region, RunSpec, ScenarioSpec,
+    ShearSpec, SinkSpec, SnapshotFormat, SourceSpec, SphereSpec, TimestepSpec, UntilSteadySpec,
+    WallKind, WallSpec,
 };
 pub use settings::{Interval, OutputSettings, RunLength, RunSettings};
 pub use timestep::{impact_speed, shortest_contact_time, MIN_SPEED_PER_STEP, STEPS_PER_CONTACT};
