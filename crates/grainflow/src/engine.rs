@@ -99,8 +99,10 @@ pub trait Engine {
     /// meshes in range, every list as long as the spheres need, the orderings the engine
     /// relies on, every stored number finite. A checkpoint whose checksum holds may still
     /// have been edited: this is what keeps it from an index panic, a hang or a silently
-    /// different run. The message names the first violation.
-    fn validate_restored(&self) -> Result<(), String>;
+    /// different run. It also finishes the restore where the engine keeps a decoded part
+    /// aside until it is checked (the soft engine's stored contact forces). The message
+    /// names the first violation.
+    fn validate_restored(&mut self) -> Result<(), String>;
     /// Native steps so far: time steps (soft) or pair collisions (hard). Numbers the
     /// LAMMPS dump frames.
     fn step_count(&self) -> u64;

@@ -41,6 +41,23 @@ pub struct RunState {
     pub snapshots: PvdCollection,
 }
 
+impl RunState {
+    /// The run state of the checkpoint at `path` ([`checkpoint::load`]: this format,
+    /// written for `fingerprint`, undamaged), checked and completed by
+    /// [`Simulation::validate_restored`] (`spheres` of them when given) before it is used.
+    pub fn load(path: &Path, fingerprint: u64, spheres: Option<usize>) -> Result<Self> {
+        let mut state = checkpoint::load::<RunState>(path, fingerprint)?;
+        state
+            .simulation
+            .validate_restored(spheres)
+            .map_err(|message| Error::Checkpoint {
+                path: path.to_path_buf(),
+                message,
+            })?;
+        Ok(state)
+    }
+}
+
 /// Where the run is, for a progress display.
 #[derive(Clone, Copy, Debug)]
 pub struct Progress {
@@ -250,20 +267,14 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
             .then(|| checkpoint::read_fingerprint(&path))
             .flatten()
             .unwrap_or(fingerprint);
-        let mut state = checkpoint::load::<RunState>(&path, written)?;
-        let sim = &state.simulation;
+        let mut state = RunState::load(&path, written, Some(built.particles.len()))?;
         // Under the same physics the state must be the scenario's; under allowed changes
         // `apply_changes` below checks that it is the same system.
-        sim.validate_restored(Some(built.particles.len()))
-            .and_then(|()| {
-                if written == fingerprint {
-                    sim.check_scenario(&built)
-                } else {
-                    Ok(())
-                }
-            })
-            .map_err(|message| Error::Checkpoint { path, message })?;
         if written == fingerprint {
+            state
+                .simulation
+                .check_scenario(&built)
+                .map_err(|message| Error::Checkpoint { path, message })?;
             // The scenario may ask for a longer (or shorter) run than the one checkpointed.
             state.simulation.set_end_time(end_time);
         } else {

@@ -37,9 +37,8 @@ fn a_simulation_driven_in_memory_equals_the_file_driven_run() {
         on_progress: None,
     };
     execute(scenario.build().unwrap(), fingerprint(&text), options).unwrap();
-    let on_disk: RunState =
-        grainflow::io::checkpoint::load(&dir.path().join(CHECKPOINT_FILE), fingerprint(&text))
-            .unwrap();
+    let on_disk =
+        RunState::load(&dir.path().join(CHECKPOINT_FILE), fingerprint(&text), None).unwrap();
 
     let mut sim = Simulation::new(scenario.build().unwrap()).unwrap();
     assert!(!sim.run(), "no until_steady: the run goes to its end");

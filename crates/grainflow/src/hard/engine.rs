@@ -890,7 +890,7 @@ impl Engine for HardEngine {
     /// counters and stored pair events in range, the cells ([`Cells::validate`]) and the
     /// calendar ([`Calendar::validate`]), the open measurement interval inside the run,
     /// and no overlap beyond what [`HardEngine::new`] accepts.
-    fn validate_restored(&self) -> Result<(), String> {
+    fn validate_restored(&mut self) -> Result<(), String> {
         let (p, n) = (&self.particles, self.particles.len());
         self.config.validate().map_err(|e| e.to_string())?;
         if n == 0 || !p.is_consistent() {

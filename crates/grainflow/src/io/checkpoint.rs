@@ -166,7 +166,10 @@ pub fn encode<T: Serialize + ?Sized>(state: &T, fingerprint: u64) -> Result<Vec<
 /// format version, written for the scenario with `fingerprint`, complete and undamaged.
 ///
 /// Every failure other than an unreadable file is an [`Error::Checkpoint`] saying which
-/// check failed.
+/// check failed. A decoded simulation is not yet checked against itself nor complete
+/// (the soft engine's stored contact forces are placed by the check): use
+/// [`crate::run::RunState::load`] or [`crate::Simulation::validate_restored`] before
+/// relying on it.
 pub fn load<T: DeserializeOwned>(path: &Path, fingerprint: u64) -> Result<T> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     decode(&bytes, fingerprint, path)

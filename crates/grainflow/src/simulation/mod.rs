@@ -730,7 +730,7 @@ impl Simulation {
     /// The simulation saved by [`Simulation::to_bytes`], checked
     /// ([`Simulation::validate_restored`]) before it is used.
     pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
-        let sim: Self = checkpoint::decode(bytes, 0, "(bytes)".as_ref())?;
+        let mut sim: Self = checkpoint::decode(bytes, 0, "(bytes)".as_ref())?;
         sim.validate_restored(None)
             .map_err(|message| Error::Checkpoint {
                 path: "(bytes)".into(),
@@ -747,10 +747,14 @@ impl Simulation {
     /// 10¹⁵ outputs (where the clock still resolves them), the next sample due within one interval
     /// from now, samples and the open averaging interval not after now, thermo rows as
     /// wide as their columns. The message names the first violation.
-    pub fn validate_restored(&self, expected: Option<usize>) -> std::result::Result<(), String> {
+    pub fn validate_restored(
+        &mut self,
+        expected: Option<usize>,
+    ) -> std::result::Result<(), String> {
         let engine = self.engine();
         checkpoint::check_particles(engine.particles(), engine.domain(), expected)?;
-        engine.validate_restored()?;
+        self.engine.get_mut().validate_restored()?;
+        let engine = self.engine();
         let (now, s) = (self.time(), &self.schedule);
         // Past 10¹⁵ periods the clock no longer resolves k·period: a trigger would spin
         // (scenarios allow at most `MAX_OUTPUTS`, which resume checks against the scenario).

@@ -1,5 +1,6 @@
 //! The soft-sphere engine: state, the velocity-Verlet step, and what it reports.
 
+use super::force_slots::ForceSlots;
 use super::forces::{self, ContactSlot, SurfaceSlots};
 use super::mesh_contacts::{mesh_forces, MeshCandidates};
 use super::verlet::VerletList;
@@ -71,16 +72,14 @@ pub struct SoftEngine {
     rebuilds: u64,
     rebuild_requested: bool,
     /// The last evaluation's forces, kept in a checkpoint (sparsely: the touching
-    /// contacts' forces) so a loaded engine measures what the running one did.
-    #[serde(with = "touching_forces")]
-    pair_slots: Vec<ContactSlot>,
-    #[serde(with = "touching_forces")]
-    wall_slots: Vec<ContactSlot>,
+    /// contacts' forces, see [`ForceSlots`]) so a loaded engine measures what the running
+    /// one did.
+    pair_slots: ForceSlots,
+    wall_slots: ForceSlots,
     /// Sphere–facet candidates of the meshes and their histories (see
     /// [`super::mesh_contacts`]), found at each rebuild.
     mesh_candidates: MeshCandidates,
-    #[serde(with = "touching_forces")]
-    mesh_slots: Vec<ContactSlot>,
+    mesh_slots: ForceSlots,
     /// The largest speed of any mesh point, and Σ Δt times it since the list was built:
     /// how far a facet can have come towards a sphere. See [`SoftEngine::needs_rebuild`].
     mesh_speed: f64,
@@ -139,10 +138,10 @@ impl SoftEngine {
             streaming_approach: 0.0,
             rebuilds: 0,
             rebuild_requested: false,
-            pair_slots: Vec::new(),
-            wall_slots: Vec::new(),
+            pair_slots: ForceSlots::default(),
+            wall_slots: ForceSlots::default(),
             mesh_candidates,
-            mesh_slots: Vec::new(),
+            mesh_slots: ForceSlots::default(),
             mesh_speed,
             mesh_travel: 0.0,
             pair_active: Vec::new(),
@@ -317,7 +316,7 @@ impl SoftEngine {
         // The force pass after a rebuild rewrites every pair slot (all pairs are marked
         // active), so the old slots go first: the new list and its carried histories are
         // built beside the old ones, and that peak is then the smaller one.
-        self.pair_slots = Vec::new();
+        self.pair_slots = ForceSlots::default();
         self.pair_active = Vec::new();
         let list = VerletList::build(&self.particles, &self.domain, self.settings.skin);
         self.history = list.carry_history(&self.list, &self.history);
@@ -600,8 +599,8 @@ impl SoftEngine {
     pub fn contact_count(&self) -> usize {
         self.pair_slots
             .iter()
-            .chain(&self.wall_slots)
-            .chain(&self.mesh_slots)
+            .chain(self.wall_slots.iter())
+            .chain(self.mesh_slots.iter())
             .filter(|s| s.force != DVec3::ZERO)
             .count()
     }
@@ -761,7 +760,7 @@ impl Engine for SoftEngine {
     /// ([`VerletList::validate`]) and mesh candidates for these spheres, one history per
     /// listed pair, per sphere–wall pair and per mesh candidate, no more force slots than
     /// contacts, and every history, displacement, force and rebuild bound finite.
-    fn validate_restored(&self) -> Result<(), String> {
+    fn validate_restored(&mut self) -> Result<(), String> {
         let (p, s) = (&self.particles, self.settings);
         let (n, nw) = (p.len(), self.domain.walls.len());
         if !(s.dt.is_finite() && s.dt > 0.0 && s.skin.is_finite() && s.skin >= 0.0) {
@@ -785,17 +784,10 @@ impl Engine for SoftEngine {
         if let Some((what, len, want)) = lengths.iter().find(|(_, len, want)| len != want) {
             return Err(format!("{len} {what} where the state needs {want}"));
         }
-        let slots = [
-            ("pair", self.pair_slots.len(), self.list.len()),
-            ("wall", self.wall_slots.len(), n * nw),
-            ("mesh", self.mesh_slots.len(), self.mesh_candidates.len()),
-        ];
-        if let Some((what, len, most)) = slots.iter().find(|(_, len, most)| len > most) {
-            return Err(format!(
-                "a {what} contact force at slot {} of only {most} {what} contacts",
-                len - 1
-            ));
-        }
+        self.pair_slots.place_restored(self.list.len(), "pair")?;
+        self.wall_slots.place_restored(n * nw, "wall")?;
+        self.mesh_slots
+            .place_restored(self.mesh_candidates.len(), "mesh")?;
         if let Some(k) = self.history.iter().position(|h| !h.is_finite()) {
             let (a, b) = (self.list.first[k], self.list.second[k]);
             return Err(format!(
@@ -821,8 +813,8 @@ impl Engine for SoftEngine {
         let forces = self
             .pair_slots
             .iter()
-            .chain(&self.wall_slots)
-            .chain(&self.mesh_slots);
+            .chain(self.wall_slots.iter())
+            .chain(self.mesh_slots.iter());
         if forces.into_iter().any(|slot| !slot.force.is_finite()) {
             return Err("a stored contact force is not finite".into());
         }
@@ -932,40 +924,6 @@ fn check_spheres(
         }
     }
     Ok(())
-}
-
-/// Contact slots in a checkpoint: the (index, force) of those carrying a force. The
-/// slots after the last of them are empty (the engine sizes the slots to its lists before
-/// the next evaluation), and the torques are not kept: the next step recomputes every slot
-/// before reading them.
-mod touching_forces {
-    use super::ContactSlot;
-    use glam::DVec3;
-    use serde::{Deserialize, Deserializer, Serialize, Serializer};
-
-    pub fn serialize<S: Serializer>(slots: &[ContactSlot], s: S) -> Result<S::Ok, S::Error> {
-        let touching: Vec<(u32, DVec3)> = slots
-            .iter()
-            .enumerate()
-            .filter(|(_, slot)| slot.force != DVec3::ZERO)
-            .map(|(k, slot)| (k as u32, slot.force))
-            .collect();
-        touching.serialize(s)
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<ContactSlot>, D::Error> {
-        let touching = Vec::<(u32, DVec3)>::deserialize(d)?;
-        let len = touching
-            .iter()
-            .map(|(k, _)| *k as usize + 1)
-            .max()
-            .unwrap_or(0);
-        let mut slots = vec![ContactSlot::default(); len];
-        for (k, force) in touching {
-            slots[k as usize].force = force;
-        }
-        Ok(slots)
-    }
 }
 
 #[cfg(test)]

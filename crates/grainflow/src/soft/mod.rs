@@ -2,6 +2,7 @@
 
 pub(crate) mod cells;
 pub mod engine;
+pub(crate) mod force_slots;
 pub(crate) mod forces;
 pub(crate) mod mesh_contacts;
 pub(crate) mod verlet;
