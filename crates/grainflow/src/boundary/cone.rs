@@ -1,6 +1,6 @@
 //! A cone wall: a frustum holding spheres inside, the funnel of a hopper.
 
-use super::cylinder::axial_frame;
+use super::cylinder::{axial_frame, towards};
 use super::motion::{on_line, parallel, Motion};
 use glam::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
@@ -74,10 +74,7 @@ impl Cone {
             (distance, outward.x * self.axis + outward.y * radial)
         } else {
             let end = if t < 0.0 { p0 } else { p1 };
-            let rim = self.point + end.x * self.axis + end.y * radial;
-            let towards = rim - x;
-            let distance = towards.length();
-            (distance, towards / distance)
+            towards(x, self.point + end.x * self.axis + end.y * radial)
         }
     }
 

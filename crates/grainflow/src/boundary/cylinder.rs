@@ -72,10 +72,7 @@ impl Cylinder {
             }
         } else {
             let end = s.clamp(s0, s1);
-            let rim = self.point + end * self.axis + self.radius * radial;
-            let towards = rim - x;
-            let distance = towards.length();
-            (distance, towards / distance)
+            towards(x, self.point + end * self.axis + self.radius * radial)
         }
     }
 
@@ -101,6 +98,14 @@ impl Cylinder {
                 && on_line(m.pivot, self.point, self.axis, self.radius));
         slides && turns_about_axis
     }
+}
+
+/// Distance from `x` to the point `target` and the unit direction from `x` towards it (a
+/// rim's nearest point, for the walls whose surface ends in one).
+pub(crate) fn towards(x: DVec3, target: DVec3) -> (f64, DVec3) {
+    let d = target - x;
+    let distance = d.length();
+    (distance, d / distance)
 }
 
 /// Axial coordinate s of `x` from `point` along unit `axis`, the unit radial direction ρ̂

@@ -62,7 +62,7 @@
 //! periodic faces.
 
 mod cone;
-mod cylinder;
+pub(crate) mod cylinder;
 mod mesh;
 mod motion;
 mod plane;

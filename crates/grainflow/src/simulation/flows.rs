@@ -26,6 +26,7 @@
 //! run inserts the same spheres at the same places as an uninterrupted one, and the thread
 //! count changes nothing (the insertion runs on one thread, in a fixed order).
 
+use crate::boundary::cylinder::axial_frame;
 use crate::error::InvalidParameter;
 use crate::io::thermo::ThermoTable;
 use crate::scenario::{DiameterDistribution, DiameterSpec, OverlapGrid};
@@ -83,9 +84,7 @@ impl Shape {
                 radius,
                 extent,
             } => {
-                let d = x - *point;
-                let s = d.dot(*axis);
-                let radial = (d - s * *axis).length();
+                let (s, _, radial) = axial_frame(*point, *axis, x);
                 s - r >= extent.0 && s + r <= extent.1 && radial + r <= *radius
             }
         }
