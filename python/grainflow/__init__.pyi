@@ -106,6 +106,12 @@ class Simulation:
     def forces(self) -> npt.NDArray[np.float64]:
         """Forces of the last force evaluation (contacts, walls, gravity), N×3 float64, N."""
     @property
+    def pressure_volumes(self) -> Optional[npt.NDArray[np.float64]]:
+        """Each sphere's share W_i of the box's pressure tensor times its volume, N×3×3
+        float64 ([i, row, column], N m): they sum to the volume times the total of
+        ``sample()``'s tensors (docs/outputs.md, "Per-sphere stress"). None for the hard
+        engine."""
+    @property
     def radii(self) -> npt.NDArray[np.float64]:
         """Radii, N float64, m."""
     @property

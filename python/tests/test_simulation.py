@@ -100,6 +100,19 @@ def test_shapes_and_dtypes_soft():
         assert (c["overlap"] > 0).all()
 
 
+def test_pressure_volumes_sum_to_the_box_tensor():
+    # The default bed's box (DEFAULT_SCENARIO): 15 × 15 × 45 mm.
+    volume = 0.015 * 0.015 * 0.045
+    sim = grainflow.Simulation.from_toml(SOFT)
+    sim.step(400)
+    w = sim.pressure_volumes
+    assert w.shape == (len(sim), 3, 3) and w.dtype == np.float64
+    s = sim.sample()
+    box = (s["pressure_kinetic"] + s["pressure_contact"]) * volume
+    np.testing.assert_allclose(w.sum(axis=0), box, rtol=1e-9, atol=1e-12 * abs(box).max())
+    assert grainflow.Simulation.from_toml(HARD).pressure_volumes is None
+
+
 def test_hard_engine_state_and_sample():
     sim = grainflow.Simulation.from_toml(HARD)
     assert len(sim) == 125

@@ -6,7 +6,9 @@
 
 use crate::ScenarioError;
 use glam::DVec3;
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{
+    PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
@@ -92,6 +94,15 @@ pub fn matrix<'py>(py: Python<'py>, m: &glam::DMat3) -> PyResult<Bound<'py, PyAr
         .flat_map(|i| (0..3).map(move |j| m.col(j)[i]))
         .collect();
     PyArray1::from_vec(py, flat).reshape([3, 3])
+}
+
+/// N×3×3 float64 array of matrices, [k, i, j] = entry (i, j) of matrix k.
+pub fn matrices<'py>(py: Python<'py>, m: &[glam::DMat3]) -> PyResult<Bound<'py, PyArray3<f64>>> {
+    let flat: Vec<f64> = m
+        .iter()
+        .flat_map(|m| (0..3).flat_map(move |i| (0..3).map(move |j| m.col(j)[i])))
+        .collect();
+    PyArray1::from_vec(py, flat).reshape([m.len(), 3, 3])
 }
 
 /// Vectors from anything numpy reads as an N×3 float64 array.

@@ -6,13 +6,13 @@
 //! engine's progress interval (the CLI's chunks), checking for KeyboardInterrupt between
 //! them, so Ctrl-C stops after the current chunk with a consistent state.
 
-use crate::convert::{dict_to_toml_text, from_vectors, matrix, vectors};
+use crate::convert::{dict_to_toml_text, from_vectors, matrices, matrix, vectors};
 use crate::{invalid, py_err};
 use grainflow::io::{dump::write_lammps_dump, vtk::write_vtu, write_atomic};
-use grainflow::measure::network::contact_counts;
+use grainflow::measure::per_sphere::{pressure_volumes, SphereFields};
 use grainflow::scenario::Scenario;
 use grainflow::Simulation;
-use numpy::{IntoPyArray, PyArray1, PyArray2};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3};
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyType};
@@ -238,6 +238,19 @@ impl PySimulation {
         vectors(py, &self.sim.particles().force)
     }
 
+    /// Each sphere's share W_i of the box's pressure tensor times its volume (eq. 25.6;
+    /// docs/outputs.md "Per-sphere stress"), N×3×3 float64, [i, row, column]; their sum is
+    /// the volume times the total of `sample()`'s tensors. None for the hard engine.
+    #[getter]
+    fn pressure_volumes<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<Option<Bound<'py, PyArray3<f64>>>> {
+        pressure_volumes(&self.sim)
+            .map(|w| matrices(py, &w))
+            .transpose()
+    }
+
     /// Radii, N float64.
     #[getter]
     fn radii<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
@@ -337,7 +350,7 @@ impl PySimulation {
             self.sim.particles(),
             self.sim.domain(),
             self.sim.time(),
-            &contact_counts(&self.sim),
+            &SphereFields::of(&self.sim),
         )
         .map_err(py_err)
     }
@@ -350,7 +363,7 @@ impl PySimulation {
             self.sim.particles(),
             self.sim.domain(),
             self.sim.engine().step_count(),
-            &contact_counts(&self.sim),
+            &SphereFields::of(&self.sim),
         )
         .map_err(py_err)
     }

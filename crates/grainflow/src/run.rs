@@ -23,7 +23,8 @@ use crate::io::lammps_data::{write_lammps_data, FINAL_DATA_FILE};
 use crate::io::vtk::PvdCollection;
 use crate::io::{checkpoint, contact_dump, dump, numbered_file_name, profile, summary, vtk};
 use crate::material::Material;
-use crate::measure::network::{contact_counts, contact_records};
+use crate::measure::network::contact_records;
+use crate::measure::per_sphere::SphereFields;
 use crate::measure::profile::{ProfileSeries, Slabs};
 use crate::scenario::{Built, OutputSettings, SnapshotFormat};
 use crate::simulation::{Simulation, Summary, Trigger};
@@ -133,7 +134,7 @@ impl Outputs<'_> {
     fn snapshot(&self, state: &mut RunState) -> Result<()> {
         let e = state.simulation.engine();
         let index = state.snapshots.entries().len() as u64;
-        let counts = contact_counts(&state.simulation);
+        let fields = SphereFields::of(&state.simulation);
         for format in &self.settings.formats {
             match format {
                 SnapshotFormat::Vtk | SnapshotFormat::VtkBinary => {
@@ -152,7 +153,7 @@ impl Outputs<'_> {
                         e.particles(),
                         e.domain(),
                         e.time(),
-                        &counts,
+                        &fields,
                         encoding,
                     )?;
                     state
@@ -182,7 +183,7 @@ impl Outputs<'_> {
                         e.particles(),
                         e.domain(),
                         step,
-                        &counts,
+                        &fields,
                     )?;
                 }
                 SnapshotFormat::Contacts => {

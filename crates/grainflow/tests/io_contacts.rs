@@ -31,7 +31,7 @@ fn the_contact_network_and_per_sphere_counts_are_written() {
 
     let atoms_text = std::fs::read_to_string(dir.path().join("dump.000003000.lammpstrj")).unwrap();
     let atom_lines: Vec<&str> = atoms_text.lines().collect();
-    assert!(atom_lines[8].ends_with("fx fy fz tqx tqy tqz contacts"));
+    assert!(atom_lines[8].contains("fx fy fz tqx tqy tqz contacts pvxx"));
     let atoms: Vec<Vec<f64>> = atom_lines[9..].iter().map(|l| numbers(l)).collect();
     let mut pair_counts = vec![0.0; atoms.len()];
     for r in &rows {

@@ -3,6 +3,7 @@
 use glam::DVec3;
 use grainflow::domain::LeesEdwards;
 use grainflow::io::dump::write_lammps_dump;
+use grainflow::measure::per_sphere::SphereFields;
 use grainflow::{Domain, Particles};
 
 fn sample() -> Particles {
@@ -66,7 +67,11 @@ fn orthogonal_box_dump_round_trips() {
         [true, true, false],
         0,
     );
-    write_lammps_dump(&path, &p, &d, 100, &[3, 0, 1, 2]).unwrap();
+    let fields = SphereFields {
+        contacts: vec![3, 0, 1, 2],
+        pressure_volume: None,
+    };
+    write_lammps_dump(&path, &p, &d, 100, &fields).unwrap();
     let f = read_frame(&std::fs::read_to_string(&path).unwrap());
 
     assert_eq!(f.step, 100);
@@ -104,7 +109,7 @@ fn sheared_box_writes_the_offset_as_xy_tilt() {
         shear_rate: 1.0,
         offset: 3.25,
     });
-    write_lammps_dump(&path, &sample(), &d, 7, &[]).unwrap();
+    write_lammps_dump(&path, &sample(), &d, 7, &SphereFields::default()).unwrap();
     let f = read_frame(&std::fs::read_to_string(&path).unwrap());
     assert_eq!(f.box_header, "ITEM: BOX BOUNDS xy xz yz pp pp pp");
     // LAMMPS triclinic: xlo_bound = xlo + min(0, xy, xz, xy + xz), xhi_bound = xhi + max(…).
@@ -123,7 +128,14 @@ fn empty_dump_has_no_atom_lines() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("empty.lammpstrj");
     let d = Domain::new(DVec3::ZERO, DVec3::ONE, [true; 3], 0);
-    write_lammps_dump(&path, &Particles::default(), &d, 0, &[]).unwrap();
+    write_lammps_dump(
+        &path,
+        &Particles::default(),
+        &d,
+        0,
+        &SphereFields::default(),
+    )
+    .unwrap();
     let f = read_frame(&std::fs::read_to_string(&path).unwrap());
     assert_eq!(f.count, 0);
     assert!(f.atoms.is_empty());

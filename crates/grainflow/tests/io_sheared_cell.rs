@@ -8,6 +8,7 @@ use common::run_into_temp;
 use glam::DVec3;
 use grainflow::domain::LeesEdwards;
 use grainflow::io::dump::write_lammps_dump;
+use grainflow::measure::per_sphere::SphereFields;
 use grainflow::{Domain, Particles};
 use std::path::Path;
 
@@ -58,7 +59,7 @@ fn the_tilt_is_reduced_to_half_a_period_and_the_spheres_lie_in_that_cell() {
     let path = dir.path().join("dump.lammpstrj");
     // Offset 7.5 of L_x = 10: the same lattice as tilt −2.5, which LAMMPS accepts.
     let p = spheres();
-    write_lammps_dump(&path, &p, &sheared(7.5), 1, &[]).unwrap();
+    write_lammps_dump(&path, &p, &sheared(7.5), 1, &SphereFields::default()).unwrap();
     let (bounds, atoms) = read(&path);
     assert_eq!(bounds[0], [1.0 - 2.5, 11.0, -2.5]);
     let tilt = bounds[0][2];
@@ -85,7 +86,14 @@ fn a_whole_strain_is_written_as_tilt_zero() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("dump.lammpstrj");
     for offset in [10.0 - 1e-13, 20.0 + 1e-13, 0.0] {
-        write_lammps_dump(&path, &spheres(), &sheared(offset), 1, &[]).unwrap();
+        write_lammps_dump(
+            &path,
+            &spheres(),
+            &sheared(offset),
+            1,
+            &SphereFields::default(),
+        )
+        .unwrap();
         let (bounds, _) = read(&path);
         assert_eq!(bounds[0], [1.0, 11.0, 0.0], "offset {offset}");
     }

@@ -4,6 +4,7 @@ use glam::DVec3;
 use grainflow::domain::LeesEdwards;
 use grainflow::io::numbered_file_name;
 use grainflow::io::vtk::{write_box_vtu, write_vtu, PvdCollection};
+use grainflow::measure::per_sphere::SphereFields;
 use grainflow::{Domain, Particles};
 
 fn sample() -> Particles {
@@ -73,7 +74,7 @@ fn vtu_holds_the_particle_state_exactly() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("snapshot.vtu");
     let p = sample();
-    write_vtu(&path, &p, &domain(false), 0.75, &[]).unwrap();
+    write_vtu(&path, &p, &domain(false), 0.75, &SphereFields::default()).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
 
     assert!(text.starts_with("<?xml"));
@@ -101,7 +102,7 @@ fn sheared_vtu_adds_the_velocity_fluctuation() {
     let path = dir.path().join("snapshot.vtu");
     let p = sample();
     let d = domain(true);
-    write_vtu(&path, &p, &d, 1.0, &[]).unwrap();
+    write_vtu(&path, &p, &d, 1.0, &SphereFields::default()).unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     let expected: Vec<DVec3> = p
         .pos
@@ -121,7 +122,14 @@ fn sheared_vtu_adds_the_velocity_fluctuation() {
 fn empty_snapshot_is_valid() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("empty.vtu");
-    write_vtu(&path, &Particles::default(), &domain(false), 0.0, &[]).unwrap();
+    write_vtu(
+        &path,
+        &Particles::default(),
+        &domain(false),
+        0.0,
+        &SphereFields::default(),
+    )
+    .unwrap();
     let text = std::fs::read_to_string(&path).unwrap();
     assert_eq!(attribute(&text, "NumberOfPoints"), "0");
     assert!(data_array(&text, "position").0.is_empty());
@@ -167,7 +175,14 @@ fn pvd_lists_every_snapshot() {
     let times = [0.0, 0.1, 0.2 + 1e-17, 1.0 / 3.0];
     for (k, &t) in times.iter().enumerate() {
         let name = numbered_file_name("snapshot", 100 * k as u64, "vtu");
-        write_vtu(&dir.path().join(&name), &p, &domain(false), t, &[]).unwrap();
+        write_vtu(
+            &dir.path().join(&name),
+            &p,
+            &domain(false),
+            t,
+            &SphereFields::default(),
+        )
+        .unwrap();
         collection.add(&pvd, t, &name).unwrap();
         let text = std::fs::read_to_string(&pvd).unwrap();
         assert_eq!(text.matches("<DataSet").count(), k + 1);

@@ -1,8 +1,9 @@
 //! Appended raw binary `.vtu` (`formats = ["vtk-binary"]`), decoded back: the same arrays,
 //! bit for bit, as the spheres and as the ASCII file, with the header ParaView needs.
 
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 use grainflow::io::vtk::{write_vtu_encoded, VtkEncoding};
+use grainflow::measure::per_sphere::SphereFields;
 use grainflow::{Domain, Particles};
 use std::collections::BTreeMap;
 
@@ -60,7 +61,15 @@ fn a_binary_snapshot_decodes_to_the_spheres() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("s.vtu");
     let counts = [1u32, 2, 3, 0, 7];
-    write_vtu_encoded(&path, &p, &d, 0.5, &counts, VtkEncoding::Raw).unwrap();
+    // Distinct entries, so that a column-major write would be caught.
+    let tensors: Vec<DMat3> = (0..5)
+        .map(|i| DMat3::from_cols_array(&std::array::from_fn(|k| (10 * i + k) as f64)))
+        .collect();
+    let fields = SphereFields {
+        contacts: counts.to_vec(),
+        pressure_volume: Some(tensors.clone()),
+    };
+    write_vtu_encoded(&path, &p, &d, 0.5, &fields, VtkEncoding::Raw).unwrap();
     let bytes = std::fs::read(&path).unwrap();
     let arrays = decode(&bytes);
     let flat = |v: &[DVec3]| v.iter().flat_map(|x| x.to_array()).collect::<Vec<f64>>();
@@ -83,6 +92,14 @@ fn a_binary_snapshot_decodes_to_the_spheres() {
         .map(|c| u32::from_le_bytes(c.try_into().unwrap()))
         .collect();
     assert_eq!(contacts, counts);
+    // VTK's tensors are written row by row: T_xx T_xy T_xz T_yx …
+    let rows: Vec<f64> = tensors
+        .iter()
+        .flat_map(|m| (0..3).flat_map(move |r| (0..3).map(move |c| m.col(c)[r])))
+        .collect();
+    assert_eq!(f64s(&arrays["pressure_volume"].1), rows);
+    assert!(String::from_utf8_lossy(&bytes)
+        .contains("Name=\"pressure_volume\" NumberOfComponents=\"9\""));
     let connectivity: Vec<i64> = arrays["connectivity"]
         .1
         .chunks(8)

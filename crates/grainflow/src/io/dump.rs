@@ -17,7 +17,7 @@
 //! xlo_bound xhi_bound xy
 //! ylo_bound yhi_bound xz
 //! zlo_bound zhi_bound yz
-//! ITEM: ATOMS id type radius x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz contacts
+//! ITEM: ATOMS id type radius x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz contacts pvxx … pvzy
 //! 1 1 0.5 …
 //! ```
 //!
@@ -39,29 +39,58 @@ use crate::error::Result;
 use crate::io::atomic::write_atomic_with;
 use crate::io::cell::{cell_edges, into_cell};
 use crate::io::number::Exact;
+use crate::measure::per_sphere::SphereFields;
+use crate::measure::stress::entry;
 use crate::particles::Particles;
 
-/// The per-atom columns, in the order of every atom line.
+/// The per-atom columns always written, in the order of every atom line.
 /// `tqx tqy tqz` is the torque, `contacts` the number of spheres and walls the sphere
 /// touches (measure::network::contact_counts; 0 for the event engine).
 pub const ATOM_COLUMNS: &str =
     "id type radius x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz contacts";
 
+/// The columns after [`ATOM_COLUMNS`] when the per-sphere tensor W_i is written (soft
+/// engine): its entries (row, column) in this order, the six of a symmetric tensor in
+/// LAMMPS's `compute stress/atom` order first, then the three below the diagonal
+/// ([`crate::measure::per_sphere`]; LAMMPS's stress/atom is −W_i).
+pub const PRESSURE_VOLUME_COLUMNS: [(&str, usize, usize); 9] = [
+    ("pvxx", 0, 0),
+    ("pvyy", 1, 1),
+    ("pvzz", 2, 2),
+    ("pvxy", 0, 1),
+    ("pvxz", 0, 2),
+    ("pvyz", 1, 2),
+    ("pvyx", 1, 0),
+    ("pvzx", 2, 0),
+    ("pvzy", 2, 1),
+];
+
 /// Writes the spheres at time step `step` to `path` atomically as one LAMMPS dump frame,
-/// `contacts[i]` being sphere i's contact count (0 for every sphere when `contacts` is
-/// shorter).
+/// with sphere i's contact count `fields.contacts[i]` (0 for every sphere when it is
+/// shorter) and, when `fields` has the tensor W_i for every sphere, its nine
+/// [`PRESSURE_VOLUME_COLUMNS`].
 pub fn write_lammps_dump(
     path: &Path,
     particles: &Particles,
     domain: &Domain,
     step: u64,
-    contacts: &[u32],
+    fields: &SphereFields,
 ) -> Result<()> {
+    let pressure_volume = fields
+        .pressure_volume
+        .as_deref()
+        .filter(|w| w.len() == particles.len());
     write_atomic_with(path, |w| {
         writeln!(w, "ITEM: TIMESTEP\n{step}")?;
         writeln!(w, "ITEM: NUMBER OF ATOMS\n{}", particles.len())?;
         write_box(w, domain)?;
-        writeln!(w, "ITEM: ATOMS {ATOM_COLUMNS}")?;
+        write!(w, "ITEM: ATOMS {ATOM_COLUMNS}")?;
+        if pressure_volume.is_some() {
+            for (name, _, _) in PRESSURE_VOLUME_COLUMNS {
+                write!(w, " {name}")?;
+            }
+        }
+        writeln!(w)?;
         for i in 0..particles.len() {
             write!(
                 w,
@@ -79,7 +108,13 @@ pub fn write_lammps_dump(
             ] {
                 write!(w, " {} {} {}", Exact(v.x), Exact(v.y), Exact(v.z))?;
             }
-            writeln!(w, " {}", contacts.get(i).copied().unwrap_or(0))?;
+            write!(w, " {}", fields.contacts.get(i).copied().unwrap_or(0))?;
+            if let Some(pv) = pressure_volume {
+                for (_, row, col) in PRESSURE_VOLUME_COLUMNS {
+                    write!(w, " {}", Exact(entry(&pv[i], row, col)))?;
+                }
+            }
+            writeln!(w)?;
         }
         Ok(())
     })

@@ -11,6 +11,7 @@
 
 pub mod average;
 pub mod network;
+pub mod per_sphere;
 pub mod profile;
 pub mod series;
 pub mod sheared_frame;

@@ -25,6 +25,7 @@
 
 use super::stress::outer;
 use super::Estimate;
+use crate::soft::Bearers;
 use crate::{Domain, Particles, Simulation};
 use glam::{DMat3, DVec3};
 use std::f64::consts::PI;
@@ -213,47 +214,25 @@ impl ProfileFrame {
 }
 
 /// The contacts of `sim` now, for the line split: each sphere pair from sphere a's centre
-/// along r_ab = x_b − x_a, each sphere–wall contact from the wall plane to the sphere's
-/// centre along the wall normal — the same (r_ab, F_b←a) as the box's contact sum of
-/// eq. 25.6. Empty for the event engine (see the module documentation).
+/// along r_ab = x_b − x_a, each sphere–wall or sphere–mesh contact from the contact point on
+/// the surface to the sphere's centre — the same (r_ab, F_b←a) as the box's contact sum of
+/// eq. 25.6 ([`crate::soft::SoftEngine::contact_terms`]). Empty for the event engine (see
+/// the module documentation).
 pub fn contact_segments(sim: &Simulation) -> Vec<ContactSegment> {
     let Some(soft) = sim.soft() else {
         return Vec::new();
     };
-    let (p, domain) = (sim.particles(), sim.domain());
-    let pairs: Vec<ContactSegment> = sim
-        .contacts()
-        .iter()
-        .filter(|c| c.force != DVec3::ZERO)
-        .map(|c| ContactSegment {
-            start: p.pos[c.a],
-            branch: c.delta,
-            force: c.force,
+    let pos = &sim.particles().pos;
+    soft.contact_terms()
+        .map(|t| ContactSegment {
+            start: match t.bearers {
+                Bearers::Pair(a, _) => pos[a],
+                Bearers::Sphere(a) => pos[a] - t.branch,
+            },
+            branch: t.branch,
+            force: t.force,
         })
-        .collect();
-    // The engine lists the wall contacts after the pairs, sphere by sphere and wall by
-    // wall (in `Domain::walls` order), each with r = wall plane → centre: walk the same
-    // order and match each listed r to the sphere whose contact gives it.
-    let walls: Vec<(DVec3, DVec3)> = soft.branch_forces().skip(pairs.len()).collect();
-    let mut segments = pairs;
-    let mut next = walls.iter().peekable();
-    'spheres: for a in 0..p.len() {
-        for wall in &domain.walls {
-            let Some(&&(r, f)) = next.peek() else {
-                break 'spheres;
-            };
-            let c = wall.contact(p.pos[a], p.radius[a]);
-            if -c.distance * c.normal == r && c.distance < p.radius[a] {
-                segments.push(ContactSegment {
-                    start: p.pos[a] - r,
-                    branch: r,
-                    force: f,
-                });
-                next.next();
-            }
-        }
-    }
-    segments
+        .collect()
 }
 
 /// Frames of a run, for their time average.

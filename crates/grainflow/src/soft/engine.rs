@@ -5,7 +5,7 @@ use super::forces::{self, ContactSlot, SurfaceSlots};
 use super::mesh_contacts::{mesh_forces, MeshCandidates};
 use super::verlet::VerletList;
 use super::PARTICLES_PER_TASK;
-use crate::boundary::{WallContact, WallLoad};
+use crate::boundary::WallLoad;
 use crate::contact::{ContactHistory, PairTable};
 use crate::engine::{ContactVirial, EngineReport, Work};
 use crate::error::{check_range, InvalidParameter, Range};
@@ -41,6 +41,28 @@ pub struct PairContact {
     pub force: DVec3,
     /// The contact's memory.
     pub history: ContactHistory,
+}
+
+/// One term r_ab ⊗ F_b←a of the contact sum of eq. 25.6 and the spheres that bear it
+/// ([`SoftEngine::contact_terms`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactTerm {
+    /// The spheres in contact.
+    pub bearers: Bearers,
+    /// r_ab: x_b − x_a for a pair; from the contact point on the surface to the sphere's
+    /// centre for a wall or mesh contact.
+    pub branch: DVec3,
+    /// F_b←a: the force on b (on the sphere, for a wall or mesh contact).
+    pub force: DVec3,
+}
+
+/// The spheres of a [`ContactTerm`], as indices into [`Particles`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Bearers {
+    /// Spheres a and b.
+    Pair(usize, usize),
+    /// One sphere touching a wall or a mesh (partner a of the term).
+    Sphere(usize),
 }
 
 /// Time-driven DEM of soft spheres (chapter §25.3–25.4).
@@ -495,10 +517,19 @@ impl SoftEngine {
     }
 
     /// Branch vector r_ab and force F_b←a on b of every contact carrying a force, for the
-    /// contact sum of eq. 25.6 (docs/conventions.md §3) without collecting them: sphere pairs with
-    /// r_ab = x_b − x_a (nearest image), then sphere–wall contacts with the wall as a and
-    /// r_ab running from the wall plane to the sphere's centre along the wall normal.
+    /// contact sum of eq. 25.6 (docs/conventions.md §3) without collecting them: the
+    /// [`ContactTerm`]s of [`SoftEngine::contact_terms`] without their spheres.
     pub fn branch_forces(&self) -> impl Iterator<Item = (DVec3, DVec3)> + '_ {
+        self.contact_terms().map(|t| (t.branch, t.force))
+    }
+
+    /// Every contact carrying a force now, as its term r_ab ⊗ F_b←a of the contact sum of
+    /// eq. 25.6 and the spheres that bear it: sphere pairs first, in neighbour-list order,
+    /// with r_ab = x_b − x_a (nearest image); then sphere–wall contacts, sphere by sphere
+    /// and wall by wall in `Domain::walls` order; then mesh contacts. A wall or mesh is
+    /// partner a, at the contact point on its surface, so r_ab runs from there to the
+    /// sphere's centre along the wall normal and F_b←a is the force on the sphere.
+    pub fn contact_terms(&self) -> impl Iterator<Item = ContactTerm> + '_ {
         let images = self.domain.images();
         let pos = &self.particles.pos;
         let pairs = self
@@ -508,7 +539,11 @@ impl SoftEngine {
             .filter(|(_, s)| s.force != DVec3::ZERO)
             .map(move |(k, s)| {
                 let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
-                (images.separation(pos[a], pos[b]).delta, s.force)
+                ContactTerm {
+                    bearers: Bearers::Pair(a, b),
+                    branch: images.separation(pos[a], pos[b]).delta,
+                    force: s.force,
+                }
             });
         let nw = self.domain.walls.len();
         let (radius, time) = (&self.particles.radius, self.time());
@@ -520,13 +555,23 @@ impl SoftEngine {
             .map(move |(k, s)| {
                 let a = k / nw;
                 let c = self.domain.walls[k % nw].contact_at(pos[a], radius[a], time);
-                let r = -c.distance * c.normal;
                 // The slot holds the force on the wall; the sphere feels the opposite.
-                (r, -s.force)
+                ContactTerm {
+                    bearers: Bearers::Sphere(a),
+                    branch: -c.distance * c.normal,
+                    force: -s.force,
+                }
             });
-        let meshes = self
-            .mesh_contacts()
-            .map(|(c, force)| (-c.distance * c.normal, -force));
+        let meshes = self.touching_mesh_candidates().map(move |(a, k, force)| {
+            let c = self
+                .mesh_candidates
+                .contact(&self.domain, &self.particles, a, k, time);
+            ContactTerm {
+                bearers: Bearers::Sphere(a),
+                branch: -c.distance * c.normal,
+                force: -force,
+            }
+        });
         pairs.chain(walls).chain(meshes)
     }
 
@@ -539,17 +584,6 @@ impl SoftEngine {
                 let force = self.mesh_slots.get(k).map_or(DVec3::ZERO, |s| s.force);
                 (force != DVec3::ZERO).then_some((a, k, force))
             })
-        })
-    }
-
-    /// The contact geometry and the force on the mesh of every mesh contact carrying a force.
-    fn mesh_contacts(&self) -> impl Iterator<Item = (WallContact, DVec3)> + '_ {
-        let t = self.time();
-        self.touching_mesh_candidates().map(move |(a, k, force)| {
-            let c = self
-                .mesh_candidates
-                .contact(&self.domain, &self.particles, a, k, t);
-            (c, force)
         })
     }
 

@@ -11,4 +11,4 @@ pub(crate) mod verlet;
 /// thread, so small systems do not pay for scheduling more than for physics.
 pub(crate) const PARTICLES_PER_TASK: usize = 2048;
 
-pub use engine::{PairContact, SoftEngine, SoftSettings};
+pub use engine::{Bearers, ContactTerm, PairContact, SoftEngine, SoftSettings};

@@ -10,15 +10,17 @@ use crate::domain::Domain;
 use crate::error::Result;
 use crate::io::atomic::write_atomic_with;
 use crate::io::cell::into_cell;
+use crate::measure::per_sphere::SphereFields;
 use crate::particles::Particles;
 
 /// Writes the spheres at simulation time `time` to `path` atomically.
 ///
 /// Each sphere is a point (its centre) with a `VTK_VERTEX` cell. Point arrays:
-/// `radius`, `diameter`, `velocity`, `omega`, `force`, `torque`, `contacts` (spheres and
-/// walls touched, when `contacts` has one count per sphere), `material` (index into the
-/// scenario's material table) and `id` (the sphere's index in [`Particles`], 0-based; the
-/// LAMMPS dump writes it plus one). In a Lees–Edwards box there is also
+/// `radius`, `diameter`, `velocity`, `omega`, `force`, `torque`, `material` (index into the
+/// scenario's material table), `id` (the sphere's index in [`Particles`], 0-based; the
+/// LAMMPS dump writes it plus one), and from `fields` (when it has one entry per sphere)
+/// `contacts` (spheres and walls touched) and `pressure_volume` (the sphere's share W_i of
+/// the box's V P, eq. 25.6, nine components row by row: [`crate::measure::per_sphere`]). In a Lees–Edwards box there is also
 /// `velocity_fluctuation`, v − γ̇ (y − y_c) x̂, the velocity relative to the mean shear
 /// flow, which is what granular temperature measures; the points are shifted by whole
 /// periods into the tilted cell of `box.vtu` (`io::cell::into_cell`). Field data: `TimeValue` (which
@@ -28,9 +30,9 @@ pub fn write_vtu(
     particles: &Particles,
     domain: &Domain,
     time: f64,
-    contacts: &[u32],
+    fields: &SphereFields,
 ) -> Result<()> {
-    write_vtu_encoded(path, particles, domain, time, contacts, VtkEncoding::Ascii)
+    write_vtu_encoded(path, particles, domain, time, fields, VtkEncoding::Ascii)
 }
 
 /// [`write_vtu`] with the data arrays in `encoding` (appended raw binary for
@@ -40,7 +42,7 @@ pub fn write_vtu_encoded(
     particles: &Particles,
     domain: &Domain,
     time: f64,
-    contacts: &[u32],
+    fields: &SphereFields,
     encoding: VtkEncoding,
 ) -> Result<()> {
     let diameter: Vec<f64> = particles.radius.iter().map(|r| 2.0 * r).collect();
@@ -69,8 +71,15 @@ pub fn write_vtu_encoded(
         PointArray::UInt16("material", &particles.material),
         PointArray::Index("id"),
     ];
-    if contacts.len() == particles.len() {
-        point_data.push(PointArray::UInt32("contacts", contacts));
+    if fields.contacts.len() == particles.len() {
+        point_data.push(PointArray::UInt32("contacts", &fields.contacts));
+    }
+    if let Some(w) = fields
+        .pressure_volume
+        .as_ref()
+        .filter(|w| w.len() == particles.len())
+    {
+        point_data.push(PointArray::Tensor("pressure_volume", w));
     }
     let mut field_data = vec![("TimeValue", time)];
     if let (Some(le), Some(fluctuation)) = (domain.lees_edwards, &fluctuation) {

@@ -2,7 +2,7 @@
 
 use std::io::{self, Write};
 
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 
 use crate::io::number::Exact;
 
@@ -17,6 +17,9 @@ pub(super) enum PointArray<'a> {
     Scalar(&'a str, &'a [f64]),
     /// `Float64`, three components.
     Vector(&'a str, &'a [DVec3]),
+    /// `Float64`, nine components: a tensor's rows (T_xx T_xy T_xz T_yx … T_zz), VTK's
+    /// order for tensors.
+    Tensor(&'a str, &'a [DMat3]),
     /// `UInt16`, one component.
     UInt16(&'a str, &'a [u16]),
     /// `UInt32`, one component.
@@ -104,6 +107,17 @@ fn flatten(v: &[DVec3]) -> Values<'static> {
     Values::F64(
         v.iter()
             .flat_map(|x| x.to_array())
+            .collect::<Vec<_>>()
+            .into(),
+    )
+}
+
+/// The rows of each tensor, one after the other (glam stores columns: the transpose's
+/// columns are the rows).
+fn flatten_rows(v: &[DMat3]) -> Values<'static> {
+    Values::F64(
+        v.iter()
+            .flat_map(|m| m.transpose().to_cols_array())
             .collect::<Vec<_>>()
             .into(),
     )
@@ -198,6 +212,7 @@ pub(super) fn write_unstructured_grid(
         let (name, components, values) = match array {
             PointArray::Scalar(name, v) => (*name, 1, Values::F64((*v).into())),
             PointArray::Vector(name, v) => (*name, 3, flatten(v)),
+            PointArray::Tensor(name, v) => (*name, 9, flatten_rows(v)),
             PointArray::UInt16(name, v) => (*name, 1, Values::U16(v)),
             PointArray::UInt32(name, v) => (*name, 1, Values::U32(v)),
             PointArray::Index(name) => (*name, 1, Values::I64((0..points.len() as i64).collect())),
