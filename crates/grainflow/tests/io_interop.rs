@@ -1,5 +1,6 @@
-//! Files other tools share: `final.data` (LAMMPS data file) out and back in, particle sets
-//! from LAMMPS data and CSV files, and the units of thermo.csv and summary.json.
+//! Files other tools share: `final.data` (LAMMPS data file) and dump frames out and back
+//! in, particle sets from LAMMPS data, LAMMPS dump and CSV files, and the units of
+//! thermo.csv and summary.json.
 
 use glam::DVec3;
 use grainflow::io::lammps_data::{read_lammps_data, FINAL_DATA_FILE};
@@ -116,6 +117,54 @@ fn final_data_read_back_gives_the_final_state_bit_for_bit() {
         assert_eq!(p.radius[i].to_bits(), end.radius[i].to_bits(), "radius {i}");
         assert_eq!(p.mass[i].to_bits(), end.mass[i].to_bits(), "mass {i}");
         assert_eq!(p.material[i], end.material[i], "material {i}");
+    }
+}
+
+#[test]
+fn a_dump_frame_read_back_gives_that_state_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = gas(RANDOM_SETS).replace(
+        "thermo_every = 50",
+        "thermo_every = 50\nsnapshot_every = 150\nformats = [\"dump\"]",
+    );
+    let state = run(dir.path(), &text);
+    let end = state.simulation.engine().particles();
+    let last = r#"
+[[particles]]
+kind = "lammps_dump"
+file = "out/dump.000000300.lammpstrj"
+types = ["grain", "heavy"]
+"#;
+    let back = build_in(dir.path(), "second.toml", &gas(last)).unwrap();
+    let p = &back.particles;
+    assert_eq!(p.len(), end.len());
+    for i in 0..p.len() {
+        assert_eq!(p.pos[i].to_array(), end.pos[i].to_array(), "pos {i}");
+        assert_eq!(p.vel[i].to_array(), end.vel[i].to_array(), "vel {i}");
+        assert_eq!(p.omega[i].to_array(), end.omega[i].to_array(), "omega {i}");
+        assert_eq!(p.radius[i].to_bits(), end.radius[i].to_bits(), "radius {i}");
+        assert_eq!(p.mass[i].to_bits(), end.mass[i].to_bits(), "mass {i}");
+        assert_eq!(p.material[i], end.material[i], "material {i}");
+    }
+    // An earlier frame of a file holding several is chosen by its time step.
+    let middle = last
+        .replace("000000300", "000000150")
+        .replace("types = [", "timestep = 150\ntypes = [");
+    let earlier = build_in(dir.path(), "third.toml", &gas(&middle)).unwrap();
+    assert_eq!(earlier.particles.len(), end.len());
+    assert_ne!(earlier.particles.pos, end.pos, "the frame of step 150");
+    let missing = middle.replace("timestep = 150", "timestep = 7");
+    let e = build_in(dir.path(), "fourth.toml", &gas(&missing)).unwrap_err();
+    match e {
+        Error::Invalid { invalid, .. } => {
+            assert_eq!(invalid.key, "particles[0].file");
+            assert!(
+                invalid.allowed.contains("no frame of time step 7"),
+                "{}",
+                invalid.allowed
+            );
+        }
+        other => panic!("expected Error::Invalid, got {other}"),
     }
 }
 

@@ -1,10 +1,12 @@
 //! LAMMPS itself reads what grainflow writes for it: the `lmp` binary reads `final.data`
 //! (`read_data`) and a dump frame of a sheared run (`read_dump … box yes`) and writes them
-//! back (`write_data`); positions, velocities and the tilted cell come back unchanged.
+//! back (`write_data`); positions, velocities and the tilted cell come back unchanged. And
+//! grainflow reads the dump LAMMPS writes (`write_dump … custom`).
 //!
 //! LAMMPS is a requirement of the test suite (`.ci/run` installs Debian's `lammps`): without
 //! `lmp` this test fails and says so. `GRAINFLOW_LMP` names another binary.
 
+use grainflow::io::dump_reader::read_lammps_dump;
 use grainflow::io::lammps_data::{read_lammps_data, DataAtom, FINAL_DATA_FILE};
 use grainflow::run::{execute, RunOptions};
 use grainflow::scenario::changes::physics_fingerprint;
@@ -183,7 +185,10 @@ fn lammps_reads_back_the_data_file_and_the_dump_of_a_sheared_run() {
             "units lj\natom_style sphere\nboundary p p p\n\
              read_data out/{FINAL_DATA_FILE}\nwrite_data data_back.data nocoeff\n\
              read_dump out/{dump} {step} x y z vx vy vz box yes replace yes\n\
-             write_data dump_back.data nocoeff\n"
+             write_data dump_back.data nocoeff\n\
+             clear\natom_style sphere\nboundary p p p\nread_data out/{FINAL_DATA_FILE}\n\
+             write_dump all custom lmp.dump id type radius x y z vx vy vz omegax omegay omegaz \
+             modify format float %.17g\n"
         ),
     );
     let written = std::fs::read_to_string(out.join(FINAL_DATA_FILE)).unwrap();
@@ -209,5 +214,26 @@ fn lammps_reads_back_the_data_file_and_the_dump_of_a_sheared_run() {
         let text = std::fs::read_to_string(dir.path().join(name)).unwrap();
         assert_same_box(name, data_box(&text), cell);
         assert_same_atoms(name, &read_lammps_data(&text).unwrap(), atoms, 8.06);
+    }
+    // grainflow reads the dump LAMMPS writes (`kind = "lammps_dump"`): the state of the
+    // data file it was given, radius and spin included.
+    let lmp_dump = std::fs::read_to_string(dir.path().join("lmp.dump")).unwrap();
+    let read = read_lammps_dump(&lmp_dump, None).unwrap();
+    let data = read_lammps_data(&written).unwrap();
+    assert_eq!(read.len(), data.len());
+    for (got, want) in read.iter().zip(&data) {
+        assert_eq!((got.id, got.atom_type), (want.id, want.atom_type));
+        assert_eq!(got.diameter, want.diameter, "atom {}", want.id);
+        for (g, w) in [
+            (got.pos, want.pos),
+            (got.vel, want.vel),
+            (got.omega, want.omega),
+        ] {
+            assert!(
+                (g - w).abs().max_element() <= 1e-12 * 8.06,
+                "atom {}: {g} read, {w} written",
+                want.id
+            );
+        }
     }
 }

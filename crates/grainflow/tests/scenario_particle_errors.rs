@@ -72,6 +72,14 @@ fn good(kind: &str) -> Vec<(&'static str, String)> {
             ("fixed", v("false")),
             ("allow_overlaps", v("false")),
         ],
+        "lammps_dump" => vec![
+            ("kind", v(r#""lammps_dump""#)),
+            ("file", v(r#""good.dump""#)),
+            ("types", v(r#"["g"]"#)),
+            ("timestep", v("0")),
+            ("fixed", v("false")),
+            ("allow_overlaps", v("false")),
+        ],
         "csv" => vec![
             ("kind", v(r#""csv""#)),
             ("file", v(r#""good.csv""#)),
@@ -100,20 +108,30 @@ fn set(kind: &str, key: &str, value: Option<&str>) -> String {
     format!("[[particles]]\n{}\n", body.join("\n"))
 }
 
+/// The files the good file sets read: one sphere at (10, 10, 10) in each.
+fn write_good_files(dir: &std::path::Path) {
+    let files = [
+        (
+            "good.data",
+            "LAMMPS data\n\n1 atoms\n1 atom types\n\n0 20 xlo xhi\n0 20 ylo yhi\n0 20 zlo zhi\n\n\
+             Atoms # sphere\n\n1 1 1.0 1.9 10 10 10\n",
+        ),
+        ("good.csv", "x,y,z,diameter\n10,10,10,1.0\n"),
+        (
+            "good.dump",
+            "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n\
+             0 20\n0 20\n0 20\nITEM: ATOMS id type x y z radius\n1 1 10 10 10 0.5\n",
+        ),
+    ];
+    for (name, text) in files {
+        std::fs::write(dir.join(name), text).unwrap();
+    }
+}
+
 /// The error of the scenario BASE + `sets`, read from a directory holding the data files.
 fn error(sets: &[String]) -> String {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(
-        dir.path().join("good.data"),
-        "LAMMPS data\n\n1 atoms\n1 atom types\n\n0 20 xlo xhi\n0 20 ylo yhi\n0 20 zlo zhi\n\n\
-         Atoms # sphere\n\n1 1 1.0 1.9 10 10 10\n",
-    )
-    .unwrap();
-    std::fs::write(
-        dir.path().join("good.csv"),
-        "x,y,z,diameter\n10,10,10,1.0\n",
-    )
-    .unwrap();
+    write_good_files(dir.path());
     let text = format!("{BASE}{}", sets.concat());
     let path = dir.path().join("case.toml");
     match Scenario::parse(&text, &path).and_then(|s| s.build()) {
@@ -151,19 +169,16 @@ fn check(kind: &str, cases: &[(&str, Option<&str>, &str, &str)]) {
 
 #[test]
 fn good_sets_of_every_kind_are_accepted() {
-    for kind in ["lattice", "random", "list", "lammps_data", "csv"] {
+    for kind in [
+        "lattice",
+        "random",
+        "list",
+        "lammps_data",
+        "lammps_dump",
+        "csv",
+    ] {
         let dir = tempfile::tempdir().unwrap();
-        std::fs::write(
-            dir.path().join("good.data"),
-            "LAMMPS data\n\n1 atoms\n1 atom types\n\n0 20 xlo xhi\n0 20 ylo yhi\n0 20 zlo zhi\n\n\
-             Atoms # sphere\n\n1 1 1.0 1.9 10 10 10\n",
-        )
-        .unwrap();
-        std::fs::write(
-            dir.path().join("good.csv"),
-            "x,y,z,diameter\n10,10,10,1.0\n",
-        )
-        .unwrap();
+        write_good_files(dir.path());
         let text = format!(
             "{BASE}{}{}",
             set(kind, "kind", None).replace(
@@ -304,6 +319,22 @@ fn file_set_errors_name_the_set_and_key() {
             ),
             ("extra", Some("1"), ".extra", "unknown field `extra`"),
             ("file", None, "", "missing field `file`"),
+        ],
+    );
+    check(
+        "lammps_dump",
+        &[
+            ("file", Some(r#""missing.dump""#), ".file", "cannot be read"),
+            (
+                "types",
+                Some(r#"["nope"]"#),
+                ".types[0]",
+                "unknown material",
+            ),
+            ("types", Some("[]"), ".types", "name the material"),
+            ("timestep", Some("5"), ".file", "no frame of time step 5"),
+            ("timestep", Some("-1"), ".timestep", "invalid value"),
+            ("extra", Some("1"), ".extra", "unknown field `extra`"),
         ],
     );
     check(

@@ -26,6 +26,7 @@ mod checkpoint_layout;
 pub mod contact_dump;
 pub mod csv_particles;
 pub mod dump;
+pub mod dump_reader;
 pub mod lammps_data;
 mod naming;
 pub(crate) mod number;

@@ -16,8 +16,8 @@ use super::grid::OverlapGrid;
 use super::insert::{insert_random, InsertFailure, TRIES_PER_SPHERE};
 use super::lattice::Lattice;
 use super::schema::{
-    CsvSet, EngineKind, LammpsDataSet, LatticeSet, ListSet, ParticleSetSpec, RandomSet, Region,
-    ScenarioSpec,
+    CsvSet, EngineKind, LammpsDataSet, LammpsDumpSet, LatticeSet, ListSet, ParticleSetSpec,
+    RandomSet, Region, ScenarioSpec,
 };
 use super::settings::{OutputSettings, RunSettings};
 use super::validate::vector;
@@ -223,6 +223,18 @@ fn resolve<'a>(
         }) => {
             refuse_overlaps = !allow_overlaps;
             let spheres = given::from_lammps_data(&key, base, file, types, materials)?;
+            let origin = Origin::File(file.clone());
+            (0, Placement::Given(spheres, origin), None, *fixed)
+        }
+        ParticleSetSpec::LammpsDump(LammpsDumpSet {
+            file,
+            types,
+            timestep,
+            fixed,
+            allow_overlaps,
+        }) => {
+            refuse_overlaps = !allow_overlaps;
+            let spheres = given::from_lammps_dump(&key, base, file, types, *timestep, materials)?;
             let origin = Origin::File(file.clone());
             (0, Placement::Given(spheres, origin), None, *fixed)
         }

@@ -1,7 +1,7 @@
 //! Spheres given one by one: a `kind = "list"` set, or a file read by a
-//! `kind = "lammps_data"` or `kind = "csv"` set.
+//! `kind = "lammps_data"`, `kind = "lammps_dump"` or `kind = "csv"` set.
 //!
-//! All three become a list of [`GivenSphere`]s, placed by one rule: each centre must lie in
+//! All four become a list of [`GivenSphere`]s, placed by one rule: each centre must lie in
 //! the box and its sphere between the walls, and must not overlap a sphere placed before it
 //! (of this set or an earlier one), as for every other set. A file's sphere may lie up to
 //! one period outside the box along a periodic axis (a sheared `final.data` holds the
@@ -18,6 +18,7 @@ use super::schema::SphereSpec;
 use super::validate::vector;
 use crate::error::{check_range, InvalidParameter, Range};
 use crate::io::csv_particles::read_csv_particles;
+use crate::io::dump_reader::read_lammps_dump;
 use crate::io::lammps_data::{read_lammps_data, FileError};
 use crate::material::Material;
 
@@ -160,6 +161,65 @@ fn not_empty(set: &str, file: &str, n: usize) -> Result<(), InvalidParameter> {
     }
 }
 
+/// The materials of a LAMMPS file's atom types, from the set's `types` (type t is
+/// `types[t − 1]`).
+struct AtomTypes<'a> {
+    names: &'a [String],
+    materials: Vec<u16>,
+}
+
+impl<'a> AtomTypes<'a> {
+    fn of(
+        set: &str,
+        types: &'a [String],
+        materials: &[Material],
+    ) -> Result<Self, InvalidParameter> {
+        if types.is_empty() {
+            return Err(InvalidParameter::new(
+                format!("{set}.types"),
+                "[]",
+                "name the material of each atom type: types = [\"type 1's material\", …]",
+            ));
+        }
+        let materials = types
+            .iter()
+            .enumerate()
+            .map(|(k, name)| material_index(materials, &format!("{set}.types[{k}]"), name))
+            .collect::<Result<Vec<u16>, _>>()?;
+        Ok(Self {
+            names: types,
+            materials,
+        })
+    }
+
+    /// The material of atom type `atom_type`, of the atom on line `line`.
+    fn material(
+        &self,
+        origin: &Origin,
+        set: &str,
+        line: usize,
+        atom_type: u64,
+    ) -> Result<u16, InvalidParameter> {
+        usize::try_from(atom_type)
+            .ok()
+            .and_then(|t| t.checked_sub(1))
+            .and_then(|t| self.materials.get(t))
+            .copied()
+            .ok_or_else(|| {
+                origin.error(
+                    set,
+                    line,
+                    "type",
+                    format!("atom type {atom_type}"),
+                    format!(
+                        "unknown type: `types` names the materials of types 1 to {}",
+                        self.names.len()
+                    ),
+                )
+            })
+    }
+}
+
 /// The spheres of a `kind = "lammps_data"` set, atom type t taking material `types[t − 1]`.
 pub(super) fn from_lammps_data(
     set: &str,
@@ -168,41 +228,14 @@ pub(super) fn from_lammps_data(
     types: &[String],
     materials: &[Material],
 ) -> Result<Vec<GivenSphere>, InvalidParameter> {
-    if types.is_empty() {
-        return Err(InvalidParameter::new(
-            format!("{set}.types"),
-            "[]",
-            "name the material of each atom type: types = [\"type 1's material\", …]",
-        ));
-    }
-    let type_materials = types
-        .iter()
-        .enumerate()
-        .map(|(k, name)| material_index(materials, &format!("{set}.types[{k}]"), name))
-        .collect::<Result<Vec<u16>, _>>()?;
+    let atom_types = AtomTypes::of(set, types, materials)?;
     let atoms = read_lammps_data(&read(set, base, file)?).map_err(|e| file_error(set, file, e))?;
     not_empty(set, file, atoms.len())?;
     let origin = Origin::File(file.to_string());
     atoms
         .iter()
         .map(|a| {
-            let material = usize::try_from(a.atom_type)
-                .ok()
-                .and_then(|t| t.checked_sub(1))
-                .and_then(|t| type_materials.get(t))
-                .copied()
-                .ok_or_else(|| {
-                    origin.error(
-                        set,
-                        a.line,
-                        "type",
-                        format!("atom type {}", a.atom_type),
-                        format!(
-                            "unknown type: `types` names the materials of types 1 to {}",
-                            types.len()
-                        ),
-                    )
-                })?;
+            let material = atom_types.material(&origin, set, a.line, a.atom_type)?;
             let m = &materials[usize::from(material)];
             if (a.density - m.density).abs() > DENSITY_TOLERANCE * m.density {
                 return Err(origin.error(
@@ -224,6 +257,36 @@ pub(super) fn from_lammps_data(
                 omega: a.omega,
                 radius: check_diameter(&origin, set, a.line, a.diameter)?,
                 material,
+            })
+        })
+        .collect()
+}
+
+/// The spheres of a `kind = "lammps_dump"` set: the frame of time step `step` (the last
+/// frame when `None`), atom type t taking material `types[t − 1]` and its density.
+pub(super) fn from_lammps_dump(
+    set: &str,
+    base: &Path,
+    file: &str,
+    types: &[String],
+    step: Option<u64>,
+    materials: &[Material],
+) -> Result<Vec<GivenSphere>, InvalidParameter> {
+    let atom_types = AtomTypes::of(set, types, materials)?;
+    let atoms =
+        read_lammps_dump(&read(set, base, file)?, step).map_err(|e| file_error(set, file, e))?;
+    not_empty(set, file, atoms.len())?;
+    let origin = Origin::File(file.to_string());
+    atoms
+        .iter()
+        .map(|a| {
+            Ok(GivenSphere {
+                at: a.line,
+                pos: a.pos,
+                vel: a.vel,
+                omega: a.omega,
+                radius: check_diameter(&origin, set, a.line, a.diameter)?,
+                material: atom_types.material(&origin, set, a.line, a.atom_type)?,
             })
         })
         .collect()

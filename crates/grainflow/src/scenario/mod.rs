@@ -60,10 +60,10 @@ pub(crate) use grid::OverlapGrid;
 pub use insert::TRIES_PER_SPHERE;
 pub use lattice::Lattice;
 pub use schema::{
-    CsvSet, CylinderRegion, DomainSpec, EngineKind, InteractionSpec, LammpsDataSet, LatticeKind,
-    LatticeSet, ListSet, OutputSpec, ParticleSetSpec, RandomSet, Region, RunSpec, ScenarioSpec,
-    ShearSpec, SinkSpec, SnapshotFormat, SourceSpec, SphereSpec, TimestepSpec, UntilSteadySpec,
-    WallKind, WallSpec,
+    CsvSet, CylinderRegion, DomainSpec, EngineKind, InteractionSpec, LammpsDataSet, LammpsDumpSet,
+    LatticeKind, LatticeSet, ListSet, OutputSpec, ParticleSetSpec, RandomSet, Region, RunSpec,
+    ScenarioSpec, ShearSpec, SinkSpec, SnapshotFormat, SourceSpec, SphereSpec, TimestepSpec,
+    UntilSteadySpec, WallKind, WallSpec,
 };
 pub use settings::{Interval, OutputSettings, RunLength, RunSettings};
 pub use timestep::{impact_speed, shortest_contact_time, MIN_SPEED_PER_STEP, STEPS_PER_CONTACT};

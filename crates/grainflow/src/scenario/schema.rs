@@ -269,6 +269,9 @@ pub enum ParticleSetSpec {
     /// Spheres read from a LAMMPS data file of `atom_style sphere` (`io::lammps_data`);
     /// velocities are taken as they are, without the shear's streaming profile.
     LammpsData(LammpsDataSet),
+    /// Spheres read from a frame of a LAMMPS dump (`io::dump_reader`); velocities are
+    /// taken as they are.
+    LammpsDump(LammpsDumpSet),
     /// Spheres read from a CSV table (`io::csv_particles`); velocities are taken as
     /// they are, without the shear's streaming profile.
     Csv(CsvSet),
@@ -348,6 +351,25 @@ pub struct LammpsDataSet {
     pub allow_overlaps: bool,
 }
 
+/// Spheres read from one frame of a LAMMPS text dump (`io::dump_reader`); velocities are
+/// taken as they are, without the shear's streaming profile (`kind = "lammps_dump"`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LammpsDumpSet {
+    /// The dump file, relative to the scenario file.
+    pub file: String,
+    /// Material names of the atom types: type 1 is `types[0]`, and so on.
+    pub types: Vec<String>,
+    /// The time step of the frame to read; the file's last frame when absent.
+    pub timestep: Option<u64>,
+    /// Frozen spheres (soft engine only): glued where given, of infinite mass.
+    #[serde(default)]
+    pub fixed: bool,
+    /// Accept spheres that overlap (a soft run's state, whose contacts overlap).
+    #[serde(default)]
+    pub allow_overlaps: bool,
+}
+
 /// Spheres read from a CSV table (`io::csv_particles`); velocities are taken as
 /// they are, without the shear's streaming profile (`kind = "csv"`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -385,12 +407,20 @@ impl<'de> Deserialize<'de> for ParticleSetSpec {
             "random" => set(rest, ParticleSetSpec::Random),
             "list" => set(rest, ParticleSetSpec::List),
             "lammps_data" => set(rest, ParticleSetSpec::LammpsData),
+            "lammps_dump" => set(rest, ParticleSetSpec::LammpsDump),
             "csv" => set(rest, ParticleSetSpec::Csv),
             other => Err(D::Error::custom(format!(
                 "in `kind`: {}",
                 D::Error::unknown_variant(
                     other,
-                    &["lattice", "random", "list", "lammps_data", "csv"]
+                    &[
+                        "lattice",
+                        "random",
+                        "list",
+                        "lammps_data",
+                        "lammps_dump",
+                        "csv"
+                    ]
                 )
             ))),
         }
