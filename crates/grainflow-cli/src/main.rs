@@ -82,6 +82,11 @@ enum Command {
     #[command(after_help = "Examples:\n  grainflow new settling-bed\n  \
                             grainflow new hard-gas gas.toml && grainflow run gas.toml -o gas")]
     New(new::NewArgs),
+    /// Print the JSON Schema of the scenario format (for editors; docs/scenario.schema.json).
+    #[command(after_help = "Example:\n  grainflow schema > scenario.schema.json   \
+                            # then '#:schema ./scenario.schema.json' as a scenario's first line \
+                            (Taplo, Even Better TOML)")]
+    Schema,
     /// Print a shell completion script.
     #[command(
         after_help = "Examples:\n  grainflow completions bash > ~/.local/share/bash-completion/completions/grainflow\n  \
@@ -141,6 +146,13 @@ fn main() -> ExitCode {
         Command::Collide(args) => collide::run(args).map(|()| ExitCode::SUCCESS),
         Command::Sweep(args) => sweep::run(args),
         Command::New(args) => Ok(new::run(args)),
+        Command::Schema => {
+            print!(
+                "{}",
+                grainflow::scenario::json_schema::scenario_json_schema_text()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Completions { shell } => {
             clap_complete::generate(
                 *shell,

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 /// A material of spheres or walls.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Material {
     /// Name used by particle sets, walls and interactions.

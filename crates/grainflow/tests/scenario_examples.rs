@@ -1,5 +1,6 @@
 //! Every shipped scenario parses and builds; gas-32k is the case of docs/benchmarks.md §3 exactly.
 
+use grainflow::scenario::json_schema::{scenario_json_schema, scenario_json_schema_text};
 use grainflow::scenario::{
     EngineKind, Interval, RunLength, Scenario, DEFAULT_SCENARIO, DEFAULT_SCENARIO_NAME,
 };
@@ -42,6 +43,62 @@ fn every_example_parses_and_builds() {
             .unwrap_or_else(|e| panic!("{e}"));
         assert!(!built.particles.is_empty(), "{}", file.display());
     }
+}
+
+/// A scenario file's TOML as the JSON value an editor's schema check sees.
+fn as_json(path: &Path) -> serde_json::Value {
+    toml::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn every_example_satisfies_the_json_schema_and_a_misspelt_key_does_not() {
+    let validator = jsonschema::validator_for(&scenario_json_schema()).unwrap();
+    let mut files = Vec::new();
+    toml_files(&examples(), &mut files);
+    for file in &files {
+        let errors: Vec<String> = validator
+            .iter_errors(&as_json(file))
+            .map(|e| format!("{e} at {}", e.instance_path))
+            .collect();
+        assert!(errors.is_empty(), "{}: {errors:?}", file.display());
+    }
+    // What the reader refuses, the schema refuses too: an unknown key, a wrong type, an
+    // unknown particle kind, a set missing a required key.
+    let good = as_json(&examples().join("simple-shear.toml"));
+    type Edit = fn(&mut serde_json::Value);
+    let edits: [(&str, Edit); 4] = [
+        ("unknown key", |v| v["run"]["tiemstep"] = 1e-4.into()),
+        ("wrong type", |v| v["run"]["seed"] = "one".into()),
+        ("unknown kind", |v| {
+            v["particles"][0]["kind"] = "cloud".into()
+        }),
+        ("missing key", |v| {
+            v["particles"][0]
+                .as_object_mut()
+                .unwrap()
+                .remove("diameter");
+        }),
+    ];
+    for (what, edit) in edits {
+        let mut bad = good.clone();
+        edit(&mut bad);
+        assert!(!validator.is_valid(&bad), "{what} passed the schema");
+        assert!(
+            Scenario::parse(&toml::to_string(&bad).unwrap(), Path::new("bad.toml")).is_err(),
+            "{what} passed the reader"
+        );
+    }
+}
+
+#[test]
+fn the_repository_copy_of_the_json_schema_is_the_generated_one() {
+    let committed =
+        std::fs::read_to_string(examples().join("../docs/scenario.schema.json")).unwrap();
+    assert!(
+        committed == scenario_json_schema_text(),
+        "docs/scenario.schema.json is stale: regenerate it with \
+         `cargo run -p grainflow-cli -- schema > docs/scenario.schema.json`"
+    );
 }
 
 #[test]

@@ -28,7 +28,7 @@ use crate::material::{effective_modulus, effective_shear_modulus, Material};
 use serde::{Deserialize, Serialize};
 
 /// A normal model and its parameters, as written in a scenario.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
 pub enum NormalSpec {
     /// Linear spring–dashpot (25.12). Give `restitution` (0 < e ≤ 1) or `damping` (D ≥ 0).
@@ -94,7 +94,7 @@ fn one_third() -> f64 {
 }
 
 /// A tangential model and its parameters, as written in a scenario.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
 pub enum TangentialSpec {
     /// Smooth spheres.
@@ -131,7 +131,7 @@ pub enum TangentialSpec {
 }
 
 /// A complete contact-law specification for one pair of materials.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ContactSpec {
     /// Normal part.

@@ -30,7 +30,9 @@ use crate::contact::PairTable;
 use crate::error::{check_range, InvalidParameter, Range};
 
 /// Which collision operator the `[hard]` table selects (chapter §25.5).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum OperatorKind {
     /// Smooth inelastic spheres: restitution only, β = −1.
@@ -43,7 +45,9 @@ pub enum OperatorKind {
 }
 
 /// How the engine keeps inelastic collapse (§25.2) from stalling it.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum CollapseKind {
     /// Luding–McNamara TC model: a collision of a sphere that already collided less than
@@ -57,7 +61,7 @@ pub enum CollapseKind {
 }
 
 /// Settings of the event-driven engine: the `[hard]` table.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct HardConfig {
     /// Collision operator.
@@ -245,7 +249,7 @@ impl HardConfig {
 /// One `[[hard.pairs]]` entry: the collision operator of one pair of materials. Each key
 /// left out takes the `[hard]` value; `beta0` and `beta0_table` count as one key (giving
 /// either replaces both).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PairOperatorSpec {
     /// The two material names (a sphere material and a sphere or wall material).

@@ -18,7 +18,7 @@ use std::fmt;
 const LOGNORMAL_TRIES: usize = 10_000;
 
 /// A diameter distribution, as written.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "distribution", rename_all = "snake_case", deny_unknown_fields)]
 pub enum DiameterDistribution {
     /// Uniform in [min, max].
@@ -50,7 +50,7 @@ pub enum DiameterDistribution {
 }
 
 /// A diameter: one number for all spheres, or a distribution.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 #[serde(untagged)]
 pub enum DiameterSpec {
     /// Every sphere has this diameter.

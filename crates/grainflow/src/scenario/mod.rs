@@ -45,6 +45,7 @@ mod flows;
 mod given;
 mod grid;
 mod insert;
+pub mod json_schema;
 mod lattice;
 mod laws;
 mod schema;

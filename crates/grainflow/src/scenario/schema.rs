@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// A whole scenario file.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioSpec {
     /// `[run]`: engine, time step, length, seed.
@@ -47,7 +47,7 @@ pub struct ScenarioSpec {
 }
 
 /// The engine that advances the scenario.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum EngineKind {
     /// Time-driven soft-sphere DEM.
@@ -65,7 +65,7 @@ impl EngineKind {
 }
 
 /// `[run]`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RunSpec {
     /// Which engine runs the scenario.
@@ -91,7 +91,7 @@ pub struct RunSpec {
 }
 
 /// `[run] timestep`: a fixed step, or a name (only `"auto"` is valid, checked when built).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(untagged)]
 pub enum TimestepSpec {
     /// A fixed time step.
@@ -101,7 +101,7 @@ pub enum TimestepSpec {
 }
 
 /// `[run] until_steady`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct UntilSteadySpec {
     /// Simulated time the steady part must span before the run stops (> 0).
@@ -110,7 +110,7 @@ pub struct UntilSteadySpec {
 
 /// `[output]`. Each output has a `…_every` (steps) and a `…_interval` (time) key; give at
 /// most one of the two.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSpec {
     /// Thermo line every so many steps (0 = off).
@@ -140,7 +140,7 @@ pub struct OutputSpec {
 
 /// `[output.profile]`: slabs along `axis`, a frame every `every` steps or `interval` of
 /// time (default: with each thermo row), averaged into `profile.csv` at the end.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ProfileSpec {
     /// "x", "y" or "z".
@@ -154,7 +154,7 @@ pub struct ProfileSpec {
 }
 
 /// An axis of the box.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum ProfileAxis {
     /// x.
@@ -166,7 +166,7 @@ pub enum ProfileAxis {
 }
 
 /// A snapshot file format.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum SnapshotFormat {
     /// VTK XML poly data (`.vtp` with a `.pvd` series), for ParaView.
@@ -181,18 +181,21 @@ pub enum SnapshotFormat {
 }
 
 /// `[domain]`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DomainSpec {
     /// Lower corner of the box.
+    #[schemars(with = "[f64; 3]")]
     pub lo: DVec3,
     /// Upper corner of the box.
+    #[schemars(with = "[f64; 3]")]
     pub hi: DVec3,
     /// Which axes wrap around; the others are closed by plane walls.
     #[serde(default)]
     pub periodic: [bool; 3],
     /// Gravitational acceleration.
     #[serde(default)]
+    #[schemars(with = "[f64; 3]")]
     pub gravity: DVec3,
     /// Material of the walls (required when an axis is closed).
     pub wall_material: Option<String>,
@@ -201,7 +204,7 @@ pub struct DomainSpec {
 }
 
 /// `[domain.shear]`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ShearSpec {
     /// Shear rate γ̇ (flow along x, gradient along y).
@@ -209,7 +212,7 @@ pub struct ShearSpec {
 }
 
 /// One `[[interactions]]` entry: a contact law for one pair, or the default.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct InteractionSpec {
     /// The pair of material names; absent for the default of every pair not listed.
@@ -232,17 +235,19 @@ impl InteractionSpec {
 }
 
 /// An axis-aligned box `lo ≤ x ≤ hi`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Region {
     /// Lower corner.
+    #[schemars(with = "[f64; 3]")]
     pub lo: DVec3,
     /// Upper corner.
+    #[schemars(with = "[f64; 3]")]
     pub hi: DVec3,
 }
 
 /// A lattice type.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum LatticeKind {
     /// Simple cubic, one sphere per cell.
@@ -257,7 +262,7 @@ pub enum LatticeKind {
 /// Read through [`ParticleSetSpec::deserialize`] rather than serde's internally tagged
 /// form, which buffers the table and so loses the key path of an error inside it: a
 /// wrong type at `particles[1].spheres[0].pos` is reported there, not at `particles[1]`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum ParticleSetSpec {
     /// Spheres of one diameter on a lattice filling a region.
@@ -278,7 +283,7 @@ pub enum ParticleSetSpec {
 }
 
 /// Spheres of one diameter on a lattice filling a region (`kind = "lattice"`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LatticeSet {
     /// Lattice type.
@@ -302,7 +307,7 @@ pub struct LatticeSet {
 }
 
 /// Spheres at random, non-overlapping positions in a region (`kind = "random"`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RandomSet {
     /// Number of spheres.
@@ -322,7 +327,7 @@ pub struct RandomSet {
 }
 
 /// Spheres given one by one (`kind = "list"`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ListSet {
     /// Material name.
@@ -336,7 +341,7 @@ pub struct ListSet {
 
 /// Spheres read from a LAMMPS data file of `atom_style sphere` (`io::lammps_data`);
 /// velocities are taken as they are, without the shear's streaming profile (`kind = "lammps_data"`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LammpsDataSet {
     /// The data file, relative to the scenario file.
@@ -353,7 +358,7 @@ pub struct LammpsDataSet {
 
 /// Spheres read from one frame of a LAMMPS text dump (`io::dump_reader`); velocities are
 /// taken as they are, without the shear's streaming profile (`kind = "lammps_dump"`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LammpsDumpSet {
     /// The dump file, relative to the scenario file.
@@ -372,7 +377,7 @@ pub struct LammpsDumpSet {
 
 /// Spheres read from a CSV table (`io::csv_particles`); velocities are taken as
 /// they are, without the shear's streaming profile (`kind = "csv"`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CsvSet {
     /// The CSV file, relative to the scenario file.
@@ -448,23 +453,26 @@ fn set<T: serde::de::DeserializeOwned, E: serde::de::Error>(
 }
 
 /// One sphere of a `kind = "list"` set.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SphereSpec {
     /// Centre.
+    #[schemars(with = "[f64; 3]")]
     pub pos: DVec3,
     /// Velocity (default: zero).
     #[serde(default)]
+    #[schemars(with = "[f64; 3]")]
     pub vel: DVec3,
     /// Angular velocity (default: zero).
     #[serde(default)]
+    #[schemars(with = "[f64; 3]")]
     pub omega: DVec3,
     /// Diameter.
     pub diameter: f64,
 }
 
 /// A wall type of `[[walls]]`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum WallKind {
     /// An infinite plane: `point`, `normal`.
@@ -481,7 +489,7 @@ pub enum WallKind {
 
 /// One `[[walls]]` entry. The geometry keys a type takes are listed at [`WallKind`]; the
 /// others must be absent (checked when built).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct WallSpec {
     /// Wall type.
@@ -492,16 +500,21 @@ pub struct WallSpec {
     /// Material name.
     pub material: String,
     /// A point of the plane, or of the cylinder's or cone's axis.
+    #[schemars(with = "Option<[f64; 3]>")]
     pub point: Option<DVec3>,
     /// Normal of a plane (pointing to the spheres' side) or rectangle.
+    #[schemars(with = "Option<[f64; 3]>")]
     pub normal: Option<DVec3>,
     /// Centre of a rectangle.
+    #[schemars(with = "Option<[f64; 3]>")]
     pub centre: Option<DVec3>,
     /// In-plane direction of a rectangle's first pair of edges.
+    #[schemars(with = "Option<[f64; 3]>")]
     pub edge: Option<DVec3>,
     /// Half-lengths of a rectangle along `edge` and along `normal × edge`.
     pub half_lengths: Option<[f64; 2]>,
     /// Axis direction of a cylinder or cone.
+    #[schemars(with = "Option<[f64; 3]>")]
     pub axis: Option<DVec3>,
     /// Radius of a cylinder.
     pub radius: Option<f64>,
@@ -517,26 +530,32 @@ pub struct WallSpec {
     /// Mesh: factor on the file's coordinates (default 1), applied before `translate`.
     pub scale: Option<f64>,
     /// Mesh: shift added to the scaled coordinates (default none).
+    #[schemars(with = "Option<[f64; 3]>")]
     pub translate: Option<DVec3>,
     /// Translational velocity of the wall (default at rest).
     #[serde(default)]
+    #[schemars(with = "[f64; 3]")]
     pub velocity: DVec3,
     /// Angular velocity of the wall (default none).
     #[serde(default)]
+    #[schemars(with = "[f64; 3]")]
     pub angular_velocity: DVec3,
     /// A point of the rotation axis, and the point the wall's torque is reported about
     /// (default: `point`, a rectangle's `centre`, or the centroid of a mesh's vertices).
+    #[schemars(with = "Option<[f64; 3]>")]
     pub pivot: Option<DVec3>,
 }
 
 /// A cylindrical region: the points within `radius` of the axis through `point` along
 /// `axis`, between the axial coordinates `extent` measured from `point`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CylinderRegion {
     /// A point of the axis.
+    #[schemars(with = "[f64; 3]")]
     pub point: DVec3,
     /// Axis direction (normalised when built).
+    #[schemars(with = "[f64; 3]")]
     pub axis: DVec3,
     /// Radius.
     pub radius: f64,
@@ -546,7 +565,7 @@ pub struct CylinderRegion {
 
 /// One `[[sources]]` entry: spheres inserted into a region at a rate. Give exactly one of
 /// `region` and `cylinder`, and exactly one of `rate` and `mass_rate`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SourceSpec {
     /// Prefix of the source's thermo columns (default `sourceK`, K its index here).
@@ -565,6 +584,7 @@ pub struct SourceSpec {
     pub material: String,
     /// Velocity of every inserted sphere (default at rest).
     #[serde(default)]
+    #[schemars(with = "[f64; 3]")]
     pub velocity: DVec3,
     /// Stop after inserting this many spheres (default: never).
     pub total: Option<u64>,
@@ -574,7 +594,7 @@ pub struct SourceSpec {
 
 /// One `[[sinks]]` entry: spheres whose centres lie in a region are removed. Give exactly
 /// one of `region` and `cylinder`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SinkSpec {
     /// Prefix of the sink's thermo columns (default `sinkK`, K its index here).

@@ -15,7 +15,7 @@ use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
 
 /// How the velocities of a set are drawn.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(tag = "distribution", rename_all = "snake_case", deny_unknown_fields)]
 pub enum VelocitySpec {
     /// All spheres at rest (the default).
@@ -33,6 +33,7 @@ pub enum VelocitySpec {
     /// The same velocity for every sphere.
     Constant {
         /// The velocity.
+        #[schemars(with = "[f64; 3]")]
         value: DVec3,
     },
 }
