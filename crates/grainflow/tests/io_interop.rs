@@ -92,6 +92,19 @@ fn run(dir: &Path, text: &str) -> RunState {
     grainflow::io::checkpoint::load(&out.join(CHECKPOINT_FILE), 9).unwrap()
 }
 
+/// Every sphere of `p` is the sphere of `end` with its index, bit for bit.
+fn assert_same_spheres(p: &grainflow::Particles, end: &grainflow::Particles) {
+    assert_eq!(p.len(), end.len());
+    for i in 0..p.len() {
+        assert_eq!(p.pos[i].to_array(), end.pos[i].to_array(), "pos {i}");
+        assert_eq!(p.vel[i].to_array(), end.vel[i].to_array(), "vel {i}");
+        assert_eq!(p.omega[i].to_array(), end.omega[i].to_array(), "omega {i}");
+        assert_eq!(p.radius[i].to_bits(), end.radius[i].to_bits(), "radius {i}");
+        assert_eq!(p.mass[i].to_bits(), end.mass[i].to_bits(), "mass {i}");
+        assert_eq!(p.material[i], end.material[i], "material {i}");
+    }
+}
+
 const READ_BACK: &str = r#"
 [[particles]]
 kind = "lammps_data"
@@ -108,16 +121,7 @@ fn final_data_read_back_gives_the_final_state_bit_for_bit() {
     assert_eq!(moved, end.len(), "a state at rest would prove little");
     assert!(end.material.contains(&1), "both materials take part");
     let back = build_in(dir.path(), "second.toml", &gas(READ_BACK)).unwrap();
-    let p = &back.particles;
-    assert_eq!(p.len(), end.len());
-    for i in 0..p.len() {
-        assert_eq!(p.pos[i].to_array(), end.pos[i].to_array(), "pos {i}");
-        assert_eq!(p.vel[i].to_array(), end.vel[i].to_array(), "vel {i}");
-        assert_eq!(p.omega[i].to_array(), end.omega[i].to_array(), "omega {i}");
-        assert_eq!(p.radius[i].to_bits(), end.radius[i].to_bits(), "radius {i}");
-        assert_eq!(p.mass[i].to_bits(), end.mass[i].to_bits(), "mass {i}");
-        assert_eq!(p.material[i], end.material[i], "material {i}");
-    }
+    assert_same_spheres(&back.particles, end);
 }
 
 #[test]
@@ -136,16 +140,7 @@ file = "out/dump.000000300.lammpstrj"
 types = ["grain", "heavy"]
 "#;
     let back = build_in(dir.path(), "second.toml", &gas(last)).unwrap();
-    let p = &back.particles;
-    assert_eq!(p.len(), end.len());
-    for i in 0..p.len() {
-        assert_eq!(p.pos[i].to_array(), end.pos[i].to_array(), "pos {i}");
-        assert_eq!(p.vel[i].to_array(), end.vel[i].to_array(), "vel {i}");
-        assert_eq!(p.omega[i].to_array(), end.omega[i].to_array(), "omega {i}");
-        assert_eq!(p.radius[i].to_bits(), end.radius[i].to_bits(), "radius {i}");
-        assert_eq!(p.mass[i].to_bits(), end.mass[i].to_bits(), "mass {i}");
-        assert_eq!(p.material[i], end.material[i], "material {i}");
-    }
+    assert_same_spheres(&back.particles, end);
     // An earlier frame of a file holding several is chosen by its time step.
     let middle = last
         .replace("000000300", "000000150")

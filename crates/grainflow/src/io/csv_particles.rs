@@ -19,7 +19,8 @@
 use glam::DVec3;
 
 use crate::error::{check_size, MAX_SPHERES};
-use crate::io::lammps_data::{finite, FileError};
+use crate::io::columns::{size_column, Row};
+use crate::io::lammps_data::FileError;
 
 /// One sphere of a CSV file.
 #[derive(Clone, Debug, PartialEq)]
@@ -85,17 +86,9 @@ pub fn read_csv_particles(text: &str) -> Result<Vec<CsvSphere>, FileError> {
         })
     };
     let centre = [required("x")?, required("y")?, required("z")?];
-    let (size, size_scale) = match (column("diameter"), column("radius")) {
-        (Some(c), None) => (c, 1.0),
-        (None, Some(c)) => (c, 2.0),
-        (Some(_), Some(_)) => {
-            return Err(FileError::at(
-                header_line,
-                "columns \"diameter\" and \"radius\": give one of the two, not both",
-            ))
-        }
-        (None, None) => (required("diameter")?, 1.0),
-    };
+    let (size, size_scale) = size_column(&names, header_line, || {
+        "no column \"diameter\": the header needs x, y, z and diameter (or radius)".into()
+    })?;
     let optional = |names: [&str; 3]| names.map(column);
     let velocity = optional(["vx", "vy", "vz"]);
     let spin = optional(["wx", "wy", "wz"]);
@@ -116,22 +109,17 @@ pub fn read_csv_particles(text: &str) -> Result<Vec<CsvSphere>, FileError> {
                 ),
             ));
         }
-        let number = |c: usize| finite(line, names[c], fields[c]);
-        let vector = |columns: [Option<usize>; 3]| -> Result<DVec3, FileError> {
-            let mut v = DVec3::ZERO;
-            for (axis, c) in columns.iter().enumerate() {
-                if let Some(c) = *c {
-                    v[axis] = number(c)?;
-                }
-            }
-            Ok(v)
+        let row = Row {
+            line,
+            names: &names,
+            fields: &fields,
         };
         spheres.push(CsvSphere {
             line,
-            pos: vector(centre.map(Some))?,
-            diameter: size_scale * number(size)?,
-            vel: vector(velocity)?,
-            omega: vector(spin)?,
+            pos: row.vector(centre.map(Some))?,
+            diameter: size_scale * row.number(size)?,
+            vel: row.vector(velocity)?,
+            omega: row.vector(spin)?,
             material: material.map(|c| fields[c].to_string()),
         });
     }

@@ -22,7 +22,8 @@
 use glam::DVec3;
 
 use crate::error::{check_size, MAX_SPHERES};
-use crate::io::lammps_data::{finite, FileError};
+use crate::io::columns::{size_column, Row};
+use crate::io::lammps_data::FileError;
 
 /// One atom of the frame read.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -170,17 +171,11 @@ fn read_frame(lines: &[&str], at: usize) -> Result<Vec<DumpAtom>, FileError> {
         required(&["y", "yu"])?,
         required(&["z", "zu"])?,
     ];
-    let (size, size_scale) = match (column(&names, &["diameter"]), column(&names, &["radius"])) {
-        (Some(c), None) => (c, 1.0),
-        (None, Some(c)) => (c, 2.0),
-        (Some(_), Some(_)) => {
-            return Err(FileError::at(
-                header,
-                "columns \"diameter\" and \"radius\": give one of the two, not both",
-            ))
-        }
-        (None, None) => (required(&["radius"])?, 2.0),
-    };
+    let (size, size_scale) = size_column(&names, header, || {
+        "no column radius or diameter: a frame needs id, type, x y z (or xu yu zu) and radius \
+         (or diameter)"
+            .into()
+    })?;
     let optional = |axes: [&str; 3]| axes.map(|a| column(&names, &[a]));
     let velocity = optional(["vx", "vy", "vz"]);
     let spin = optional(["omegax", "omegay", "omegaz"]);
@@ -213,24 +208,19 @@ fn read_frame(lines: &[&str], at: usize) -> Result<Vec<DumpAtom>, FileError> {
                 )
             })
         };
-        let number = |c: usize| finite(line, names[c], fields[c]);
-        let vector = |columns: [Option<usize>; 3]| -> Result<DVec3, FileError> {
-            let mut v = DVec3::ZERO;
-            for (axis, c) in columns.iter().enumerate() {
-                if let Some(c) = *c {
-                    v[axis] = number(c)?;
-                }
-            }
-            Ok(v)
+        let row = Row {
+            line,
+            names: &names,
+            fields: &fields,
         };
         atoms.push(DumpAtom {
             line,
             id: integer(id)?,
             atom_type: integer(atom_type)?,
-            diameter: size_scale * number(size)?,
-            pos: vector(centre.map(Some))?,
-            vel: vector(velocity)?,
-            omega: vector(spin)?,
+            diameter: size_scale * row.number(size)?,
+            pos: row.vector(centre.map(Some))?,
+            vel: row.vector(velocity)?,
+            omega: row.vector(spin)?,
         });
     }
     atoms.sort_by_key(|a| a.id);

@@ -23,6 +23,7 @@ pub mod cell;
 pub mod checkpoint;
 #[cfg(test)]
 mod checkpoint_layout;
+pub(crate) mod columns;
 pub mod contact_dump;
 pub mod csv_particles;
 pub mod dump;
