@@ -34,6 +34,7 @@ pub fn owned(name: &str) -> bool {
             | "profile.csv"
             | "profile.png"
             | "profile.svg"
+            | "profile.vtu"
     ) || name == THERMO_COLUMNS_FILE
         || name == FINAL_DATA_FILE
         || (name.starts_with("snapshot.") && name.ends_with(".vtu"))

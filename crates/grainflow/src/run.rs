@@ -14,7 +14,8 @@
 //! `box.*.vtu`, the moving cell), `dump.*.lammpstrj` (OVITO), `contacts.*.lammpstrj` (the contact network),
 //! `final.data` (the state of the latest checkpoint — at the end, the final state — as a
 //! LAMMPS data file),
-//! `profile.csv` + `profile.png` + `profile.svg` with `[output.profile]` (its frames are kept in memory
+//! `profile.csv` + `profile.png` + `profile.svg` (along an axis) or `profile.vtu` (on a grid)
+//! with `[output.profile]` (its frames are kept in memory
 //! only: a resumed run averages the frames taken since it resumed).
 
 use crate::error::{Error, Result};
@@ -25,9 +26,10 @@ use crate::io::{checkpoint, contact_dump, dump, numbered_file_name, profile, sum
 use crate::material::Material;
 use crate::measure::network::contact_records;
 use crate::measure::per_sphere::SphereFields;
-use crate::measure::profile::{ProfileSeries, Slabs};
-use crate::scenario::{Built, OutputSettings, SnapshotFormat};
+use crate::measure::profile::{Grid, ProfileSeries};
+use crate::scenario::{Built, OutputSettings, ProfileCells, SnapshotFormat};
 use crate::simulation::{Simulation, Summary, Trigger};
+use crate::Domain;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -127,6 +129,14 @@ struct Outputs<'a> {
     thermo_written: Instant,
     thermo_columns_written: bool,
     checkpoint_written: Instant,
+}
+
+/// The cells of `[output.profile]` in `domain`.
+fn profile_grid(domain: &Domain, cells: ProfileCells) -> Grid {
+    match cells {
+        ProfileCells::Along { axis, bins } => Grid::along(domain, axis, bins),
+        ProfileCells::Grid(bins) => Grid::of(domain, bins),
+    }
 }
 
 impl Outputs<'_> {
@@ -294,7 +304,7 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
     };
     outputs.profiles = settings
         .profile
-        .map(|p| ProfileSeries::new(Slabs::of(state.simulation.domain(), p.axis, p.bins)));
+        .map(|p| ProfileSeries::new(profile_grid(state.simulation.domain(), p.cells)));
     // A resumed run that had already finished keeps the summary.json it finished with:
     // a summary taken now would count no contacts (forces are recomputed by a step) and
     // no throughput (no work in this session).
@@ -379,6 +389,9 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
         if let Some(series) = &outputs.profiles {
             profile::write_profile_csv(&out.join("profile.csv"), series)?;
             profile::write_profile_png(&out.join("profile.png"), series)?;
+            if series.grid.line.is_none() {
+                vtk::write_profile_vtu(&out.join("profile.vtu"), &series.averages())?;
+            }
         }
     }
     Ok(RunReport {

@@ -472,6 +472,59 @@ fn output_intervals_are_exclusive() {
 }
 
 #[test]
+fn a_profile_is_slabs_along_an_axis_or_a_grid_of_boxes() {
+    let profile = |table: &str| {
+        edit(
+            "[domain]",
+            &format!("[output.profile]\n{table}\n\n[domain]"),
+        )
+    };
+    let cases = [
+        (
+            "axis = \"z\"\nbins = 0",
+            "output.profile.bins",
+            "0",
+            "between 1 and",
+        ),
+        (
+            "axis = \"z\"",
+            "output.profile.bins",
+            "(missing)",
+            "number of slabs",
+        ),
+        (
+            "bins = 4",
+            "output.profile.axis",
+            "(missing)",
+            "grid = [nx, ny, nz]",
+        ),
+        (
+            "grid = [2, 0, 3]",
+            "output.profile.grid",
+            "[2, 0, 3]",
+            "each count ≥ 1",
+        ),
+        (
+            "grid = [1000, 1000, 1000]",
+            "output.profile.grid",
+            "[1000, 1000, 1000]",
+            "at most 100000 cells",
+        ),
+        (
+            "axis = \"x\"\ngrid = [2, 2, 2]",
+            "output.profile.grid",
+            "given with axis",
+            "not both",
+        ),
+    ];
+    for (table, key, value, words) in cases {
+        assert_invalid(&profile(table), key, value, words);
+    }
+    let ok = Scenario::parse(&profile("grid = [2, 2, 3]"), Path::new("ok.toml")).unwrap();
+    assert!(ok.build().is_ok());
+}
+
+#[test]
 fn until_steady_needs_a_positive_average_shorter_than_the_run_and_thermo_rows() {
     // steps = 100 of 1e-5: the run may last 1e-3 at most.
     let run = |average: &str| {

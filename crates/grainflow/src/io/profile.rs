@@ -1,7 +1,9 @@
-//! `profile.csv` and `profile.png`: the time-averaged coarse-grained profiles of
-//! [`crate::measure::profile`] (see docs/outputs.md).
+//! `profile.csv` with `profile.png` (along an axis) or `profile.vtu` (on a grid): the
+//! time-averaged coarse-grained profiles of [`crate::measure::profile`] (see
+//! docs/outputs.md).
 //!
-//! One row per slab: `position` (slab centre along the axis), then for each quantity its
+//! One row per cell: `position` (the slab centre along the axis) for a profile along an
+//! axis, `x,y,z` (the cell centre) for a grid, then for each quantity its
 //! mean and `*_error` (block-averaged standard error, empty when it cannot be estimated):
 //! `solid_fraction`, `u_x u_y u_z` (mean velocity), `temperature` (about the local mean),
 //! `p_xx … p_zz` (all nine entries of the pressure tensor of eq. 25.6, kinetic + contact,
@@ -17,9 +19,13 @@ use crate::measure::Estimate;
 
 const AXES: [&str; 3] = ["x", "y", "z"];
 
-/// The header of `profile.csv`.
-pub fn header() -> Vec<String> {
-    let mut cols = vec!["position".to_string()];
+/// The header of `profile.csv` for a profile along an axis (`line`) or on a grid.
+pub fn header(line: bool) -> Vec<String> {
+    let mut cols: Vec<String> = if line {
+        vec!["position".into()]
+    } else {
+        AXES.map(String::from).to_vec()
+    };
     let mut pair = |name: String| {
         cols.push(name.clone());
         cols.push(format!("{name}_error"));
@@ -50,10 +56,14 @@ fn number(x: f64) -> String {
 /// Writes the time averages of `series` as `profile.csv` at `path`, atomically.
 pub fn write_profile_csv(path: &Path, series: &ProfileSeries) -> Result<()> {
     let rows = series.averages();
+    let line = series.grid.line;
     write_atomic_with(path, |w| {
-        writeln!(w, "{}", header().join(","))?;
+        writeln!(w, "{}", header(line.is_some()).join(","))?;
         for r in &rows {
-            let mut cells = vec![number(r.centre)];
+            let mut cells = match line {
+                Some(axis) => vec![number(r.centre[axis])],
+                None => r.centre.to_array().map(number).to_vec(),
+            };
             let mut add = |e: &Estimate| {
                 cells.push(number(e.mean));
                 cells.push(number(e.stderr));
@@ -70,12 +80,17 @@ pub fn write_profile_csv(path: &Path, series: &ProfileSeries) -> Result<()> {
     })
 }
 
-/// Plots the solid fraction, the temperature and the diagonal stresses of `series`
-/// against position, each normalised by its largest magnitude so that one figure holds
-/// them (the values are in `profile.csv`), as a PNG at `path` and an SVG beside it.
+/// Plots the solid fraction, the temperature and the diagonal stresses of a profile
+/// along an axis against position, each normalised by its largest magnitude so that one
+/// figure holds them (the values are in `profile.csv`), as a PNG at `path` and an SVG
+/// beside it. A grid has no such figure (nothing is written): its `profile.vtu` is for
+/// ParaView.
 pub fn write_profile_png(path: &Path, series: &ProfileSeries) -> Result<()> {
+    let Some(line) = series.grid.line else {
+        return Ok(());
+    };
     let rows = series.averages();
-    let axis = AXES[series.slabs.axis];
+    let axis = AXES[line];
     let mut figure = Figure::new(
         "time-averaged profiles (each over its largest magnitude)",
         format!("{axis} of the slab centre [L]"),
@@ -94,7 +109,7 @@ pub fn write_profile_png(path: &Path, series: &ProfileSeries) -> Result<()> {
         let points = rows
             .iter()
             .zip(&values)
-            .map(|(r, e)| (r.centre, e.mean / scale))
+            .map(|(r, e)| (r.centre[line], e.mean / scale))
             .collect();
         let errors = values
             .iter()

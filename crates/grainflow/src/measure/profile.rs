@@ -1,20 +1,28 @@
-//! Coarse-grained profiles along one axis of the box (`[output.profile]`, `profile.csv`).
+//! Coarse-grained profiles along one axis of the box, or on a grid of cells
+//! (`[output.profile]`, `profile.csv`).
 //!
-//! The box is cut into `bins` slabs of equal width normal to `axis`. Each frame
-//! ([`ProfileFrame::measure`]) gives per slab, of volume V_b:
+//! The box is cut into equal slabs normal to each axis ([`Slabs`]; one slab where an axis
+//! is not split), and the cells of the [`Grid`] are their intersections: `bins` slabs
+//! along one axis for a profile, nx × ny × nz boxes for a grid. Each frame
+//! ([`ProfileFrame::measure`]) gives per cell, of volume V_b:
 //!
-//! - the solid fraction: every sphere's volume split exactly between the slabs it spans
-//!   (the spherical segment between two planes, π ∫ (R² − (s − s_i)²) ds);
-//! - the mean velocity u_b = Σ m v / Σ m over the spheres whose centre lies in the slab;
+//! - the solid fraction: every sphere's volume split between the cells it spans. Along
+//!   one split axis the split is exact (the spherical segment between two planes,
+//!   π ∫ (R² − (s − s_i)²) ds); with more, the volume in a cell is the product of the
+//!   sphere's fractions along each axis — exact for every sphere's total and for a sphere
+//!   that crosses planes of one axis only, an approximation for one that straddles an edge
+//!   of the grid (there a corner cell gets a product of segment fractions, not the true
+//!   sphere–box volume);
+//! - the mean velocity u_b = Σ m v / Σ m over the spheres whose centre lies in the cell;
 //! - the granular temperature about that local mean, T_b = Σ m |v − u_b|² / (3 Σ m)
-//!   (the fluctuation of measure::MeanFlow, but about the slab's own mean);
-//! - the pressure tensor of eq. 25.6 (docs/conventions.md §3) restricted to the slab:
+//!   (the fluctuation of measure::MeanFlow, but about the cell's own mean);
+//! - the pressure tensor of eq. 25.6 (docs/conventions.md §3) restricted to the cell:
 //!   kinetic (1/V_b) Σ m c ⊗ c with c = v − u_b over the spheres centred in it, and
-//!   contact (1/V_b) Σ f_b r_ab ⊗ F_b←a, each contact's dyad split between the slabs its
+//!   contact (1/V_b) Σ f_b r_ab ⊗ F_b←a, each contact's dyad split between the cells its
 //!   branch vector crosses in proportion to the length of the branch in each (the
-//!   Irving–Kirkwood line split). A branch lying in one plane normal to the axis goes
-//!   wholly to its slab. Summed over the slabs, V_b-weighted, the contact part is the
-//!   box's contact part exactly.
+//!   Irving–Kirkwood line split, exact on any grid). A branch lying in a cell face goes
+//!   wholly to one of the cells beside it. Summed over the cells, V_b-weighted, the
+//!   contact part is the box's contact part exactly.
 //!
 //! Along a periodic axis slabs and branches wrap; along a walled axis a sphere or branch
 //! beyond the box is clipped to the end slabs. Frames are averaged over time
@@ -109,6 +117,135 @@ impl Slabs {
     }
 }
 
+/// The cells of a profile: the slabs along x, y and z crossed, cell (i, j, k) at index
+/// (i n_y + j) n_z + k.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Grid {
+    /// The slabs along each axis (one where the axis is not split).
+    pub slabs: [Slabs; 3],
+    /// For a profile along one axis, that axis (its outputs are laid out by position
+    /// along it); `None` for a grid.
+    pub line: Option<usize>,
+}
+
+impl Grid {
+    /// A profile of `bins` slabs of `domain` along `axis`.
+    pub fn along(domain: &Domain, axis: usize, bins: usize) -> Self {
+        let mut counts = [1; 3];
+        counts[axis] = bins;
+        Grid {
+            line: Some(axis),
+            ..Self::of(domain, counts)
+        }
+    }
+
+    /// A grid of `bins[0] × bins[1] × bins[2]` cells of `domain`.
+    pub fn of(domain: &Domain, bins: [usize; 3]) -> Self {
+        Grid {
+            slabs: [0, 1, 2].map(|a| Slabs::of(domain, a, bins[a])),
+            line: None,
+        }
+    }
+
+    /// Number of cells.
+    pub fn len(&self) -> usize {
+        self.slabs.iter().map(|s| s.bins).product()
+    }
+
+    /// Whether the grid has no cell (never: every axis has at least one slab).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    fn index(&self, [i, j, k]: [usize; 3]) -> usize {
+        (i * self.slabs[1].bins + j) * self.slabs[2].bins + k
+    }
+
+    /// The cell holding point `x` (wrapped or clipped along each axis).
+    pub fn cell(&self, x: DVec3) -> usize {
+        self.index([0, 1, 2].map(|a| self.slabs[a].index(x[a])))
+    }
+
+    /// Centre of cell `c`.
+    pub fn centre(&self, c: usize) -> DVec3 {
+        let (ny, nz) = (self.slabs[1].bins, self.slabs[2].bins);
+        let (i, j, k) = (c / (ny * nz), (c / nz) % ny, c % nz);
+        DVec3::new(
+            self.slabs[0].centre(i),
+            self.slabs[1].centre(j),
+            self.slabs[2].centre(k),
+        )
+    }
+
+    /// Calls `f(cell, weight)` for the pieces of the segment from `start` along `branch`
+    /// between the planes of the grid, `weight` the piece's fraction of the segment's
+    /// length (all of it to the start's cell for a zero segment).
+    fn split_segment(&self, start: DVec3, branch: DVec3, mut f: impl FnMut(usize, f64)) {
+        let mut cuts = vec![0.0, 1.0];
+        for (a, slabs) in self.slabs.iter().enumerate() {
+            let d = branch[a];
+            if slabs.bins == 1 || d == 0.0 {
+                continue;
+            }
+            let (s0, s1) = (start[a], start[a] + d);
+            let (lo, hi) = (s0.min(s1), s0.max(s1));
+            let k0 = ((lo - slabs.lo) / slabs.width).floor() as i64 + 1;
+            let k1 = ((hi - slabs.lo) / slabs.width).ceil() as i64 - 1;
+            for k in k0..=k1 {
+                let t = (slabs.lo + k as f64 * slabs.width - s0) / d;
+                if t > 0.0 && t < 1.0 {
+                    cuts.push(t);
+                }
+            }
+        }
+        cuts.sort_by(f64::total_cmp);
+        for w in cuts.windows(2) {
+            let (t0, t1) = (w[0], w[1]);
+            if t1 > t0 {
+                f(self.cell(start + branch * (0.5 * (t0 + t1))), t1 - t0);
+            }
+        }
+        if branch == DVec3::ZERO {
+            f(self.cell(start), 1.0);
+        }
+    }
+
+    /// Calls `f(cell, volume)` for the parts of a sphere of radius `r` at `x` in each cell
+    /// (see the module documentation for the split).
+    fn split_sphere(&self, x: DVec3, r: f64, mut f: impl FnMut(usize, f64)) {
+        let whole = 4.0 / 3.0 * PI * r * r * r;
+        // Per axis: (slab, share), the first split axis in volumes, the others in fractions.
+        let mut parts: [Vec<(usize, f64)>; 3] = Default::default();
+        let mut first = true;
+        for (a, slabs) in self.slabs.iter().enumerate() {
+            if slabs.bins == 1 {
+                parts[a].push((0, 1.0));
+                continue;
+            }
+            let s = x[a];
+            slabs.split(s - r, s + r, |b, u0, u1| {
+                parts[a].push((b, segment_volume(r, u0 - s, u1 - s)));
+            });
+            if !first {
+                parts[a].iter_mut().for_each(|(_, v)| *v /= whole);
+            }
+            first = false;
+        }
+        if first {
+            // No axis is split: one cell holds the whole box.
+            f(0, whole);
+            return;
+        }
+        for &(i, wi) in &parts[0] {
+            for &(j, wj) in &parts[1] {
+                for &(k, wk) in &parts[2] {
+                    f(self.index([i, j, k]), wi * wj * wk);
+                }
+            }
+        }
+    }
+}
+
 /// Volume of the part of a sphere of radius `r` centred at 0 between planes `u0 < u1`.
 fn segment_volume(r: f64, u0: f64, u1: f64) -> f64 {
     let (a, b) = (u0.max(-r), u1.min(r));
@@ -118,44 +255,41 @@ fn segment_volume(r: f64, u0: f64, u1: f64) -> f64 {
     PI * (r * r * (b - a) - (b * b * b - a * a * a) / 3.0)
 }
 
-/// One instant's profile (see the module documentation).
+/// One instant's profile (see the module documentation), one entry per cell of its grid.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ProfileFrame {
-    /// Solid fraction per slab.
+    /// Solid fraction per cell.
     pub solid_fraction: Vec<f64>,
-    /// Mass-weighted mean velocity per slab (0 in an empty slab).
+    /// Mass-weighted mean velocity per cell (0 in an empty cell).
     pub velocity: Vec<DVec3>,
-    /// Granular temperature about the slab's mean velocity (0 in an empty slab).
+    /// Granular temperature about the cell's mean velocity (0 in an empty cell).
     pub temperature: Vec<f64>,
-    /// Kinetic part of the pressure tensor per slab.
+    /// Kinetic part of the pressure tensor per cell.
     pub kinetic: Vec<DMat3>,
-    /// Contact part of the pressure tensor per slab (line split).
+    /// Contact part of the pressure tensor per cell (line split).
     pub contact: Vec<DMat3>,
 }
 
 impl ProfileFrame {
-    /// The profile of `particles` in `domain` over `slabs`, with the contacts `contacts`.
-    /// Frozen spheres count in the solid fraction (they fill space) but not in the mean
-    /// velocity, the temperature or the kinetic stress.
+    /// The profile of `particles` in `domain` over the cells of `grid`, with the contacts
+    /// `contacts`. Frozen spheres count in the solid fraction (they fill space) but not in
+    /// the mean velocity, the temperature or the kinetic stress.
     pub fn measure(
         particles: &Particles,
         domain: &Domain,
-        slabs: &Slabs,
+        grid: &Grid,
         contacts: &[ContactSegment],
     ) -> Self {
-        let (n, ax) = (slabs.bins, slabs.axis);
+        let n = grid.len();
         let l = domain.lengths();
         let slab_volume = l.x * l.y * l.z / n as f64;
         let p = particles;
         let mut solid = vec![0.0; n];
         let mut mass = vec![0.0; n];
         let mut momentum = vec![DVec3::ZERO; n];
-        let home: Vec<usize> = p.pos.iter().map(|x| slabs.index(x[ax])).collect();
+        let home: Vec<usize> = p.pos.iter().map(|x| grid.cell(*x)).collect();
         for i in 0..p.len() {
-            let (s, r) = (p.pos[i][ax], p.radius[i]);
-            slabs.split(s - r, s + r, |b, u0, u1| {
-                solid[b] += segment_volume(r, u0 - s, u1 - s);
-            });
+            grid.split_sphere(p.pos[i], p.radius[i], |b, v| solid[b] += v);
             if !p.fixed[i] {
                 mass[home[i]] += p.mass[i];
                 momentum[home[i]] += p.mass[i] * p.vel[i];
@@ -180,14 +314,7 @@ impl ProfileFrame {
         let mut contact = vec![DMat3::ZERO; n];
         for seg in contacts {
             let dyad = outer(seg.branch, seg.force);
-            let (s0, ds) = (seg.start[ax], seg.branch[ax]);
-            if ds == 0.0 {
-                contact[slabs.index(s0)] += dyad;
-            } else {
-                slabs.split(s0, s0 + ds, |b, u0, u1| {
-                    contact[b] += dyad * ((u1 - u0) / ds.abs());
-                });
-            }
+            grid.split_segment(seg.start, seg.branch, |b, w| contact[b] += dyad * w);
         }
         let per_volume = 1.0 / slab_volume;
         ProfileFrame {
@@ -208,8 +335,8 @@ impl ProfileFrame {
     }
 
     /// The profile of a simulation's state now ([`contact_segments`] for the contacts).
-    pub fn of(sim: &Simulation, slabs: &Slabs) -> Self {
-        Self::measure(sim.particles(), sim.domain(), slabs, &contact_segments(sim))
+    pub fn of(sim: &Simulation, grid: &Grid) -> Self {
+        Self::measure(sim.particles(), sim.domain(), grid, &contact_segments(sim))
     }
 }
 
@@ -238,19 +365,19 @@ pub fn contact_segments(sim: &Simulation) -> Vec<ContactSegment> {
 /// Frames of a run, for their time average.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ProfileSeries {
-    /// The slabs every frame uses.
-    pub slabs: Slabs,
+    /// The cells every frame uses.
+    pub grid: Grid,
     /// Simulated time of each frame.
     pub times: Vec<f64>,
     /// The frames, in time order.
     pub frames: Vec<ProfileFrame>,
 }
 
-/// One slab's time averages with block-averaged standard errors.
+/// One cell's time averages with block-averaged standard errors.
 #[derive(Clone, Debug, PartialEq)]
-pub struct SlabAverage {
-    /// Centre of the slab along the axis.
-    pub centre: f64,
+pub struct CellAverage {
+    /// Centre of the cell.
+    pub centre: DVec3,
     /// Solid fraction.
     pub solid_fraction: Estimate,
     /// Mean velocity, x, y, z.
@@ -264,10 +391,10 @@ pub struct SlabAverage {
 }
 
 impl ProfileSeries {
-    /// An empty series over `slabs`.
-    pub fn new(slabs: Slabs) -> Self {
+    /// An empty series over `grid`.
+    pub fn new(grid: Grid) -> Self {
         ProfileSeries {
-            slabs,
+            grid,
             times: Vec::new(),
             frames: Vec::new(),
         }
@@ -276,13 +403,13 @@ impl ProfileSeries {
     /// Adds the profile of `sim` now.
     pub fn sample(&mut self, sim: &Simulation) {
         self.times.push(sim.time());
-        self.frames.push(ProfileFrame::of(sim, &self.slabs));
+        self.frames.push(ProfileFrame::of(sim, &self.grid));
     }
 
-    /// Time averages per slab (NaN everywhere without frames).
-    pub fn averages(&self) -> Vec<SlabAverage> {
+    /// Time averages per cell (NaN everywhere without frames).
+    pub fn averages(&self) -> Vec<CellAverage> {
         let f = &self.frames;
-        (0..self.slabs.bins)
+        (0..self.grid.len())
             .map(|b| {
                 let est = |g: &dyn Fn(&ProfileFrame) -> f64| {
                     Estimate::of(&f.iter().map(g).collect::<Vec<_>>())
@@ -296,8 +423,8 @@ impl ProfileSeries {
                     }
                     out
                 };
-                SlabAverage {
-                    centre: self.slabs.centre(b),
+                CellAverage {
+                    centre: self.grid.centre(b),
                     solid_fraction: est(&|fr| fr.solid_fraction[b]),
                     velocity: [0, 1, 2].map(|k| est(&|fr| fr.velocity[b][k])),
                     temperature: est(&|fr| fr.temperature[b]),
@@ -312,6 +439,59 @@ impl ProfileSeries {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_branch_is_split_between_the_cells_it_crosses_by_length() {
+        let d = Domain::new(DVec3::ZERO, DVec3::ONE, [false; 3], 0);
+        let grid = Grid::of(&d, [2, 2, 1]);
+        let mut pieces = Vec::new();
+        // Crosses x = 0.5 at t = 0.5 and y = 0.5 at t = 0.75.
+        grid.split_segment(
+            DVec3::new(0.1, 0.2, 0.3),
+            DVec3::new(0.8, 0.4, 0.0),
+            |c, w| pieces.push((c, w)),
+        );
+        let cell = |i: usize, j: usize| grid.index([i, j, 0]);
+        assert_eq!(pieces.len(), 3);
+        for ((c, w), (want_c, want_w)) in
+            pieces
+                .iter()
+                .zip([(cell(0, 0), 0.5), (cell(1, 0), 0.25), (cell(1, 1), 0.25)])
+        {
+            assert_eq!(*c, want_c);
+            assert!((w - want_w).abs() < 1e-15, "{w} vs {want_w}");
+        }
+    }
+
+    #[test]
+    fn a_sphere_on_a_grid_keeps_its_volume_and_its_one_axis_split() {
+        let d = Domain::new(
+            DVec3::ZERO,
+            DVec3::new(1.0, 1.0, 2.0),
+            [true, true, false],
+            0,
+        );
+        let (x, r) = (DVec3::new(0.45, 0.5, 0.9), 0.3);
+        let whole = 4.0 / 3.0 * PI * r * r * r;
+        let grid = Grid::of(&d, [2, 3, 4]);
+        let mut cells = vec![0.0; grid.len()];
+        grid.split_sphere(x, r, |c, v| cells[c] += v);
+        assert!((cells.iter().sum::<f64>() - whole).abs() < 1e-14 * whole);
+        // Summed over the x and y cells, each z slab holds its exact spherical segment.
+        let line = Grid::along(&d, 2, 4);
+        let mut slabs = [0.0; 4];
+        line.split_sphere(x, r, |c, v| slabs[c] += v);
+        for (k, want) in slabs.iter().enumerate() {
+            let got: f64 = (0..grid.len())
+                .filter(|&c| c % 4 == k)
+                .map(|c| cells[c])
+                .sum();
+            assert!(
+                (got - want).abs() < 1e-14 * whole,
+                "slab {k}: {got} vs {want}"
+            );
+        }
+    }
 
     #[test]
     fn a_sphere_split_between_slabs_keeps_its_volume() {

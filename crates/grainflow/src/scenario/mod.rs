@@ -66,7 +66,7 @@ pub use schema::{
     ScenarioSpec, ShearSpec, SinkSpec, SnapshotFormat, SourceSpec, SphereSpec, TimestepSpec,
     UntilSteadySpec, WallKind, WallSpec,
 };
-pub use settings::{Interval, OutputSettings, RunLength, RunSettings};
+pub use settings::{Interval, OutputSettings, ProfileCells, RunLength, RunSettings, PROFILE_CELLS};
 pub use timestep::{impact_speed, shortest_contact_time, MIN_SPEED_PER_STEP, STEPS_PER_CONTACT};
 pub use validate::PERIODIC_CELLS;
 pub use velocity::VelocitySpec;

@@ -143,10 +143,13 @@ pub struct OutputSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ProfileSpec {
-    /// "x", "y" or "z".
-    pub axis: ProfileAxis,
-    /// Number of slabs (≥ 1).
-    pub bins: u64,
+    /// "x", "y" or "z": a profile of `bins` slabs along it; exclusive with `grid`.
+    pub axis: Option<ProfileAxis>,
+    /// Number of slabs along `axis` (≥ 1).
+    pub bins: Option<u64>,
+    /// Cells along x, y and z (each ≥ 1; at most `PROFILE_CELLS` in all): a grid of
+    /// boxes instead of slabs; exclusive with `axis` and `bins`.
+    pub grid: Option<[u64; 3]>,
     /// A frame every so many steps.
     pub every: Option<u64>,
     /// A frame every so much time.

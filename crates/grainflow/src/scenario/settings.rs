@@ -97,13 +97,29 @@ pub struct OutputSettings {
 /// `[output.profile]`, checked.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ProfileSettings {
-    /// 0, 1, 2 for x, y, z.
-    pub axis: usize,
-    /// Number of slabs.
-    pub bins: usize,
+    /// The cells.
+    pub cells: ProfileCells,
     /// When a frame is taken.
     pub every: Interval,
 }
+
+/// The cells of a profile.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ProfileCells {
+    /// `bins` slabs along `axis` (0, 1, 2 for x, y, z).
+    Along {
+        /// The axis.
+        axis: usize,
+        /// Number of slabs.
+        bins: usize,
+    },
+    /// A grid of `[nx, ny, nz]` boxes.
+    Grid([usize; 3]),
+}
+
+/// The most cells a profile may have: each frame keeps 23 numbers per cell in memory
+/// until the end of the run.
+pub const PROFILE_CELLS: u64 = 100_000;
 
 /// Wall-clock seconds between checkpoints when `[output] checkpoint_wall_seconds` is not
 /// given: a `kill -9` then loses at most five minutes of work.
@@ -353,20 +369,60 @@ impl OutputSpec {
         let profile = match &self.profile {
             None => None,
             Some(spec) => {
-                if spec.bins == 0 {
-                    return Err(InvalidParameter::new("profile.bins", 0, "must be ≥ 1"));
-                }
+                let cells = match (spec.axis, spec.bins, spec.grid) {
+                    (Some(axis), Some(bins), None) => {
+                        if bins == 0 || bins > PROFILE_CELLS {
+                            return Err(InvalidParameter::new(
+                                "profile.bins",
+                                bins,
+                                format!("must be between 1 and {PROFILE_CELLS}"),
+                            ));
+                        }
+                        ProfileCells::Along {
+                            axis: axis as usize,
+                            bins: bins as usize,
+                        }
+                    }
+                    (None, None, Some(grid)) => {
+                        let cells = grid.iter().try_fold(1u64, |a, &n| a.checked_mul(n));
+                        if grid.contains(&0) || cells.is_none_or(|c| c > PROFILE_CELLS) {
+                            return Err(InvalidParameter::new(
+                                "profile.grid",
+                                format!("{grid:?}"),
+                                format!("each count ≥ 1 and at most {PROFILE_CELLS} cells in all"),
+                            ));
+                        }
+                        ProfileCells::Grid(grid.map(|n| n as usize))
+                    }
+                    (_, _, Some(_)) => {
+                        return Err(InvalidParameter::new(
+                            "profile.grid",
+                            "given with axis or bins",
+                            "either `axis` and `bins` (slabs) or `grid` (boxes), not both",
+                        ))
+                    }
+                    (None, _, None) => {
+                        return Err(InvalidParameter::new(
+                            "profile.axis",
+                            "(missing)",
+                            "\"x\", \"y\" or \"z\" with `bins`, or `grid = [nx, ny, nz]`",
+                        ))
+                    }
+                    (Some(_), None, None) => {
+                        return Err(InvalidParameter::new(
+                            "profile.bins",
+                            "(missing)",
+                            "the number of slabs along `axis` (≥ 1)",
+                        ))
+                    }
+                };
                 let every = interval("profile.", spec.every, spec.interval, run, thermo_every)
                     .map_err(|e| InvalidParameter {
                         key: e.key.replace("profile._", "profile."),
                         allowed: e.allowed.replace("profile._", "profile."),
                         value: e.value,
                     })?;
-                Some(ProfileSettings {
-                    axis: spec.axis as usize,
-                    bins: spec.bins as usize,
-                    every,
-                })
+                Some(ProfileSettings { cells, every })
             }
         };
         Ok(OutputSettings {

@@ -10,9 +10,11 @@
 
 mod cell_outline;
 mod collection;
+mod profile_cells;
 mod snapshot;
 mod xml;
 
 pub use cell_outline::write_box_vtu;
 pub use collection::{PvdCollection, PvdEntry};
+pub use profile_cells::write_profile_vtu;
 pub use snapshot::{write_vtu, write_vtu_encoded, VtkEncoding};
