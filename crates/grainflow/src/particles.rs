@@ -12,6 +12,7 @@
 //! ([`Particles::kinetic_energy`], [`Particles::momentum`], …) run over the free spheres
 //! only: a body of infinite mass has no finite momentum to count.
 
+use crate::boundary::Motion;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -41,6 +42,9 @@ pub struct Particles {
     pub material: Vec<u16>,
     /// Frozen spheres: not integrated, infinite mass for their contacts.
     pub fixed: Vec<bool>,
+    /// The prescribed rigid motion that carries a frozen sphere (docs/boundaries.md,
+    /// "Carried frozen spheres"); rest for a glued sphere and for every free one.
+    pub motion: Vec<Motion>,
     /// Identity of each sphere: unique, never reused, kept through removals and sorting.
     pub id: Vec<u64>,
     /// The id the next sphere pushed gets.
@@ -72,6 +76,7 @@ impl Particles {
             .push(SPHERE_INERTIA_FACTOR * mass * radius * radius);
         self.material.push(material);
         self.fixed.push(false);
+        self.motion.push(Motion::default());
         self.id.push(self.next_id);
         self.next_id += 1;
     }
@@ -93,6 +98,7 @@ impl Particles {
         filter(&mut self.inertia, &kept);
         filter(&mut self.material, &kept);
         filter(&mut self.fixed, &kept);
+        filter(&mut self.motion, &kept);
         filter(&mut self.id, &kept);
     }
 
@@ -115,6 +121,7 @@ impl Particles {
             self.inertia.len(),
             self.material.len(),
             self.fixed.len(),
+            self.motion.len(),
             self.id.len(),
         ];
         let mut ids = self.id.clone();

@@ -2,11 +2,12 @@
 //! that travels with the wall.
 
 use glam::{DQuat, DVec3};
+use serde::{Deserialize, Serialize};
 
 /// A rigid motion: the wall translates with `velocity` u and turns with `angular_velocity` ω
 /// about an axis through `pivot` a (at time 0; the pivot moves with the wall, a + u t).
 /// Every point of the wall moves with u + ω × (p − a − u t).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Motion {
     /// Translational velocity u.
     pub velocity: DVec3,
@@ -48,6 +49,14 @@ impl Motion {
         } else {
             DQuat::from_axis_angle(self.angular_velocity / w, w * t)
         }
+    }
+
+    /// Where the point of the body that is at `x` at time `t` is at time `t + dt`:
+    /// a(t + dt) + R(ω dt) (x − a(t)). Applied step after step it composes to the rigid
+    /// motion exactly in real arithmetic (rotations about one axis add); used to carry a
+    /// frozen sphere (docs/boundaries.md, "Carried frozen spheres").
+    pub fn carry(&self, x: DVec3, t: f64, dt: f64) -> DVec3 {
+        self.pivot_at(t + dt) + self.rotation(dt) * (x - self.pivot_at(t))
     }
 
     /// Where the point now at `x` (time `t`) was at time 0 in the wall's frame: the wall's

@@ -33,7 +33,7 @@ pub const MAGIC: &[u8; 14] = b"GRAINFLOW-CKPT";
 /// contact histories are per-model slots; 5: the event engine's calendar is a calendar
 /// queue of bucket lists in front of a heap). The test `checkpoint_layout` fails when the
 /// traced serde format of the state changes without a bump here.
-pub const FORMAT_VERSION: u32 = 9;
+pub const FORMAT_VERSION: u32 = 10;
 
 const HEADER_LEN: usize = MAGIC.len() + 4 + 8 + 8 + 8;
 
@@ -263,6 +263,7 @@ pub fn check_particles(
         ("inertia", p.inertia.len()),
         ("material", p.material.len()),
         ("fixed", p.fixed.len()),
+        ("motion", p.motion.len()),
         ("id", p.id.len()),
     ];
     if let Some((name, len)) = lengths.iter().find(|(_, len)| *len != n) {
@@ -287,7 +288,10 @@ pub fn check_particles(
             && p.vel[i].is_finite()
             && p.omega[i].is_finite()
             && p.force[i].is_finite()
-            && p.torque[i].is_finite();
+            && p.torque[i].is_finite()
+            && p.motion[i].velocity.is_finite()
+            && p.motion[i].angular_velocity.is_finite()
+            && p.motion[i].pivot.is_finite();
         let positive = [p.radius[i], p.mass[i], p.inertia[i]]
             .iter()
             .all(|v| v.is_finite() && *v > 0.0);

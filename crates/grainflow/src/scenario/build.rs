@@ -17,12 +17,12 @@ use super::insert::{insert_random, InsertFailure, TRIES_PER_SPHERE};
 use super::lattice::Lattice;
 use super::schema::{
     CsvSet, EngineKind, LammpsDataSet, LatticeSet, ListSet, ParticleSetSpec, RandomSet, Region,
-    ScenarioSpec,
+    ScenarioSpec, SetMotion,
 };
 use super::settings::{OutputSettings, RunSettings};
 use super::validate::vector;
 use super::velocity::VelocitySpec;
-use super::{flows, laws, timestep, validate, walls};
+use super::{carried, flows, laws, timestep, validate, walls};
 use crate::contact::PairTable;
 use crate::domain::Domain;
 use crate::error::{check_range, check_size, InvalidParameter, Range, MAX_SPHERES};
@@ -83,6 +83,8 @@ struct Set<'a> {
     /// The material of a lattice or random set (a given sphere names its own).
     material: u16,
     fixed: bool,
+    /// The prescribed motion of a carried frozen set.
+    motion: Option<SetMotion>,
     placement: Placement,
     velocity: Option<&'a VelocitySpec>,
     /// Whether the shear's streaming profile is added to the velocities: not for spheres
@@ -110,7 +112,7 @@ fn resolve<'a>(
     let sub = |k: &str| format!("{key}.{k}");
     let index = |name: &str| laws::material_index(materials, &sub("material"), name);
     let mut refuse_overlaps = true;
-    let (material, placement, velocity, fixed) = match spec {
+    let (material, placement, velocity, fixed, motion) = match spec {
         ParticleSetSpec::Lattice(LatticeSet {
             lattice,
             region,
@@ -120,6 +122,7 @@ fn resolve<'a>(
             material,
             velocity,
             fixed,
+            motion,
         }) => {
             let d = check_range(&sub("diameter"), *diameter, Range::Positive)?;
             let region = validate::region(&key, *region, domain)?;
@@ -178,6 +181,7 @@ fn resolve<'a>(
                 Placement::Lattice(fitted, d),
                 Some(velocity),
                 *fixed,
+                *motion,
             )
         }
         ParticleSetSpec::Random(RandomSet {
@@ -187,6 +191,7 @@ fn resolve<'a>(
             material,
             velocity,
             fixed,
+            motion,
         }) => {
             if *count == 0 {
                 return Err(InvalidParameter::new(sub("count"), 0, "must be ≥ 1"));
@@ -199,12 +204,14 @@ fn resolve<'a>(
                 Placement::Random(region, *count, sampler),
                 Some(velocity),
                 *fixed,
+                *motion,
             )
         }
         ParticleSetSpec::List(ListSet {
             material,
             spheres,
             fixed,
+            motion,
         }) => {
             let material = index(material)?;
             let spheres = given::from_list(&key, spheres, material)?;
@@ -213,39 +220,46 @@ fn resolve<'a>(
                 Placement::Given(spheres, Origin::List),
                 None,
                 *fixed,
+                *motion,
             )
         }
         ParticleSetSpec::LammpsData(LammpsDataSet {
             file,
             types,
             fixed,
+            motion,
             allow_overlaps,
         }) => {
             refuse_overlaps = !allow_overlaps;
             let spheres = given::from_lammps_data(&key, base, file, types, materials)?;
             let origin = Origin::File(file.clone());
-            (0, Placement::Given(spheres, origin), None, *fixed)
+            (0, Placement::Given(spheres, origin), None, *fixed, *motion)
         }
         ParticleSetSpec::Csv(CsvSet {
             file,
             material,
             fixed,
+            motion,
             allow_overlaps,
         }) => {
             refuse_overlaps = !allow_overlaps;
             let spheres = given::from_csv(&key, base, file, material.as_deref(), materials)?;
             let origin = Origin::File(file.clone());
-            (0, Placement::Given(spheres, origin), None, *fixed)
+            (0, Placement::Given(spheres, origin), None, *fixed, *motion)
         }
     };
     if let Some(v) = velocity {
         v.validate().map_err(|e| e.within(&sub("velocity")))?;
+    }
+    if let Some(m) = &motion {
+        carried::check(&key, m, fixed, velocity, domain)?;
     }
     let streaming = !matches!(&placement, Placement::Given(_, Origin::File(_)));
     Ok(Set {
         material,
         key,
         fixed,
+        motion,
         placement,
         velocity,
         streaming,
@@ -293,6 +307,9 @@ impl Set<'_> {
             t.particles.vel[start..].copy_from_slice(&v);
         }
         t.particles.fixed[start..].fill(self.fixed);
+        if let Some(m) = &self.motion {
+            carried::apply(m, t.particles, start);
+        }
         if self.streaming && t.domain.lees_edwards.is_some() && !self.fixed {
             for i in start..t.particles.len() {
                 t.particles.vel[i] += t.domain.streaming_velocity(t.particles.pos[i]);

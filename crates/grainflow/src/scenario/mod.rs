@@ -39,6 +39,7 @@
 //! ```
 
 mod build;
+mod carried;
 pub mod changes;
 mod diameter;
 mod flows;

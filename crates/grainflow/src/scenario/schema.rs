@@ -296,6 +296,8 @@ pub struct LatticeSet {
     /// Frozen spheres (soft engine only): glued where placed, of infinite mass.
     #[serde(default)]
     pub fixed: bool,
+    /// A prescribed rigid motion that carries the frozen set (default: none, glued).
+    pub motion: Option<SetMotion>,
 }
 
 /// Spheres at random, non-overlapping positions in a region (`kind = "random"`).
@@ -316,6 +318,23 @@ pub struct RandomSet {
     /// Frozen spheres (soft engine only): glued where placed, of infinite mass.
     #[serde(default)]
     pub fixed: bool,
+    /// A prescribed rigid motion that carries the frozen set (default: none, glued).
+    pub motion: Option<SetMotion>,
+}
+
+/// `motion` of a frozen particle set: the rigid motion that carries its spheres, as a
+/// wall's (docs/boundaries.md, "Carried frozen spheres").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SetMotion {
+    /// Translational velocity u (default none).
+    #[serde(default)]
+    pub velocity: DVec3,
+    /// Angular velocity ω (default none).
+    #[serde(default)]
+    pub angular_velocity: DVec3,
+    /// A point of the rotation axis at time 0 (default: the centroid of the set's centres).
+    pub pivot: Option<DVec3>,
 }
 
 /// Spheres given one by one (`kind = "list"`).
@@ -329,6 +348,8 @@ pub struct ListSet {
     /// Frozen spheres (soft engine only): glued where given, of infinite mass.
     #[serde(default)]
     pub fixed: bool,
+    /// A prescribed rigid motion that carries the frozen set (default: none, glued).
+    pub motion: Option<SetMotion>,
 }
 
 /// Spheres read from a LAMMPS data file of `atom_style sphere` (`io::lammps_data`);
@@ -343,6 +364,8 @@ pub struct LammpsDataSet {
     /// Frozen spheres (soft engine only): glued where given, of infinite mass.
     #[serde(default)]
     pub fixed: bool,
+    /// A prescribed rigid motion that carries the frozen set (default: none, glued).
+    pub motion: Option<SetMotion>,
     /// Accept spheres that overlap (a soft run's state, whose contacts overlap).
     #[serde(default)]
     pub allow_overlaps: bool,
@@ -360,6 +383,8 @@ pub struct CsvSet {
     /// Frozen spheres (soft engine only): glued where given, of infinite mass.
     #[serde(default)]
     pub fixed: bool,
+    /// A prescribed rigid motion that carries the frozen set (default: none, glued).
+    pub motion: Option<SetMotion>,
     /// Accept spheres that overlap (a soft run's state, whose contacts overlap).
     #[serde(default)]
     pub allow_overlaps: bool,

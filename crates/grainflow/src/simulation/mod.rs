@@ -230,10 +230,12 @@ impl Simulation {
             && p.mass == q.mass
             && p.inertia == q.inertia
             && p.material == q.material
-            && p.fixed == q.fixed;
+            && p.fixed == q.fixed
+            && p.motion == q.motion;
         if !same {
             return Err(
-                "the spheres' radii, masses, materials or frozen flags are not the scenario's"
+                "the spheres' radii, masses, materials, frozen flags or motions are not the \
+                 scenario's"
                     .into(),
             );
         }

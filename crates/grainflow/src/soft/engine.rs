@@ -178,7 +178,7 @@ impl SoftEngine {
         // The Lees–Edwards offset moves on first: a sphere wrapped through a sheared face
         // must land on the image at the new time, or it jumps by γ̇ L_y Δt in x.
         self.domain.advance(dt);
-        let (max_peculiar2, max_peculiar_y) = self.kick_and_drift(dt);
+        let (max_peculiar2, max_peculiar_y) = self.kick_and_drift(dt, self.step as f64 * dt);
         self.streaming_approach +=
             self.domain.shear_rate().abs() * dt * (0.5 * self.list.range + 2.0 * max_peculiar_y);
         self.mesh_travel += self.mesh_speed * dt;
@@ -209,19 +209,19 @@ impl SoftEngine {
     /// displacements P advanced by (v − u(x)) Δt at the positions before the drift. Returns
     /// the largest |P|² after the drift and the largest |P_y| before it. Runs over chunks
     /// of [`PARTICLES_PER_TASK`] spheres with a plain loop inside, which the compiler keeps
-    /// free of bounds checks and closure calls. Frozen spheres are skipped: they neither
-    /// kick nor drift.
-    fn kick_and_drift(&mut self, dt: f64) -> (f64, f64) {
+    /// free of bounds checks and closure calls. Frozen spheres do not kick: a glued one
+    /// stays, a carried one moves with its prescribed motion from `t` to `t + dt`.
+    fn kick_and_drift(&mut self, dt: f64, t: f64) -> (f64, f64) {
         if self.particles.has_fixed() {
-            self.kick_and_drift_with::<true>(dt)
+            self.kick_and_drift_with::<true>(dt, t)
         } else {
-            self.kick_and_drift_with::<false>(dt)
+            self.kick_and_drift_with::<false>(dt, t)
         }
     }
 
     /// [`SoftEngine::kick_and_drift`], with the test for frozen spheres compiled in only
     /// when `FROZEN` (the system has some).
-    fn kick_and_drift_with<const FROZEN: bool>(&mut self, dt: f64) -> (f64, f64) {
+    fn kick_and_drift_with<const FROZEN: bool>(&mut self, dt: f64, t: f64) -> (f64, f64) {
         let h = 0.5 * dt;
         let wrapping = self.domain.wrapping();
         let (rate, y_c) = (self.domain.shear_rate(), self.domain.centre().y);
@@ -237,33 +237,44 @@ impl SoftEngine {
             p.mass.par_chunks(c),
             p.inertia.par_chunks(c),
             p.fixed.par_chunks(c),
+            p.motion.par_chunks(c),
         )
             .into_par_iter()
             .map(
-                move |(pos, vel, omega, pec, force, torque, mass, inertia, fixed)| {
+                move |(pos, vel, omega, pec, force, torque, mass, inertia, fixed, motion)| {
                     let n = pos.len();
                     let (vel, omega, pec) = (&mut vel[..n], &mut omega[..n], &mut pec[..n]);
                     let (force, torque) = (&force[..n], &torque[..n]);
                     let (mass, inertia, fixed) = (&mass[..n], &inertia[..n], &fixed[..n]);
+                    let motion = &motion[..n];
                     let (mut most, mut most_y) = (0.0f64, 0.0f64);
                     for k in 0..n {
+                        let (x, v) = (&mut pos[k], &mut vel[k]);
+                        let before_y = pec[k].y.abs();
                         if FROZEN && fixed[k] {
                             // Frozen: glued where it was given, with the velocity and spin
-                            // it was given.
-                            continue;
+                            // it was given, or carried by its rigid motion.
+                            let m = &motion[k];
+                            if m.is_rest() {
+                                continue;
+                            }
+                            let to = m.carry(*x, t, dt);
+                            pec[k] += to - *x - DVec3::new(rate * (x.y - y_c) * dt, 0.0, 0.0);
+                            *x = to;
+                            *v = m.velocity_at(to, t + dt);
+                            omega[k] = m.angular_velocity;
+                        } else {
+                            *v += force[k] * (h / mass[k]);
+                            omega[k] += torque[k] * (h / inertia[k]);
+                            // v − u(x) is the same in every Lees–Edwards image, so P needs
+                            // no correction when the wrap below moves the sphere to another.
+                            pec[k] += (*v - DVec3::new(rate * (x.y - y_c), 0.0, 0.0)) * dt;
+                            *x += *v * dt;
                         }
-                        let (x, v) = (&mut pos[k], &mut vel[k]);
-                        *v += force[k] * (h / mass[k]);
-                        omega[k] += torque[k] * (h / inertia[k]);
                         // (Comparisons rather than f64::max, which also handles NaN.)
-                        let before_y = pec[k].y.abs();
                         if before_y > most_y {
                             most_y = before_y;
                         }
-                        // v − u(x) is the same in every Lees–Edwards image, so P needs no
-                        // correction when the wrap below moves the sphere to another one.
-                        pec[k] += (*v - DVec3::new(rate * (x.y - y_c), 0.0, 0.0)) * dt;
-                        *x += *v * dt;
                         wrapping.wrap(x, v);
                         let after = pec[k].length_squared();
                         if after > most {
