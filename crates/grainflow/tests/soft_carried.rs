@@ -185,3 +185,36 @@ fn a_bad_motion_is_refused_with_its_key() {
         assert!(err.contains(message), "{message}: {err}");
     }
 }
+
+/// The annular shear cell example builds as documented and its lid turns.
+#[test]
+fn the_annular_shear_example_builds_and_its_lid_turns() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/engineering/annular-shear.toml");
+    let built = Scenario::load(&path).unwrap().build().unwrap();
+    let p = &built.particles;
+    assert_eq!(p.len(), 150 + 720 + 150, "floor, grains, lid");
+    let lid: Vec<usize> = (870..1020).collect();
+    assert!(lid
+        .iter()
+        .all(|&i| p.fixed[i] && (p.pos[i].z - 7.5).abs() < 1e-12));
+    assert!((0..150).all(|i| p.fixed[i] && p.motion[i] == Motion::default()));
+    let start = p.clone();
+    let mut sim = Simulation::new(built).unwrap();
+    sim.advance_steps(1000);
+    let t = 1000.0 * 3e-4;
+    let turn = DQuat::from_axis_angle(DVec3::Z, t);
+    let p = sim.particles();
+    for &i in &lid {
+        assert!((p.pos[i] - turn * start.pos[i]).length() < 1e-12);
+    }
+    // The grains stay in the annulus, between the rough layers.
+    for i in 150..870 {
+        let r = p.pos[i].truncate().length();
+        assert!(
+            r > 4.5 && r < 7.6 && p.pos[i].z > 1.0 && p.pos[i].z < 7.0,
+            "grain {i} at {}",
+            p.pos[i]
+        );
+    }
+}
