@@ -6,7 +6,7 @@
 
 `rings` writes the spheres of the scenario (pure Python): the rough floor and the rough lid,
 each one layer of touching spheres on concentric rings, and the grains, five layers of rings
-between them. `run` writes the scenario with the lid's angular velocity OMEGA and the run
+between them, with random velocities of 0.5 per component. `run` writes the scenario with the lid's angular velocity OMEGA and the run
 time TIME and runs `grainflow run` on it (GRAINFLOW names the binary, default
 target/release/grainflow). `analyse` reads the LAMMPS dumps of the runs (numpy,
 matplotlib) and writes docs/img/annular-shear.csv and docs/img/annular-shear.{png,svg}
@@ -15,6 +15,7 @@ matplotlib) and writes docs/img/annular-shear.csv and docs/img/annular-shear.{pn
 
 import math
 import os
+import random
 import subprocess
 import sys
 from pathlib import Path
@@ -41,11 +42,15 @@ def ring_points(radii, z, spacing, twist=0.0):
             yield r * math.cos(phi), r * math.sin(phi), z
 
 
-def write_csv(path, points):
+def write_csv(path, points, speed=0.0):
+    """One sphere of diameter 1 a line; with `speed`, velocities drawn N(0, speed²) per
+    component (seeded: the files are reproducible), so the grains meet the rough layers."""
+    rng = random.Random(1)
     with open(path, "w") as f:
-        f.write("x,y,z,diameter\n")
+        f.write("x,y,z,diameter,vx,vy,vz\n")
         for x, y, z in points:
-            f.write(f"{x:.12g},{y:.12g},{z:.12g},1\n")
+            v = [rng.gauss(0.0, speed) if speed else 0.0 for _ in range(3)]
+            f.write(f"{x:.12g},{y:.12g},{z:.12g},1,{v[0]:.6g},{v[1]:.6g},{v[2]:.6g}\n")
 
 
 def rings():
@@ -53,7 +58,7 @@ def rings():
     write_csv(HERE / "annular-lid.csv", ring_points(ROUGH_RINGS, Z_LID, 1.0, twist=0.05))
     grains = [p for i, z in enumerate(GRAIN_LAYERS)
               for p in ring_points(GRAIN_RINGS, z, 1.05, twist=0.3 * i)]
-    write_csv(HERE / "annular-grains.csv", grains)
+    write_csv(HERE / "annular-grains.csv", grains, speed=0.5)
 
 
 def run(omega, time, out):
@@ -103,22 +108,28 @@ def mean_error(series, count=8):
     return float(np.mean(series)), float(b.std(ddof=1) / math.sqrt(count))
 
 
-# The bulk where the solid fraction and the shear rate are measured: 1.5 d from the faces
-# of the rough layers and about 1 d from the side walls.
-BULK_Z, BULK_R = (2.0, 6.0), (5.0, 7.1)
-STEADY_STRAIN = 35.0     # the nominal strain at mid radius from which a run is steady
+# The mid-height slab where the solid fraction and the shear rate are measured: 2.5 d from
+# the rough layers' centres and about 1 d from the side walls.
+MID_Z, MID_R = (3.0, 5.0), (5.0, 7.1)
+STEADY_STRAIN = 35.0     # the nominal strain ω r_m t / G at mid radius from which a run is steady
+PROFILE_BINS = [(1.0 + k, 2.0 + k) for k in range(6)]   # layers of 1 d between the rough ones
 
 
 def measure(out):
-    """The steady means of one run (directory `annular-omega-W`): lid torque and load, the
-    floor's torque, the side walls' torque, the bulk shear rate dΩ/dz and solid fraction."""
+    """The steady means of one run (directory `annular-omega-W`): the grains' loads on the
+    lid and the floor, the side walls' torque (thermo), and at mid-height the solid fraction
+    and the shear rate dΩ/dz (Ω = u_θ / r the grains' angular velocity); the profiles of Ω
+    and of the solid fraction over the layers."""
     import numpy as np
     omega = float(Path(out).name.rsplit("-", 1)[1])
     text = SCENARIO.read_text()
     dt = float(text.split("timestep = ")[1].split()[0])
     gap, r_mid = Z_LID - Z_FLOOR, 0.5 * (R_IN + R_OUT)
     t0 = STEADY_STRAIN * gap / (omega * r_mid)
-    series = {k: [] for k in ("lid_torque", "lid_load", "floor_torque", "shear_rate", "phi")}
+    names = ("lid_torque", "floor_torque", "lid_load", "floor_load", "shear_rate", "phi")
+    series = {k: [] for k in names}
+    spin_profile, phi_profile = [], []
+    area = math.pi * (R_OUT**2 - R_IN**2)
     for step, f in read_dumps(out):
         if step * dt < t0:
             continue
@@ -130,35 +141,85 @@ def measure(out):
         series["lid_torque"].append(-np.sum(tz[lid]))      # resisting the turn: > 0
         series["floor_torque"].append(np.sum(tz[floor]))   # dragged along: > 0
         series["lid_load"].append(np.sum(f["fz"][lid]))    # pushed up: > 0
+        series["floor_load"].append(-np.sum(f["fz"][floor]))
         r = np.hypot(x, y)
-        bulk = grain & (z > BULK_Z[0]) & (z < BULK_Z[1]) & (r > BULK_R[0]) & (r < BULK_R[1])
-        spin = (x * f["vy"] - y * f["vx"]) / r**2          # angular velocity Ω = u_θ / r
-        series["shear_rate"].append(np.polyfit(z[bulk], spin[bulk], 1)[0])
-        volume = math.pi * (BULK_R[1]**2 - BULK_R[0]**2) * (BULK_Z[1] - BULK_Z[0])
-        series["phi"].append(np.sum(bulk) * math.pi / 6 / volume)
+        spin = (x * f["vy"] - y * f["vx"]) / r**2
+        mid = grain & (z > MID_Z[0]) & (z < MID_Z[1]) & (r > MID_R[0]) & (r < MID_R[1])
+        series["shear_rate"].append(np.polyfit(z[mid], spin[mid], 1)[0])
+        volume = math.pi * (MID_R[1]**2 - MID_R[0]**2) * (MID_Z[1] - MID_Z[0])
+        series["phi"].append(np.sum(mid) * math.pi / 6 / volume)
+        layers = [grain & (z >= lo) & (z < hi) for lo, hi in PROFILE_BINS]
+        spin_profile.append([spin[m].mean() / omega if m.any() else 0.0 for m in layers])
+        phi_profile.append([np.sum(m) * math.pi / 6 / area for m in layers])
     thermo = read_thermo(out)
     steady = thermo["time"] >= t0
-    walls = thermo["outer_tz"][steady] + thermo["inner_tz"][steady]
     row = {"omega": omega, "samples": len(series["phi"]), "from_time": t0,
            "to_time": float(thermo["time"][-1])}
     for k, v in series.items():
         row[k], row[k + "_error"] = mean_error(v)
-    row["walls_torque"], row["walls_torque_error"] = mean_error(walls)
-    # Stresses made non-dimensional with the local rate γ̇(r) = r dΩ/dz and a local
-    # Bagnold law τ = c ρ_s d² γ̇²: T = 2π c ρ_s Ω'² (R₂⁵ − R₁⁵)/5, N = 2π c_n ρ_s Ω'² (R₂⁴ − R₁⁴)/4.
-    rho_s = 6 / math.pi
-    for name, rate in (("measured", row["shear_rate"]), ("nominal", omega / gap)):
+    row["walls_torque"], row["walls_torque_error"] = mean_error(
+        thermo["outer_tz"][steady] + thermo["inner_tz"][steady])
+    # The torque through the mid-height plane: between the lid's and the floor's (the side
+    # walls take the difference); half that difference is added to its error.
+    t_mid = 0.5 * (row["lid_torque"] + row["floor_torque"])
+    t_mid_error = math.hypot(0.5 * abs(row["lid_torque"] - row["floor_torque"]),
+                             row["lid_torque_error"])
+    # A local Bagnold law τ = c_τ ρ_s d² γ̇², σ = c_σ ρ_s d² γ̇² with γ̇(r) = r dΩ/dz gives
+    # T = 2π c_τ ρ_s Ω'² (R₂⁵ − R₁⁵)/5 and N = 2π c_σ ρ_s Ω'² (R₂⁴ − R₁⁴)/4.
+    rho_s, rate = 6 / math.pi, row["shear_rate"]
+    rel_rate = 2 * row["shear_rate_error"] / rate          # the rate enters squared
+    t_unit = 2 * math.pi * rho_s * rate**2 * (R_OUT**5 - R_IN**5) / 5
+    n_unit = 2 * math.pi * rho_s * rate**2 * (R_OUT**4 - R_IN**4) / 4
+    row["shear_star"] = t_mid / t_unit
+    row["shear_star_error"] = row["shear_star"] * math.hypot(t_mid_error / t_mid, rel_rate)
+    row["normal_star"] = row["lid_load"] / n_unit
+    row["normal_star_error"] = row["normal_star"] * math.hypot(
+        row["lid_load_error"] / row["lid_load"], rel_rate)
+    row["ratio"] = row["shear_star"] / row["normal_star"]
+    row["ratio_error"] = row["ratio"] * math.hypot(t_mid_error / t_mid,
+                                                   row["lid_load_error"] / row["lid_load"])
+    profiles = {}
+    for name, data in (("spin", np.array(spin_profile)), ("phi", np.array(phi_profile))):
+        pairs = [mean_error(data[:, j]) for j in range(data.shape[1])]
+        profiles[name] = np.array([p[0] for p in pairs])
+        profiles[name + "_error"] = np.array([p[1] for p in pairs])
+    return row, profiles
+
+
+def local(row, profiles):
+    """The local rheology between neighbouring layers j, j + 1 of the profile: the plane
+    between them, its solid fraction (the two layers' mean), the local rate
+    dΩ/dz = ω (Ω_{j+1} − Ω_j)/ω / 1 d, and the lid's stresses made non-dimensional with it.
+    With frictionless side walls and no gravity the torque T and the load N are the same
+    through every horizontal plane (the floor's load and torque check it)."""
+    rho_s, omega = 6 / math.pi, row["omega"]
+    out = []
+    for j in range(len(PROFILE_BINS) - 1):
+        rate = omega * (profiles["spin"][j + 1] - profiles["spin"][j])
+        rate_error = omega * math.hypot(profiles["spin_error"][j + 1], profiles["spin_error"][j])
         t_unit = 2 * math.pi * rho_s * rate**2 * (R_OUT**5 - R_IN**5) / 5
         n_unit = 2 * math.pi * rho_s * rate**2 * (R_OUT**4 - R_IN**4) / 4
-        row[f"shear_star_{name}"] = row["lid_torque"] / t_unit
-        row[f"normal_star_{name}"] = row["lid_load"] / n_unit
-        # The measured rate enters squared: twice its relative error.
-        rel = 2 * row["shear_rate_error"] / row["shear_rate"] if name == "measured" else 0.0
-        row[f"shear_star_{name}_error"] = row[f"shear_star_{name}"] * math.hypot(
-            row["lid_torque_error"] / row["lid_torque"], rel)
-        row[f"normal_star_{name}_error"] = row[f"normal_star_{name}"] * math.hypot(
-            row["lid_load_error"] / row["lid_load"], rel)
-    return row
+        rel = 2 * rate_error / rate
+        shear, normal = row["lid_torque"] / t_unit, row["lid_load"] / n_unit
+        out.append({
+            "omega": omega, "z": PROFILE_BINS[j][1],
+            "phi": 0.5 * (profiles["phi"][j] + profiles["phi"][j + 1]),
+            "phi_error": 0.5 * math.hypot(profiles["phi_error"][j], profiles["phi_error"][j + 1]),
+            "shear_rate": rate, "shear_rate_error": rate_error,
+            "shear_star": shear,
+            "shear_star_error": shear * math.hypot(rel, row["lid_torque_error"] / row["lid_torque"]),
+            "normal_star": normal,
+            "normal_star_error": normal * math.hypot(rel, row["lid_load_error"] / row["lid_load"]),
+        })
+    return out
+
+
+def write_table(path, rows):
+    keys = list(rows[0])
+    with open(path, "w") as f:
+        f.write(",".join(keys) + "\n")
+        for r in rows:
+            f.write(",".join(f"{r[k]:.6g}" for k in keys) + "\n")
 
 
 def power_law(x, y, e):
@@ -177,53 +238,67 @@ def analyse(outs, reference=None):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rows = sorted((measure(o) for o in outs), key=lambda r: r["omega"])
+    measured = sorted((measure(o) for o in outs), key=lambda m: m[0]["omega"])
+    rows = [m[0] for m in measured]
+    planes = [p for m in measured for p in local(*m)]
     img = ROOT / "docs/img"
-    keys = list(rows[0])
-    with open(img / "annular-shear.csv", "w") as f:
-        f.write(",".join(keys) + "\n")
-        for r in rows:
-            f.write(",".join(f"{r[k]:.6g}" for k in keys) + "\n")
-    for r in rows:
-        print(" ".join(f"{k}={r[k]:.4g}" for k in keys))
+    write_table(img / "annular-shear.csv", rows)
+    write_table(img / "annular-shear-local.csv", planes)
+    for r in rows + planes:
+        print(" ".join(f"{k}={v:.4g}" for k, v in r.items()))
     w = np.array([r["omega"] for r in rows])
     fits = {}
-    for q in ("lid_torque", "lid_load"):
+    for q in ("lid_torque", "lid_load", "shear_rate"):
         n, dn, a = power_law(w, [r[q] for r in rows], [r[q + "_error"] for r in rows])
         fits[q] = (n, dn, a)
         print(f"{q} ∝ ω^n: n = {n:.3f} ± {dn:.3f}")
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4.2))
+    fig, (left, middle, right) = plt.subplots(1, 3, figsize=(14, 4.3))
     for q, label, colour in (("lid_torque", "torque T on the lid", "C0"),
                              ("lid_load", "normal load N on the lid", "C1")):
         y, e = [r[q] for r in rows], [r[q + "_error"] for r in rows]
         left.errorbar(w, y, yerr=e, fmt="o", color=colour, label=label)
         n, dn, a = fits[q]
         ws = np.geomspace(w.min() / 1.2, w.max() * 1.2, 50)
-        left.plot(ws, a * ws**n, "-", color=colour, lw=0.8, label=f"fit ∝ ω^{n:.3f}±{dn:.3f}")
+        left.plot(ws, a * ws**n, "-", color=colour, lw=0.8,
+                  label=f"fit ∝ ω^({n:.3f} ± {dn:.3f})")
     left.set_xscale("log")
     left.set_yscale("log")
-    left.set_xlabel("lid angular velocity ω (t⁻¹)")
+    left.set_xlabel("lid angular velocity ω")
     left.set_ylabel("T (m d² t⁻²), N (m d t⁻²)")
-    left.set_title("wall loads against rate")
+    left.set_title("lid loads against rate")
     left.legend(fontsize=8)
-    phi = np.array([r["phi"] for r in rows])
-    for q, label, colour, marker in (("shear_star_measured", "cell: shear τ*", "C0", "o"),
-                                     ("normal_star_measured", "cell: normal σ*", "C1", "s")):
-        right.errorbar(phi, [r[q] for r in rows], yerr=[r[q + "_error"] for r in rows],
-                       xerr=[r["phi_error"] for r in rows], fmt=marker, color=colour, label=label)
+    z = [0.5 * (lo + hi) for lo, hi in PROFILE_BINS]
+    for k, (r, prof) in enumerate(measured):
+        middle.plot(prof["spin"], z, "o-", color=f"C{k}", label=f"Ω/ω, ω = {r['omega']:g}")
+        middle.plot(prof["phi"], z, "s--", mfc="none", color=f"C{k}", label=f"ν, ω = {r['omega']:g}")
+    middle.axhspan(*MID_Z, color="0.9")
+    middle.set_xlabel("grains' Ω/ω (solid), solid fraction ν (dashed), per 1 d layer")
+    middle.set_ylabel("height z (floor centres 0.5, lid 7.5)")
+    middle.set_title("profiles (grey: the mid-height slab)")
+    middle.legend(fontsize=7)
+    for q, label, colour, marker in (("shear_star", "cell: τ*", "C0", "o"),
+                                     ("normal_star", "cell: σ*", "C1", "s")):
+        for k, r in enumerate(rows):
+            pts = [p for p in planes if p["omega"] == r["omega"] and p["shear_rate"] > 0]
+            right.errorbar([p["phi"] for p in pts], [p[q] for p in pts],
+                           yerr=[p[q + "_error"] for p in pts],
+                           xerr=[p["phi_error"] for p in pts], fmt=marker, ms=4 + k,
+                           mfc="none" if k else colour, color=colour,
+                           label=f"{label} (ω = {r['omega']:g}, planes between layers)")
     if reference:
         ref = read_reference(reference)
         right.errorbar(ref["nu"], ref["shear"], yerr=ref["shear_error"], fmt="o--", mfc="none",
                        color="C0", label="simple shear: −P_xy*")
         right.errorbar(ref["nu"], ref["normal"], yerr=ref["normal_error"], fmt="s--", mfc="none",
                        color="C1", label="simple shear: P_yy*")
-    right.set_xlabel("solid fraction ν (cell: its bulk)")
+    right.set_xlabel("solid fraction ν (cell: the two layers beside each plane)")
     right.set_ylabel("stress / (ρ_s d² γ̇²)")
+    right.set_yscale("log")
     right.set_title("against Lees–Edwards simple shear")
     right.legend(fontsize=8)
     fig.tight_layout()
     for ext in ("png", "svg"):
-        fig.savefig(img / f"annular-shear.{ext}", dpi=110)
+        fig.savefig(img / f"annular-shear.{ext}", dpi=100)
     return rows, fits
 
 
