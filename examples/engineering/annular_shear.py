@@ -112,7 +112,7 @@ def mean_error(series, count=8):
 # the rough layers' centres and about 1 d from the side walls.
 MID_Z, MID_R = (3.0, 5.0), (5.0, 7.1)
 STEADY_STRAIN = 35.0     # the nominal strain ω r_m t / G at mid radius from which a run is steady
-PROFILE_BINS = [(1.0 + k, 2.0 + k) for k in range(6)]   # layers of 1 d between the rough ones
+PROFILE_BINS = [(1.0 + k, 2.0 + k) for k in range(6)]   # layers of 1 d (radially in MID_R)
 
 
 def measure(out):
@@ -126,10 +126,11 @@ def measure(out):
     dt = float(text.split("timestep = ")[1].split()[0])
     gap, r_mid = Z_LID - Z_FLOOR, 0.5 * (R_IN + R_OUT)
     t0 = STEADY_STRAIN * gap / (omega * r_mid)
-    names = ("lid_torque", "floor_torque", "lid_load", "floor_load", "shear_rate", "phi")
+    names = ("lid_torque", "floor_torque", "lid_load", "floor_load", "shear_rate", "phi",
+             "temperature")
     series = {k: [] for k in names}
     spin_profile, phi_profile = [], []
-    area = math.pi * (R_OUT**2 - R_IN**2)
+    area = math.pi * (MID_R[1]**2 - MID_R[0]**2)      # the layers are taken in MID_R too
     for step, f in read_dumps(out):
         if step * dt < t0:
             continue
@@ -145,10 +146,17 @@ def measure(out):
         r = np.hypot(x, y)
         spin = (x * f["vy"] - y * f["vx"]) / r**2
         mid = grain & (z > MID_Z[0]) & (z < MID_Z[1]) & (r > MID_R[0]) & (r < MID_R[1])
-        series["shear_rate"].append(np.polyfit(z[mid], spin[mid], 1)[0])
+        slope, intercept = np.polyfit(z[mid], spin[mid], 1)
+        series["shear_rate"].append(slope)
+        # The translational temperature about the slab's mean flow u = Ω(z) ẑ × x.
+        flow = slope * z[mid] + intercept
+        c = [f["vx"][mid] + flow * y[mid], f["vy"][mid] - flow * x[mid], f["vz"][mid]]
+        c = [ci - ci.mean() if k == 2 else ci for k, ci in enumerate(c)]
+        series["temperature"].append(np.mean(c[0]**2 + c[1]**2 + c[2]**2) / 3)
         volume = math.pi * (MID_R[1]**2 - MID_R[0]**2) * (MID_Z[1] - MID_Z[0])
         series["phi"].append(np.sum(mid) * math.pi / 6 / volume)
-        layers = [grain & (z >= lo) & (z < hi) for lo, hi in PROFILE_BINS]
+        ring = grain & (r > MID_R[0]) & (r < MID_R[1])
+        layers = [ring & (z >= lo) & (z < hi) for lo, hi in PROFILE_BINS]
         spin_profile.append([spin[m].mean() / omega if m.any() else 0.0 for m in layers])
         phi_profile.append([np.sum(m) * math.pi / 6 / area for m in layers])
     thermo = read_thermo(out)
@@ -175,12 +183,25 @@ def measure(out):
     row["normal_star"] = row["lid_load"] / n_unit
     row["normal_star_error"] = row["normal_star"] * math.hypot(
         row["lid_load_error"] / row["lid_load"], rel_rate)
+    row["temperature_star"] = row["temperature"] / rate**2 / (0.5 * (MID_R[0] + MID_R[1]))**2
+    row["temperature_star_error"] = row["temperature_star"] * math.hypot(
+        row["temperature_error"] / row["temperature"], rel_rate)
+    # The mean normal stress on the lid over ρ_s T (T from the mid-height slab).
+    row["pressure_over_temperature"] = row["lid_load"] / (
+        math.pi * (R_OUT**2 - R_IN**2) * rho_s * row["temperature"])
+    row["pressure_over_temperature_error"] = row["pressure_over_temperature"] * math.hypot(
+        row["lid_load_error"] / row["lid_load"], row["temperature_error"] / row["temperature"])
     row["ratio"] = row["shear_star"] / row["normal_star"]
     row["ratio_error"] = row["ratio"] * math.hypot(t_mid_error / t_mid,
                                                    row["lid_load_error"] / row["lid_load"])
+    spin_profile = np.array(spin_profile)
+    data = {"spin": spin_profile, "phi": np.array(phi_profile),
+            # dΩ/dz / ω between neighbouring layers, frame by frame (their fluctuations
+            # are correlated: the error of the difference is taken from its own blocks)
+            "rate": np.diff(spin_profile, axis=1)}
     profiles = {}
-    for name, data in (("spin", np.array(spin_profile)), ("phi", np.array(phi_profile))):
-        pairs = [mean_error(data[:, j]) for j in range(data.shape[1])]
+    for name, values in data.items():
+        pairs = [mean_error(values[:, j]) for j in range(values.shape[1])]
         profiles[name] = np.array([p[0] for p in pairs])
         profiles[name + "_error"] = np.array([p[1] for p in pairs])
     return row, profiles
@@ -195,8 +216,8 @@ def local(row, profiles):
     rho_s, omega = 6 / math.pi, row["omega"]
     out = []
     for j in range(len(PROFILE_BINS) - 1):
-        rate = omega * (profiles["spin"][j + 1] - profiles["spin"][j])
-        rate_error = omega * math.hypot(profiles["spin_error"][j + 1], profiles["spin_error"][j])
+        rate = omega * profiles["rate"][j]
+        rate_error = omega * profiles["rate_error"][j]
         t_unit = 2 * math.pi * rho_s * rate**2 * (R_OUT**5 - R_IN**5) / 5
         n_unit = 2 * math.pi * rho_s * rate**2 * (R_OUT**4 - R_IN**4) / 4
         rel = 2 * rate_error / rate
@@ -252,7 +273,7 @@ def analyse(outs, reference=None):
         n, dn, a = power_law(w, [r[q] for r in rows], [r[q + "_error"] for r in rows])
         fits[q] = (n, dn, a)
         print(f"{q} ∝ ω^n: n = {n:.3f} ± {dn:.3f}")
-    fig, (left, middle, right) = plt.subplots(1, 3, figsize=(14, 4.3))
+    fig, ((left, middle), (right, state)) = plt.subplots(2, 2, figsize=(12, 9))
     for q, label, colour in (("lid_torque", "torque T on the lid", "C0"),
                              ("lid_load", "normal load N on the lid", "C1")):
         y, e = [r[q] for r in rows], [r[q + "_error"] for r in rows]
@@ -285,8 +306,8 @@ def analyse(outs, reference=None):
                            xerr=[p["phi_error"] for p in pts], fmt=marker, ms=4 + k,
                            mfc="none" if k else colour, color=colour,
                            label=f"{label} (ω = {r['omega']:g}, planes between layers)")
-    if reference:
-        ref = read_reference(reference)
+    ref = read_reference(reference) if reference else None
+    if ref:
         right.errorbar(ref["nu"], ref["shear"], yerr=ref["shear_error"], fmt="o--", mfc="none",
                        color="C0", label="simple shear: −P_xy*")
         right.errorbar(ref["nu"], ref["normal"], yerr=ref["normal_error"], fmt="s--", mfc="none",
@@ -295,7 +316,28 @@ def analyse(outs, reference=None):
     right.set_ylabel("stress / (ρ_s d² γ̇²)")
     right.set_yscale("log")
     right.set_title("against Lees–Edwards simple shear")
-    right.legend(fontsize=8)
+    right.legend(fontsize=7)
+    # Rate-free comparisons: the mean normal stress over ρ_s T (an equation of state) and
+    # the stress ratio τ/σ, at the mid-height slab's solid fraction.
+    phi = [r["phi"] for r in rows]
+    state.errorbar(phi, [r["pressure_over_temperature"] for r in rows],
+                   yerr=[r["pressure_over_temperature_error"] for r in rows],
+                   xerr=[r["phi_error"] for r in rows], fmt="s", color="C2",
+                   label="cell: σ̄ / (ρ_s T), mid-height slab")
+    state.errorbar(phi, [r["ratio"] for r in rows], yerr=[r["ratio_error"] for r in rows],
+                   xerr=[r["phi_error"] for r in rows], fmt="o", color="C3",
+                   label="cell: τ/σ (c_τ / c_σ)")
+    if ref:
+        nu = np.array(ref["nu"])
+        state.plot(nu, np.array(ref["normal"]) / np.array(ref["temperature"]), "s--",
+                   mfc="none", color="C2", label="simple shear: P_yy / (ρ_s T)")
+        state.plot(nu, np.array(ref["shear"]) / np.array(ref["normal"]), "o--", mfc="none",
+                   color="C3", label="simple shear: −P_xy / P_yy")
+    state.set_yscale("log")
+    state.set_xlabel("solid fraction ν")
+    state.set_ylabel("σ / (ρ_s T) and τ/σ")
+    state.set_title("without the shear rate")
+    state.legend(fontsize=7)
     fig.tight_layout()
     for ext in ("png", "svg"):
         fig.savefig(img / f"annular-shear.{ext}", dpi=100)
@@ -305,13 +347,15 @@ def analyse(outs, reference=None):
 def read_reference(path):
     """The simple-shear study's results.csv: ν and the two stresses with errors."""
     import csv
-    out = {"nu": [], "shear": [], "shear_error": [], "normal": [], "normal_error": []}
+    out = {"nu": [], "shear": [], "shear_error": [], "normal": [], "normal_error": [],
+           "temperature": []}
     for r in csv.DictReader(open(path)):
         out["nu"].append(float(r["nu"]))
         out["shear"].append(float(r["shear_stress*"]))
         out["shear_error"].append(float(r["shear_stress*_error"]))
         out["normal"].append(float(r["P_yy*"]))
         out["normal_error"].append(float(r["P_yy*_error"]))
+        out["temperature"].append(float(r["T*"]))
     return out
 
 
