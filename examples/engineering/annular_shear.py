@@ -312,11 +312,8 @@ def analyse(outs, reference=None):
                        color="C0", label="simple shear: −P_xy*")
         right.errorbar(ref["nu"], ref["normal"], yerr=ref["normal_error"], fmt="s--", mfc="none",
                        color="C1", label="simple shear: P_yy*")
-    right.set_xlabel("solid fraction ν (cell: the two layers beside each plane)")
-    right.set_ylabel("stress / (ρ_s d² γ̇²)")
-    right.set_yscale("log")
-    right.set_title("against Lees–Edwards simple shear")
-    right.legend(fontsize=7)
+    label_axes(right, "solid fraction ν (cell: the two layers beside each plane)",
+               "stress / (ρ_s d² γ̇²)", "against Lees–Edwards simple shear")
     # Rate-free comparisons: the mean normal stress over ρ_s T (an equation of state) and
     # the stress ratio τ/σ, at the mid-height slab's solid fraction.
     phi = [r["phi"] for r in rows]
@@ -333,15 +330,20 @@ def analyse(outs, reference=None):
                    mfc="none", color="C2", label="simple shear: P_yy / (ρ_s T)")
         state.plot(nu, np.array(ref["shear"]) / np.array(ref["normal"]), "o--", mfc="none",
                    color="C3", label="simple shear: −P_xy / P_yy")
-    state.set_yscale("log")
-    state.set_xlabel("solid fraction ν")
-    state.set_ylabel("σ / (ρ_s T) and τ/σ")
-    state.set_title("without the shear rate")
-    state.legend(fontsize=7)
+    label_axes(state, "solid fraction ν", "σ / (ρ_s T) and τ/σ", "without the shear rate")
     fig.tight_layout()
     for ext in ("png", "svg"):
         fig.savefig(img / f"annular-shear.{ext}", dpi=100)
     return rows, fits
+
+
+def label_axes(ax, x, y, title):
+    """A log-scaled panel's labels, title and legend."""
+    ax.set_yscale("log")
+    ax.set_xlabel(x)
+    ax.set_ylabel(y)
+    ax.set_title(title)
+    ax.legend(fontsize=7)
 
 
 def read_reference(path):
