@@ -269,10 +269,14 @@ def analyse(outs, reference=None):
         print(" ".join(f"{k}={v:.4g}" for k, v in r.items()))
     w = np.array([r["omega"] for r in rows])
     fits = {}
-    for q in ("lid_torque", "lid_load", "shear_rate"):
-        n, dn, a = power_law(w, [r[q] for r in rows], [r[q + "_error"] for r in rows])
-        fits[q] = (n, dn, a)
-        print(f"{q} ∝ ω^n: n = {n:.3f} ± {dn:.3f}")
+    rate = np.array([r["shear_rate"] for r in rows])
+    for q in ("lid_torque", "lid_load", "shear_rate", "temperature"):
+        y, e = [r[q] for r in rows], [r[q + "_error"] for r in rows]
+        fits[q] = power_law(w, y, e)
+        print(f"{q} ∝ ω^n: n = {fits[q][0]:.3f} ± {fits[q][1]:.3f}")
+        if q != "shear_rate":
+            n, dn, _ = power_law(rate, y, e)
+            print(f"{q} ∝ (dΩ/dz)^n: n = {n:.3f} ± {dn:.3f} (the rate's own error left out)")
     fig, ((left, middle), (right, state)) = plt.subplots(2, 2, figsize=(12, 9))
     for q, label, colour in (("lid_torque", "torque T on the lid", "C0"),
                              ("lid_load", "normal load N on the lid", "C1")):

@@ -144,6 +144,25 @@ fn a_sphere_resting_on_a_turning_plate_is_carried() {
     assert!((p.pos[49] - DVec3::new(6.5, 5.5, p.pos[49].z)).length() > 1.4);
 }
 
+/// The motion travels in the state: a run saved and restored half-way continues bit for bit.
+#[test]
+fn a_carried_set_resumes_bit_for_bit() {
+    let built = || {
+        Scenario::parse(TURNTABLE, "turntable.toml".as_ref())
+            .unwrap()
+            .build()
+            .unwrap()
+    };
+    let mut straight = Simulation::new(built()).unwrap();
+    straight.advance_steps(2000);
+    let mut first = Simulation::new(built()).unwrap();
+    first.advance_steps(1000);
+    let mut resumed = Simulation::from_bytes(&first.to_bytes().unwrap()).unwrap();
+    assert_eq!(resumed.particles().motion, first.particles().motion);
+    resumed.advance_steps(1000);
+    assert_eq!(resumed.particles(), straight.particles());
+}
+
 /// The errors of `motion`: file, key, value and what is allowed.
 #[test]
 fn a_bad_motion_is_refused_with_its_key() {
