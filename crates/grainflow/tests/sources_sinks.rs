@@ -428,3 +428,44 @@ fn the_silo_example_builds_and_its_source_and_sink_act() {
         sink.mass
     );
 }
+
+#[test]
+fn the_circular_orifice_silo_builds_and_drains_through_its_orifice() {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/engineering/silo-orifice.toml");
+    let built = Scenario::load(&path).unwrap().build().unwrap();
+    assert_eq!(built.particles.len(), 1500);
+    let mut sim = Simulation::new(built).unwrap();
+    // Inside the orifice (radius 3 about (9, 9)) a sphere falls into the drain; placed on
+    // the flat bottom 7.5 d from the axis (clear of the initial fill), it stays there.
+    let through = sim
+        .insert(
+            glam::DVec3::new(11.0, 9.0, 4.5),
+            glam::DVec3::new(0.0, 0.0, -10.0),
+            0.5,
+            UNIT_MASS_DENSITY,
+            0,
+        )
+        .unwrap();
+    let held = sim
+        .insert(
+            glam::DVec3::new(9.0, 16.5, 5.501),
+            glam::DVec3::ZERO,
+            0.5,
+            UNIT_MASS_DENSITY,
+            0,
+        )
+        .unwrap();
+    sim.advance_to(0.3);
+    let p = sim.particles();
+    assert!(!p.id.contains(&through));
+    let i = p.index_of(held).expect("held by the bottom");
+    // The bottom rises by 0.001 over 5.5 d: at 7.5 d from the axis it is at z = 5.00082.
+    let rest = 5.0 + 0.001 * 4.5 / 5.5 + 0.5;
+    assert!(
+        (p.pos[i].z - rest).abs() < 0.01,
+        "resting at z = {}",
+        p.pos[i].z
+    );
+    assert_eq!(sim.flows().sinks[0].removed, 1);
+}
