@@ -1,7 +1,6 @@
 """Discharge rate and fill height of silo-discharge runs (docs/boundaries.md, "Hopper discharge").
 
-    python3 examples/engineering/silo_rate.py [--from T0] [--to T1] [--bulk X,Y,R,Z0,Z1]
-        [--beverloo D1,D2,...] OUT...
+    python3 examples/engineering/silo_rate.py [--from T0] [--to T1] [--bulk X,Y,R,Z0,Z1] OUT...
 
 For each run directory OUT: W, the least-squares slope of `drain_mass` over the thermo rows
 of T0 ≤ t ≤ T1 (default 15 and 30), its standard error from the slopes over 5 equal blocks
@@ -9,11 +8,7 @@ of the window (their standard deviation over √5), the slope over each half, th
 discharged in it, and the fill height: the 98th percentile of the sphere heights in the
 run's last LAMMPS dump, above the slot at z = 5; with --bulk, the bulk density ρ_b: the
 mass of the spheres (density 6/π) whose centres lie within R of the vertical axis through
-(X, Y) and between Z0 and Z1 in that dump, over that volume. With --beverloo (the runs'
-orifice diameters D, in order, and --bulk), the fit of Beverloo's circular-orifice law
-W = C ρ_b √g (D − k d)^(5/2): a least-squares line through W^(2/5) against D, whose
-intercept on the D axis is k and whose slope s gives C = s^(5/2) / ρ_b (ρ_b the runs'
-mean). Pure Python.
+(X, Y) and between Z0 and Z1 in that dump, over that volume. Pure Python.
 """
 
 import math
@@ -67,10 +62,6 @@ def main(args):
     if "--to" in args:
         t1 = float(args.pop(args.index("--to") + 1))
         args.remove("--to")
-    diameters = None
-    if "--beverloo" in args:
-        diameters = [float(v) for v in args.pop(args.index("--beverloo") + 1).split(",")]
-        args.remove("--beverloo")
     bulk = None
     if "--bulk" in args:
         bulk = [float(v) for v in args.pop(args.index("--bulk") + 1).split(",")]
@@ -79,7 +70,6 @@ def main(args):
         sys.exit(__doc__)
     print("run,W,W_error,W_first_half,W_second_half,discharged,fill_height"
           + (",rho_b" if bulk else ""))
-    rates, densities = [], []
     for out in args:
         rows = [r for r in thermo(out) if t0 - 1e-9 <= r["time"] <= t1 + 1e-9]
         t = [r["time"] for r in rows]
@@ -92,19 +82,9 @@ def main(args):
         error = (sum((b - mean) ** 2 for b in blocks) / (BLOCKS - 1) / BLOCKS) ** 0.5
         n = rows[-1]["drain_removed"] - rows[0]["drain_removed"]
         frame = last_frame(out)
-        rates.append(w)
-        densities.append(bulk_density(frame, *bulk) if bulk else float("nan"))
-        extra = f",{densities[-1]:.4g}" if bulk else ""
+        extra = f",{bulk_density(frame, *bulk):.4g}" if bulk else ""
         print(f"{Path(out).name},{w:.4g},{error:.2g},{w1:.4g},{w2:.4g},{n:.0f},"
               f"{surface(frame):.3g}{extra}")
-    if diameters:
-        y = [w ** 0.4 for w in rates]
-        s = slope(diameters, y)
-        b = sum(y) / len(y) - s * sum(diameters) / len(diameters)
-        rho_b = sum(densities) / len(densities)
-        worst = max(abs(v - (b + s * d)) / v for v, d in zip(y, diameters))
-        print(f"Beverloo: k = {-b / s:.3g}, C = {s ** 2.5 / rho_b:.3g} (rho_b = {rho_b:.4g}; "
-              f"W^(2/5) within {100 * worst:.2g} % of the line)")
 
 
 if __name__ == "__main__":
