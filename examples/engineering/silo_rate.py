@@ -1,17 +1,13 @@
 """Discharge rate and fill height of silo-discharge runs (docs/boundaries.md, "Hopper discharge").
 
-    python3 examples/engineering/silo_rate.py [--from T0] [--to T1] [--bulk X,Y,R,Z0,Z1] OUT...
+    python3 examples/engineering/silo_rate.py [--from T0] [--to T1] OUT...
 
 For each run directory OUT: W, the least-squares slope of `drain_mass` over the thermo rows
 of T0 ≤ t ≤ T1 (default 15 and 30), its standard error from the slopes over 5 equal blocks
 of the window (their standard deviation over √5), the slope over each half, the spheres
 discharged in it, and the fill height: the 98th percentile of the sphere heights in the
-run's last LAMMPS dump, above the slot at z = 5; with --bulk, the bulk density ρ_b: the
-mass of the spheres (density 6/π) whose centres lie within R of the vertical axis through
-(X, Y) and between Z0 and Z1 in that dump, over that volume. Pure Python.
+run's last LAMMPS dump, above the slot at z = 5. Pure Python.
 """
-
-import math
 
 import sys
 from pathlib import Path
@@ -33,25 +29,13 @@ def thermo(out):
     return rows
 
 
-def last_frame(out):
-    """The atoms of the run's last dump as {column: list of floats}."""
+def surface(out):
     last = sorted(Path(out).glob("dump.*.lammpstrj"))[-1]
     lines = last.read_text().splitlines()
     head = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS"))
-    names = lines[head].split()[2:]
-    rows = [list(map(float, l.split())) for l in lines[head + 1:]]
-    return {n: [r[k] for r in rows] for k, n in enumerate(names)}
-
-
-def surface(frame):
-    z = sorted(frame["z"])
+    z_col = lines[head].split()[2:].index("z")
+    z = sorted(float(l.split()[z_col]) for l in lines[head + 1:])
     return z[int(0.98 * (len(z) - 1))] - SLOT_Z
-
-
-def bulk_density(frame, x0, y0, radius, z0, z1):
-    mass = sum(8.0 * r**3 for x, y, z, r in zip(frame["x"], frame["y"], frame["z"], frame["radius"])
-               if math.hypot(x - x0, y - y0) < radius and z0 <= z <= z1)
-    return mass / (math.pi * radius**2 * (z1 - z0))
 
 
 def main(args):
@@ -62,14 +46,9 @@ def main(args):
     if "--to" in args:
         t1 = float(args.pop(args.index("--to") + 1))
         args.remove("--to")
-    bulk = None
-    if "--bulk" in args:
-        bulk = [float(v) for v in args.pop(args.index("--bulk") + 1).split(",")]
-        args.remove("--bulk")
     if not args:
         sys.exit(__doc__)
-    print("run,W,W_error,W_first_half,W_second_half,discharged,fill_height"
-          + (",rho_b" if bulk else ""))
+    print("run,W,W_error,W_first_half,W_second_half,discharged,fill_height")
     for out in args:
         rows = [r for r in thermo(out) if t0 - 1e-9 <= r["time"] <= t1 + 1e-9]
         t = [r["time"] for r in rows]
@@ -81,10 +60,7 @@ def main(args):
         mean = sum(blocks) / BLOCKS
         error = (sum((b - mean) ** 2 for b in blocks) / (BLOCKS - 1) / BLOCKS) ** 0.5
         n = rows[-1]["drain_removed"] - rows[0]["drain_removed"]
-        frame = last_frame(out)
-        extra = f",{bulk_density(frame, *bulk):.4g}" if bulk else ""
-        print(f"{Path(out).name},{w:.4g},{error:.2g},{w1:.4g},{w2:.4g},{n:.0f},"
-              f"{surface(frame):.3g}{extra}")
+        print(f"{Path(out).name},{w:.4g},{error:.2g},{w1:.4g},{w2:.4g},{n:.0f},{surface(out):.3g}")
 
 
 if __name__ == "__main__":
