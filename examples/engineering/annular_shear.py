@@ -16,6 +16,7 @@ matplotlib) and writes docs/img/annular-shear.csv and docs/img/annular-shear.{pn
 import math
 import os
 import random
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -63,11 +64,14 @@ def rings():
 
 def run(omega, time, out):
     text = SCENARIO.read_text()
-    text = text.replace("angular_velocity = [0.0, 0.0, 1.0]",
-                        f"angular_velocity = [0.0, 0.0, {omega}]")
-    text = text.replace("time = 40.0 ", f"time = {time} ")
     # Snapshots every 0.5/ω: about half a unit of strain apart at mid radius.
-    text = text.replace("snapshot_interval = 0.5", f"snapshot_interval = {0.5 / float(omega):.6g}")
+    for pattern, value in ((r"angular_velocity = \[0\.0, 0\.0, [0-9.]+\]",
+                            f"angular_velocity = [0.0, 0.0, {omega}]"),
+                           (r"(?m)^time = [0-9.]+", f"time = {time}"),
+                           (r"(?m)^snapshot_interval = [0-9.]+",
+                            f"snapshot_interval = {0.5 / float(omega):.6g}")):
+        text, count = re.subn(pattern, value, text)
+        assert count == 1, f"{SCENARIO.name}: no single match for {pattern}"
     scenario = HERE / f".annular-shear-{omega}.toml"
     scenario.write_text(text)
     binary = os.environ.get("GRAINFLOW", str(ROOT / "target/release/grainflow"))
