@@ -37,6 +37,7 @@ pub mod io;
 pub mod lab;
 pub mod material;
 pub mod measure;
+pub mod parallel;
 pub mod particles;
 pub mod run;
 pub mod scenario;

@@ -17,6 +17,26 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
+/// The largest peculiar displacements since the last rebuild, after a step's drift (see
+/// [`SoftEngine::needs_rebuild`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Drift {
+    /// The largest |P|² after the drift.
+    pub max_peculiar2: f64,
+    /// The largest |P_y| before the drift.
+    pub max_peculiar_y: f64,
+}
+
+/// Contact histories keyed by the ids of their spheres, which survive a change of sphere
+/// indices: pairs by (id_a, id_b) in list order, sphere–wall contacts by (id, wall).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct HistoriesById {
+    /// Pair histories.
+    pub pairs: HashMap<(u64, u64), ContactHistory>,
+    /// Sphere–wall histories.
+    pub walls: HashMap<(u64, usize), ContactHistory>,
+}
+
 /// Fixed settings of a soft-sphere run.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SoftSettings {
@@ -150,6 +170,13 @@ impl SoftEngine {
         Ok(engine)
     }
 
+    /// The spheres, for a decomposed run's ghost refresh (`crate::parallel::halo`), which
+    /// overwrites the state of ghost spheres with their owners' (never their number or
+    /// order).
+    pub(crate) fn particles_mut(&mut self) -> &mut Particles {
+        &mut self.particles
+    }
+
     /// The run's settings.
     pub fn settings(&self) -> &SoftSettings {
         &self.settings
@@ -171,23 +198,51 @@ impl SoftEngine {
         self.rebuild_requested = true;
     }
 
-    /// Advances one time step.
+    /// Advances one time step: [`SoftEngine::drift`], the rebuild decision of
+    /// [`SoftEngine::list_expired`], [`SoftEngine::finish_step`]. A decomposed run
+    /// (`crate::parallel`) calls the three itself, with the maxima of all ranks and its own
+    /// rebuild between them.
     pub fn step(&mut self) {
+        let drift = self.drift();
+        if self.list_expired(drift) {
+            // The positions are those of the end of the step, and so are the walls.
+            self.rebuild((self.step + 1) as f64 * self.settings.dt);
+        }
+        self.finish_step();
+    }
+
+    /// The first half of a step: the shear offset advances, then the first half kick and
+    /// the drift. Returns the largest peculiar displacements, which the rebuild decision
+    /// reads.
+    pub(crate) fn drift(&mut self) -> Drift {
         let dt = self.settings.dt;
         self.particle_steps += self.particles.len() as u64;
         // The Lees–Edwards offset moves on first: a sphere wrapped through a sheared face
         // must land on the image at the new time, or it jumps by γ̇ L_y Δt in x.
         self.domain.advance(dt);
         let (max_peculiar2, max_peculiar_y) = self.kick_and_drift(dt);
-        self.streaming_approach +=
-            self.domain.shear_rate().abs() * dt * (0.5 * self.list.range + 2.0 * max_peculiar_y);
-        self.mesh_travel += self.mesh_speed * dt;
-        // The positions are those of the end of the step, and so are the walls.
-        let t = (self.step + 1) as f64 * dt;
-        if self.rebuild_requested || self.needs_rebuild(max_peculiar2) {
-            self.rebuild(t);
+        Drift {
+            max_peculiar2,
+            max_peculiar_y,
         }
-        self.compute_forces(dt, t);
+    }
+
+    /// Accumulates the streaming and mesh bounds of this step (`drift` as
+    /// [`SoftEngine::drift`] returned it, or its maxima over all ranks) and says whether the
+    /// neighbour list must be rebuilt before the forces (see [`SoftEngine::needs_rebuild`]).
+    pub(crate) fn list_expired(&mut self, drift: Drift) -> bool {
+        let dt = self.settings.dt;
+        self.streaming_approach += self.domain.shear_rate().abs()
+            * dt
+            * (0.5 * self.list.range + 2.0 * drift.max_peculiar_y);
+        self.mesh_travel += self.mesh_speed * dt;
+        self.rebuild_requested || self.needs_rebuild(drift.max_peculiar2)
+    }
+
+    /// The second half of a step: forces at the new positions and the second half kick.
+    pub(crate) fn finish_step(&mut self) {
+        let dt = self.settings.dt;
+        self.compute_forces(dt, (self.step + 1) as f64 * dt);
         self.step += 1;
     }
 
@@ -340,21 +395,59 @@ impl SoftEngine {
     /// by the spheres' ids, and evaluates the forces of the new state without advancing
     /// any history.
     fn rebuild_after_edit(&mut self, before: &Particles) {
-        let nw = self.domain.walls.len();
-        let mut pairs = HashMap::new();
-        for k in 0..self.list.len() {
-            if self.history[k] != ContactHistory::default() {
-                let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
-                pairs.insert((before.id[a], before.id[b]), self.history[k]);
-            }
-        }
-        let mut walls = HashMap::new();
-        for (k, h) in self.wall_history.iter().enumerate() {
-            if *h != ContactHistory::default() {
-                walls.insert((before.id[k / nw], k % nw), *h);
-            }
-        }
+        let carried = self.histories_by_id(&before.id, |_| true);
         let meshes = self.mesh_candidates.histories_by_id(&before.id);
+        self.relist_by_id(&carried);
+        self.mesh_candidates
+            .take_histories(&self.particles.id, &meshes);
+        // The forces of the edited state, evaluated on copies: an evaluation without time
+        // passing still rounds a history (a spring re-projected onto its tangent plane),
+        // and the edit must leave every carried history exactly as it was.
+        let (pairs, walls) = (self.history.clone(), self.wall_history.clone());
+        let meshes = self.mesh_candidates.history.clone();
+        self.compute_forces(0.0, self.time());
+        (self.history, self.wall_history) = (pairs, walls);
+        self.mesh_candidates.history = meshes;
+    }
+
+    /// The non-empty histories of the listed pairs and sphere–wall contacts, keyed by the
+    /// ids `id` of the spheres (indexed as the list is), of the contacts that involve a
+    /// sphere for which `trusted(index)` holds.
+    pub(crate) fn histories_by_id(
+        &self,
+        id: &[u64],
+        trusted: impl Fn(usize) -> bool,
+    ) -> HistoriesById {
+        let nw = self.domain.walls.len();
+        let mut carried = HistoriesById::default();
+        for k in 0..self.list.len() {
+            let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
+            if self.history[k] != ContactHistory::default() && (trusted(a) || trusted(b)) {
+                carried.pairs.insert((id[a], id[b]), self.history[k]);
+            }
+        }
+        for (k, h) in self.wall_history.iter().enumerate() {
+            if *h != ContactHistory::default() && trusted(k / nw) {
+                carried.walls.insert((id[k / nw], k % nw), *h);
+            }
+        }
+        carried
+    }
+
+    /// Replaces the spheres by `particles` in the middle of a step (after
+    /// [`SoftEngine::list_expired`], before [`SoftEngine::finish_step`]) and rebuilds the
+    /// list as [`SoftEngine::step`]'s rebuild does, the histories taken from `carried` by
+    /// id: a decomposed run's rebuild, whose spheres change with migration and ghosts.
+    pub(crate) fn replace_spheres(&mut self, particles: Particles, carried: &HistoriesById) {
+        self.particles = particles;
+        self.relist_by_id(carried);
+    }
+
+    /// Rebuilds the neighbour list and the mesh candidates of the current spheres, their
+    /// pair and wall histories taken from `carried` by id (the mesh histories start empty),
+    /// and resets what a rebuild resets.
+    fn relist_by_id(&mut self, carried: &HistoriesById) {
+        let nw = self.domain.walls.len();
         let id = &self.particles.id;
         self.list = VerletList::build(&self.particles, &self.domain, self.settings.skin);
         self.mesh_candidates = MeshCandidates::build(
@@ -363,17 +456,21 @@ impl SoftEngine {
             self.settings.skin,
             self.time(),
         );
-        self.mesh_candidates.take_histories(id, &meshes);
         self.mesh_travel = 0.0;
         self.history = (0..self.list.len())
             .map(|k| {
                 let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
-                pairs.get(&(id[a], id[b])).copied().unwrap_or_default()
+                carried
+                    .pairs
+                    .get(&(id[a], id[b]))
+                    .copied()
+                    .unwrap_or_default()
             })
             .collect();
         self.wall_history = (0..id.len() * nw)
             .map(|k| {
-                walls
+                carried
+                    .walls
                     .get(&(id[k / nw], k % nw))
                     .copied()
                     .unwrap_or_default()
@@ -387,14 +484,6 @@ impl SoftEngine {
         self.streaming_approach = 0.0;
         self.rebuilds += 1;
         self.rebuild_requested = false;
-        // The forces of the edited state, evaluated on copies: an evaluation without time
-        // passing still rounds a history (a spring re-projected onto its tangent plane),
-        // and the edit must leave every carried history exactly as it was.
-        let (pairs, walls) = (self.history.clone(), self.wall_history.clone());
-        let meshes = self.mesh_candidates.history.clone();
-        self.compute_forces(0.0, self.time());
-        (self.history, self.wall_history) = (pairs, walls);
-        self.mesh_candidates.history = meshes;
     }
 
     /// Evaluates all contact forces at time `t` (where the moving walls are); `dt` is the

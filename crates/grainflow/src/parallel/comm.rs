@@ -1,0 +1,67 @@
+//! What a decomposed run needs from its transport: one collective exchange of byte
+//! buffers, on which the reductions and the gather are built.
+//!
+//! Two transports implement it: [`super::LocalComm`], ranks as threads of one process
+//! (the default build's tests), and `MpiComm` over the system's MPI (feature `mpi`).
+//! Reductions combine the ranks' values in rank order, so their result is the same on
+//! every rank and for every transport.
+
+/// A communicator: this rank, the number of ranks, and a collective exchange.
+pub trait Comm {
+    /// This rank, 0..size.
+    fn rank(&self) -> usize;
+
+    /// Number of ranks.
+    fn size(&self) -> usize;
+
+    /// Sends `outgoing[r]` to rank r (one buffer per rank, this one's and empty ones
+    /// included) and returns the buffer every rank sent here, by sender. Collective: every
+    /// rank calls it.
+    fn exchange(&self, outgoing: Vec<Vec<u8>>) -> Vec<Vec<u8>>;
+
+    /// The largest of each entry of `values` over all ranks (collective).
+    fn max(&self, values: &[f64]) -> Vec<f64> {
+        self.combine(values, f64::max)
+    }
+
+    /// The sum of each entry of `values` over all ranks, added in rank order (collective).
+    fn sum(&self, values: &[f64]) -> Vec<f64> {
+        self.combine(values, |a, b| a + b)
+    }
+
+    /// Whether `flag` holds on any rank (collective).
+    fn any(&self, flag: bool) -> bool {
+        self.max(&[f64::from(u8::from(flag))])[0] > 0.0
+    }
+
+    /// Every rank's `bytes` at rank 0, by sender; `None` on the other ranks (collective).
+    fn gather(&self, bytes: Vec<u8>) -> Option<Vec<Vec<u8>>> {
+        let mut outgoing = vec![Vec::new(); self.size()];
+        outgoing[0] = bytes;
+        let received = self.exchange(outgoing);
+        (self.rank() == 0).then_some(received)
+    }
+
+    /// Each entry of `values` combined over all ranks by `op`, in rank order.
+    fn combine(&self, values: &[f64], op: fn(f64, f64) -> f64) -> Vec<f64> {
+        let received = self.exchange(vec![encode_f64(values); self.size()]);
+        let mut ranks = received.iter().map(|b| decode_f64(b));
+        let first = ranks.next().expect("at least one rank");
+        ranks.fold(first, |acc, other| {
+            acc.iter().zip(&other).map(|(&a, &b)| op(a, b)).collect()
+        })
+    }
+}
+
+/// Little-endian f64s, as [`encode_f64`] writes them.
+pub(crate) fn decode_f64(bytes: &[u8]) -> Vec<f64> {
+    bytes
+        .chunks_exact(8)
+        .map(|c| f64::from_le_bytes(c.try_into().expect("eight bytes")))
+        .collect()
+}
+
+/// `values` as little-endian bytes.
+pub(crate) fn encode_f64(values: &[f64]) -> Vec<u8> {
+    values.iter().flat_map(|v| v.to_le_bytes()).collect()
+}

@@ -1,0 +1,364 @@
+//! The soft engine decomposed over ranks: each rank a [`SoftEngine`] of the spheres it owns
+//! and their ghosts, stepped in lock-step with the others.
+//!
+//! A step is the serial step with three collectives in it: after the drift, the largest
+//! peculiar displacements of all ranks (a maximum, exact in any order) feed every rank's
+//! rebuild decision and the ranks rebuild together when any must; a rebuild migrates the
+//! spheres that left their sub-box, with their wall histories and the histories of their
+//! pairs, and sends new ghosts; after the forces, every ghost receives its owner's velocity,
+//! spin, force and torque ([`HaloPlan`]).
+//!
+//! A pair of an owned sphere and a ghost is computed on both ranks, with the same
+//! operations on the same numbers as in the serial engine: a rank's spheres are kept in id
+//! order, as the serial engine's are, so each pair has the same first and second sphere,
+//! and each sphere gathers its contacts in the same order. The histories of such a pair
+//! stay equal on both ranks; at a rebuild each rank trusts only the histories of pairs with
+//! a sphere it owns (docs/mpi.md).
+
+use super::halo::{reaches, HaloPlan, SphereRecord};
+use super::{Comm, Decomposition};
+use crate::contact::{ContactHistory, PairTable};
+use crate::error::InvalidParameter;
+use crate::soft::engine::Drift;
+use crate::soft::{SoftEngine, SoftSettings};
+use crate::{Domain, Engine, Particles};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+
+/// A pair's history by the ids of its spheres.
+pub type PairHistory = ((u64, u64), ContactHistory);
+
+/// One rank of a decomposed soft-sphere run.
+pub struct DecomposedEngine<C: Comm> {
+    comm: C,
+    decomposition: Decomposition,
+    engine: SoftEngine,
+    /// Whether each local sphere is owned here (the others are ghosts).
+    owned: Vec<bool>,
+    plan: HaloPlan,
+    ghost_width: f64,
+    /// The id the next sphere of the whole system would get.
+    next_id: u64,
+    bytes_sent: u64,
+    migrations: u64,
+}
+
+/// The state of the whole system in id order, as rank 0 gathers it (or as a serial engine
+/// has it): every sphere, and the non-empty pair histories by (id_a, id_b).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GatheredState {
+    /// The spheres, by ascending id (without wall histories).
+    pub spheres: Vec<SphereRecord>,
+    /// Pair histories, by ascending (id_a, id_b).
+    pub pairs: Vec<PairHistory>,
+}
+
+impl GatheredState {
+    /// The state of a serial engine.
+    pub fn of(engine: &SoftEngine) -> Self {
+        let p = engine.particles();
+        let spheres = (0..p.len()).map(|i| SphereRecord::of(p, i)).collect();
+        let pairs = engine.histories_by_id(&p.id, |_| true).pairs;
+        GatheredState::sorted(spheres, pairs.into_iter().collect())
+    }
+
+    fn sorted(
+        mut spheres: Vec<SphereRecord>,
+        mut pairs: Vec<PairHistory>,
+    ) -> Self {
+        spheres.sort_by_key(|s| s.id);
+        pairs.sort_by_key(|(ids, _)| *ids);
+        GatheredState { spheres, pairs }
+    }
+}
+
+impl<C: Comm> DecomposedEngine<C> {
+    /// This rank's part of the system `particles` (the same on every rank) in `domain`,
+    /// over the process grid `grid` (or one chosen from the box). Refused where
+    /// [`Decomposition::new`] or [`SoftEngine::new`] refuses (on any rank: every rank then
+    /// returns the first rank's error), and with triangle meshes, which a decomposed run
+    /// does not carry.
+    pub fn new(
+        comm: C,
+        particles: Particles,
+        domain: Domain,
+        laws: PairTable,
+        settings: SoftSettings,
+        grid: Option<[usize; 3]>,
+    ) -> Result<Self, InvalidParameter> {
+        if let Some(m) = domain.meshes.first() {
+            return Err(InvalidParameter::new(
+                "domain.meshes",
+                m,
+                "meshes are not supported by a run on several processes",
+            ));
+        }
+        let ghost_width = 2.0 * particles.max_radius() + settings.skin;
+        let decomposition = Decomposition::new(&domain, comm.size(), grid, ghost_width)?;
+        let me = comm.rank();
+        let owned: Vec<SphereRecord> = (0..particles.len())
+            .filter(|&i| decomposition.owner(particles.pos[i]) == me)
+            .map(|i| SphereRecord::of(&particles, i))
+            .collect();
+        let mut bytes_sent = 0;
+        let (local, flags, plan) = exchange_ghosts(
+            &comm,
+            &decomposition,
+            &domain,
+            ghost_width,
+            owned,
+            particles.next_id,
+            &mut bytes_sent,
+        );
+        let engine = agree(&comm, SoftEngine::new(local, domain, laws, settings))?;
+        let mut this = DecomposedEngine {
+            comm,
+            decomposition,
+            engine,
+            owned: flags,
+            plan,
+            ghost_width,
+            next_id: particles.next_id,
+            bytes_sent,
+            migrations: 0,
+        };
+        this.refresh_ghosts();
+        Ok(this)
+    }
+
+    /// Advances one time step (collective).
+    pub fn step(&mut self) {
+        let drift = self.engine.drift();
+        let most = self.comm.max(&[drift.max_peculiar2, drift.max_peculiar_y]);
+        self.bytes_sent += 16 * (self.comm.size() as u64 - 1);
+        let expired = self.engine.list_expired(Drift {
+            max_peculiar2: most[0],
+            max_peculiar_y: most[1],
+        });
+        let rebuild = self.comm.any(expired);
+        self.bytes_sent += 8 * (self.comm.size() as u64 - 1);
+        if rebuild {
+            self.redistribute();
+        }
+        self.engine.finish_step();
+        self.refresh_ghosts();
+    }
+
+    /// The process grid.
+    pub fn decomposition(&self) -> &Decomposition {
+        &self.decomposition
+    }
+
+    /// This rank's soft engine: the spheres it owns and its ghosts, in id order.
+    pub fn local(&self) -> &SoftEngine {
+        &self.engine
+    }
+
+    /// Number of spheres this rank owns.
+    pub fn owned_count(&self) -> usize {
+        self.owned.iter().filter(|&&o| o).count()
+    }
+
+    /// Bytes this rank has sent to the others since it was made.
+    pub fn bytes_sent(&self) -> u64 {
+        self.bytes_sent
+    }
+
+    /// Spheres this rank has handed to another since it was made.
+    pub fn migrations(&self) -> u64 {
+        self.migrations
+    }
+
+    /// The whole system at rank 0 (collective; `None` on the other ranks).
+    pub fn gather(&self) -> Option<GatheredState> {
+        let p = self.engine.particles();
+        let spheres: Vec<SphereRecord> = (0..p.len())
+            .filter(|&i| self.owned[i])
+            .map(|i| SphereRecord::of(p, i))
+            .collect();
+        // A pair is reported by the owner of its first sphere.
+        let first = |k: usize| self.owned[k];
+        let histories = self.engine.histories_by_id(&p.id, first);
+        let index: HashMap<u64, usize> = p.id.iter().enumerate().map(|(i, &d)| (d, i)).collect();
+        let pairs: Vec<_> = histories
+            .pairs
+            .into_iter()
+            .filter(|((a, _), _)| self.owned[index[a]])
+            .collect();
+        let bytes = postcard::to_allocvec(&(spheres, pairs)).expect("records serialise");
+        let parts = self.comm.gather(bytes)?;
+        let (mut spheres, mut pairs) = (Vec::new(), Vec::new());
+        for part in parts {
+            let (s, h): (Vec<SphereRecord>, Vec<PairHistory>) =
+                postcard::from_bytes(&part).expect("a rank's records decode");
+            spheres.extend(s);
+            pairs.extend(h);
+        }
+        Some(GatheredState::sorted(spheres, pairs))
+    }
+
+    /// Sends every ghost its owner's state at the end of the step.
+    fn refresh_ghosts(&mut self) {
+        let out = self.plan.pack(self.engine.particles());
+        self.bytes_sent += sent_elsewhere(&out, self.comm.rank());
+        let received = self.comm.exchange(out);
+        self.plan.unpack(self.engine.particles_mut(), &received);
+    }
+
+    /// The rebuild of a decomposed run: spheres that left the sub-box go to their new
+    /// owners with their wall histories, the trusted pair histories go to the new owners
+    /// of their spheres, new ghosts are exchanged and the list is rebuilt.
+    fn redistribute(&mut self) {
+        let (me, size) = (self.comm.rank(), self.comm.size());
+        let p = self.engine.particles();
+        let owned = &self.owned;
+        let mut carried = self.engine.histories_by_id(&p.id, |i| owned[i]);
+        let nw = self.engine.domain().walls.len();
+        let mut staying = Vec::new();
+        let mut moving: Vec<Vec<SphereRecord>> = vec![Vec::new(); size];
+        let mut new_owner = HashMap::new();
+        for i in (0..p.len()).filter(|&i| owned[i]) {
+            let dest = self.decomposition.owner(p.pos[i]);
+            new_owner.insert(p.id[i], dest);
+            let mut record = SphereRecord::of(p, i);
+            if dest == me {
+                staying.push(record);
+            } else {
+                record.walls = (0..nw)
+                    .filter_map(|w| carried.walls.get(&(p.id[i], w)).map(|h| (w, *h)))
+                    .collect();
+                moving[dest].push(record);
+            }
+        }
+        let mut histories: Vec<Vec<PairHistory>> = vec![Vec::new(); size];
+        for (&(a, b), &h) in &carried.pairs {
+            let mut dests: Vec<usize> = [a, b]
+                .iter()
+                .filter_map(|id| new_owner.get(id).copied())
+                .filter(|&d| d != me)
+                .collect();
+            // A pair whose spheres both move to the same rank is sent there once.
+            dests.dedup();
+            for dest in dests {
+                histories[dest].push(((a, b), h));
+            }
+        }
+        self.migrations += moving.iter().map(|m| m.len() as u64).sum::<u64>();
+        let out: Vec<Vec<u8>> = moving
+            .iter()
+            .zip(&histories)
+            .map(|m| postcard::to_allocvec(&m).expect("records serialise"))
+            .collect();
+        self.bytes_sent += sent_elsewhere(&out, me);
+        for bytes in self.comm.exchange(out) {
+            let (spheres, pairs): (Vec<SphereRecord>, Vec<PairHistory>) =
+                postcard::from_bytes(&bytes).expect("a rank's records decode");
+            for s in spheres {
+                for &(w, h) in &s.walls {
+                    carried.walls.insert((s.id, w), h);
+                }
+                staying.push(s);
+            }
+            carried.pairs.extend(pairs);
+        }
+        let (local, flags, plan) = exchange_ghosts(
+            &self.comm,
+            &self.decomposition,
+            self.engine.domain(),
+            self.ghost_width,
+            staying,
+            self.next_id,
+            &mut self.bytes_sent,
+        );
+        self.engine.replace_spheres(local, &carried);
+        (self.owned, self.plan) = (flags, plan);
+    }
+}
+
+/// Bytes of `out` addressed to ranks other than `me`.
+fn sent_elsewhere(out: &[Vec<u8>], me: usize) -> u64 {
+    out.iter()
+        .enumerate()
+        .filter(|(r, _)| *r != me)
+        .map(|(_, b)| b.len() as u64)
+        .sum()
+}
+
+/// Sends each owned sphere to the ranks whose sub-box it reaches, and returns the local
+/// spheres (owned and ghosts, by id), which of them are owned, and the halo plan.
+fn exchange_ghosts<C: Comm>(
+    comm: &C,
+    decomposition: &Decomposition,
+    domain: &Domain,
+    ghost_width: f64,
+    mut owned: Vec<SphereRecord>,
+    next_id: u64,
+    bytes_sent: &mut u64,
+) -> (Particles, Vec<bool>, HaloPlan) {
+    let (me, size) = (comm.rank(), comm.size());
+    owned.sort_by_key(|s| s.id);
+    let boxes: Vec<_> = (0..size).map(|r| decomposition.sub_box(r)).collect();
+    let mut out: Vec<Vec<SphereRecord>> = vec![Vec::new(); size];
+    for s in &owned {
+        for (r, &(lo, hi)) in boxes.iter().enumerate() {
+            if r != me && reaches(domain, s.pos, lo, hi, ghost_width) {
+                let mut ghost = s.clone();
+                ghost.walls.clear();
+                out[r].push(ghost);
+            }
+        }
+    }
+    let bytes: Vec<Vec<u8>> = out
+        .iter()
+        .map(|g| postcard::to_allocvec(g).expect("records serialise"))
+        .collect();
+    *bytes_sent += sent_elsewhere(&bytes, me);
+    let received: Vec<Vec<SphereRecord>> = comm
+        .exchange(bytes)
+        .iter()
+        .map(|b| postcard::from_bytes(b).expect("a rank's ghosts decode"))
+        .collect();
+    let mut all: Vec<(&SphereRecord, bool)> = owned.iter().map(|s| (s, true)).collect();
+    all.extend(received.iter().flatten().map(|s| (s, false)));
+    all.sort_by_key(|(s, _)| s.id);
+    let mut local = Particles {
+        next_id,
+        ..Default::default()
+    };
+    for (s, _) in &all {
+        s.push_into(&mut local);
+    }
+    let index: HashMap<u64, usize> = all
+        .iter()
+        .enumerate()
+        .map(|(i, (s, _))| (s.id, i))
+        .collect();
+    let ids = |list: &[SphereRecord]| list.iter().map(|s| index[&s.id]).collect();
+    let plan = HaloPlan {
+        send: out.iter().map(|l| ids(l)).collect(),
+        receive: received.iter().map(|l| ids(l)).collect(),
+    };
+    (local, all.iter().map(|(_, o)| *o).collect(), plan)
+}
+
+/// `result` where it is `Ok` on every rank; otherwise, on every rank, the error of the
+/// first rank that has one (collective).
+fn agree<C: Comm, T>(comm: &C, result: Result<T, InvalidParameter>) -> Result<T, InvalidParameter> {
+    let mine = match &result {
+        Ok(_) => Vec::new(),
+        Err(e) => postcard::to_allocvec(&(&e.key, &e.value, &e.allowed)).expect("strings"),
+    };
+    let all = comm.exchange(vec![mine; comm.size()]);
+    match all.iter().find(|b| !b.is_empty()) {
+        None => result,
+        Some(bytes) => {
+            let (key, value, allowed): (String, String, String) =
+                postcard::from_bytes(bytes).expect("an error decodes");
+            Err(InvalidParameter {
+                key,
+                value,
+                allowed,
+            })
+        }
+    }
+}

@@ -1,0 +1,18 @@
+//! Domain decomposition of the soft engine over ranks (docs/mpi.md): the process grid
+//! ([`decomposition`]), ghosts and migration ([`halo`]), the transport ([`comm`]: ranks as
+//! threads of one process, or MPI with the `mpi` feature) and the decomposed engine
+//! ([`decomposed`]), which gives the serial engine's states bit for bit.
+
+pub mod comm;
+pub mod decomposed;
+pub mod decomposition;
+pub mod halo;
+pub mod local_comm;
+
+pub use comm::Comm;
+pub use decomposed::{DecomposedEngine, GatheredState};
+pub use decomposition::Decomposition;
+pub use local_comm::LocalComm;
+
+#[cfg(test)]
+mod tests;
