@@ -8,11 +8,15 @@ pub mod decomposed;
 pub mod decomposition;
 pub mod halo;
 pub mod local_comm;
+#[cfg(feature = "mpi")]
+pub mod mpi_comm;
 
 pub use comm::Comm;
 pub use decomposed::{DecomposedEngine, GatheredState};
 pub use decomposition::Decomposition;
 pub use local_comm::LocalComm;
+#[cfg(feature = "mpi")]
+pub use mpi_comm::MpiComm;
 
 #[cfg(test)]
 mod tests;

@@ -7,41 +7,10 @@ use crate::scenario::{EngineSetup, Scenario};
 use crate::soft::SoftEngine;
 use crate::Engine;
 
-/// The shear benchmark (examples/bench/shear-32k.toml: its contact law and Lees–Edwards
-/// shear) with 4,096 spheres of diameters 0.9–1 placed at random at ν = 0.3 (so that some
-/// start close to every rank boundary and the sheared face), hotter (⟨c²⟩^{1/2} = 4 per
-/// axis), sheared at γ̇ = 5, with Δt = 2 × 10⁻⁴ (25 steps per collision).
-const DENSE_SHEAR: &str = r#"
-[run]
-engine = "soft"
-timestep = 2e-4
-steps = 200
-skin = 0.2
-seed = 3
-
-[domain]
-lo = [0.0, 0.0, 0.0]
-hi = [18.6, 18.6, 18.6]
-periodic = [true, true, true]
-
-[domain.shear]
-rate = 5.0
-
-[[materials]]
-name = "grain"
-density = 1.909859317102744
-
-[[interactions]]
-normal = { model = "linear", stiffness = 2e5, damping = 44.81 }
-tangential = { model = "coulomb", stiffness = 57142.857142857145, damping = 22.405, friction = 0.5 }
-
-[[particles]]
-kind = "random"
-count = 4096
-diameter = { distribution = "uniform", min = 0.9, max = 1.0 }
-material = "grain"
-velocity = { distribution = "gaussian", std = 4.0, zero_momentum = true }
-"#;
+/// examples/mpi/dense-shear-4k.toml: 4,096 spheres of diameters 0.9–1 at random at
+/// ν ≈ 0.3 in Lees–Edwards shear, so that in 200 steps spheres cross the rank boundaries and
+/// the sheared face.
+const DENSE_SHEAR: &str = include_str!("../../../../examples/mpi/dense-shear-4k.toml");
 
 /// Frictional spheres falling onto the floor of a box with walls in z, periodic in x and
 /// y, under gravity: walls and their histories across ranks.

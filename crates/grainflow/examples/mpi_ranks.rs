@@ -1,0 +1,148 @@
+//! A soft-sphere scenario on the ranks of `mpirun`, compared with the serial engine.
+//!
+//! ```text
+//! mpirun -np 2 target/release/examples/mpi_ranks SCENARIO [--grid PX,PY,PZ] [--steps N] [--time-only]
+//! ```
+//!
+//! Runs the scenario's steps decomposed over the ranks (docs/mpi.md), gathers the state at
+//! rank 0 and, unless `--time-only`, runs the serial engine there and compares: exit 0 when
+//! the states are bit-identical, 1 when they differ. Rank 0 prints the wall time of the
+//! decomposed steps, the machine's load and the bytes each rank sent per step. A bad
+//! configuration prints one line on rank 0 and every rank exits with status 2.
+
+use grainflow::parallel::{Comm, DecomposedEngine, GatheredState, MpiComm};
+use grainflow::scenario::{EngineSetup, RunLength, Scenario};
+use grainflow::soft::SoftEngine;
+use grainflow::Engine;
+use std::process::ExitCode;
+use std::time::Instant;
+
+struct Args {
+    scenario: String,
+    grid: Option<[usize; 3]>,
+    steps: Option<u64>,
+    time_only: bool,
+}
+
+fn parse_args() -> Result<Args, String> {
+    let mut args = std::env::args().skip(1);
+    let mut parsed = Args {
+        scenario: String::new(),
+        grid: None,
+        steps: None,
+        time_only: false,
+    };
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--grid" => {
+                let v = args.next().unwrap_or_default();
+                let n: Vec<usize> = v.split(',').filter_map(|s| s.parse().ok()).collect();
+                let grid: [usize; 3] = n
+                    .try_into()
+                    .map_err(|_| format!("--grid {v}: three counts PX,PY,PZ"))?;
+                parsed.grid = Some(grid);
+            }
+            "--steps" => {
+                let v = args.next().unwrap_or_default();
+                let steps = v
+                    .parse()
+                    .map_err(|_| format!("--steps {v}: a number of steps"))?;
+                parsed.steps = Some(steps);
+            }
+            "--time-only" => parsed.time_only = true,
+            _ => parsed.scenario = a,
+        }
+    }
+    if parsed.scenario.is_empty() {
+        return Err("usage: mpi_ranks SCENARIO [--grid PX,PY,PZ] [--steps N] [--time-only]".into());
+    }
+    Ok(parsed)
+}
+
+fn main() -> ExitCode {
+    let comm = MpiComm::init().expect("MPI is initialised once");
+    let rank = comm.rank();
+    // Every rank parses and builds the same scenario, so every rank finds the same error.
+    let setup = parse_args().and_then(|args| {
+        let built = Scenario::load(args.scenario.as_ref())
+            .and_then(|s| s.build())
+            .map_err(|e| e.to_string())?;
+        let steps = match (args.steps, built.run.length) {
+            (Some(n), _) | (None, RunLength::Steps(n)) => n,
+            (None, _) => return Err(format!("{}: give [run] steps or --steps", args.scenario)),
+        };
+        Ok((args, built, steps))
+    });
+    let (args, built, steps) = match setup {
+        Ok(s) => s,
+        Err(e) => return refuse(rank, &e),
+    };
+    let EngineSetup::Soft { laws, settings } = built.engine else {
+        return refuse(rank, &format!("{}: not a soft-sphere scenario", args.scenario));
+    };
+    let size = comm.size();
+    let engine = DecomposedEngine::new(
+        comm,
+        built.particles.clone(),
+        built.domain.clone(),
+        laws.clone(),
+        settings,
+        args.grid,
+    );
+    let mut engine = match engine {
+        Ok(e) => e,
+        Err(e) => return refuse(rank, &format!("{}: {e}", args.scenario)),
+    };
+    let start = Instant::now();
+    for _ in 0..steps {
+        engine.step();
+    }
+    let seconds = start.elapsed().as_secs_f64();
+    let bytes = engine.bytes_sent() as f64 / steps.max(1) as f64;
+    let grid = engine.decomposition().grid();
+    let owned = engine.owned_count();
+    let ghosts = engine.local().particles().len() - owned;
+    let migrations = engine.migrations();
+    let gathered = engine.gather();
+    println!(
+        "rank {rank}: {owned} owned, {ghosts} ghosts, {migrations} migrated out, {bytes:.0} bytes sent per step"
+    );
+    let Some(state) = gathered else {
+        return ExitCode::SUCCESS;
+    };
+    let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+    println!(
+        "{} spheres, {steps} steps on {size} ranks {grid:?}: {seconds:.3} s, {:.3e} particle-steps/s (load {})",
+        state.spheres.len(),
+        state.spheres.len() as f64 * steps as f64 / seconds,
+        load.split_whitespace().take(3).collect::<Vec<_>>().join(" ")
+    );
+    if args.time_only {
+        return ExitCode::SUCCESS;
+    }
+    let mut serial = SoftEngine::new(built.particles, built.domain, laws, settings)
+        .expect("the ranks accepted it");
+    for _ in 0..steps {
+        serial.step();
+    }
+    let reference = GatheredState::of(&serial);
+    if state == reference {
+        println!(
+            "bit-identical to the serial engine: {} spheres, {} pair histories",
+            state.spheres.len(),
+            state.pairs.len()
+        );
+        ExitCode::SUCCESS
+    } else {
+        println!("the states differ from the serial engine's");
+        ExitCode::FAILURE
+    }
+}
+
+/// Rank 0 prints `message`; every rank exits with status 2.
+fn refuse(rank: usize, message: &str) -> ExitCode {
+    if rank == 0 {
+        eprintln!("error: {message}");
+    }
+    ExitCode::from(2)
+}
