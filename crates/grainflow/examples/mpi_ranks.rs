@@ -1,10 +1,11 @@
 //! A soft-sphere scenario on the ranks of `mpirun`, compared with the serial engine.
 //!
 //! ```text
-//! mpirun -np 2 target/release/examples/mpi_ranks SCENARIO [--grid PX,PY,PZ] [--steps N] [--time-only]
+//! mpirun -np 2 target/release/examples/mpi_ranks SCENARIO [--steps N] [--time-only]
 //! ```
 //!
-//! Runs the scenario's steps decomposed over the ranks (docs/mpi.md), gathers the state at
+//! Runs the scenario's steps decomposed over the ranks (docs/mpi.md; the process grid is
+//! `[run] ranks` or chosen from the box), gathers the state at
 //! rank 0 and, unless `--time-only`, runs the serial engine there and compares: exit 0 when
 //! the states are bit-identical, 1 when they differ. Rank 0 prints the wall time of the
 //! decomposed steps, the machine's load and the bytes each rank sent per step. A bad
@@ -19,7 +20,6 @@ use std::time::Instant;
 
 struct Args {
     scenario: String,
-    grid: Option<[usize; 3]>,
     steps: Option<u64>,
     time_only: bool,
 }
@@ -28,20 +28,11 @@ fn parse_args() -> Result<Args, String> {
     let mut args = std::env::args().skip(1);
     let mut parsed = Args {
         scenario: String::new(),
-        grid: None,
         steps: None,
         time_only: false,
     };
     while let Some(a) = args.next() {
         match a.as_str() {
-            "--grid" => {
-                let v = args.next().unwrap_or_default();
-                let n: Vec<usize> = v.split(',').filter_map(|s| s.parse().ok()).collect();
-                let grid: [usize; 3] = n
-                    .try_into()
-                    .map_err(|_| format!("--grid {v}: three counts PX,PY,PZ"))?;
-                parsed.grid = Some(grid);
-            }
             "--steps" => {
                 let v = args.next().unwrap_or_default();
                 let steps = v
@@ -54,7 +45,7 @@ fn parse_args() -> Result<Args, String> {
         }
     }
     if parsed.scenario.is_empty() {
-        return Err("usage: mpi_ranks SCENARIO [--grid PX,PY,PZ] [--steps N] [--time-only]".into());
+        return Err("usage: mpi_ranks SCENARIO [--steps N] [--time-only]".into());
     }
     Ok(parsed)
 }
@@ -75,23 +66,26 @@ fn main() -> ExitCode {
     });
     let (args, built, steps) = match setup {
         Ok(s) => s,
-        Err(e) => return refuse(rank, &e),
+        Err(e) => return refuse(&comm, &e),
     };
     let EngineSetup::Soft { laws, settings } = built.engine else {
-        return refuse(rank, &format!("{}: not a soft-sphere scenario", args.scenario));
+        return refuse(
+            &comm,
+            &format!("{}: not a soft-sphere scenario", args.scenario),
+        );
     };
     let size = comm.size();
     let engine = DecomposedEngine::new(
-        comm,
+        &comm,
         built.particles.clone(),
         built.domain.clone(),
         laws.clone(),
         settings,
-        args.grid,
+        built.run.ranks,
     );
     let mut engine = match engine {
         Ok(e) => e,
-        Err(e) => return refuse(rank, &format!("{}: {e}", args.scenario)),
+        Err(e) => return refuse(&comm, &format!("{}: {e}", args.scenario)),
     };
     let start = Instant::now();
     for _ in 0..steps {
@@ -139,10 +133,12 @@ fn main() -> ExitCode {
     }
 }
 
-/// Rank 0 prints `message`; every rank exits with status 2.
-fn refuse(rank: usize, message: &str) -> ExitCode {
-    if rank == 0 {
+/// Rank 0 prints `message`; every rank waits for it (mpirun stops the others as soon as
+/// one exits with an error) and exits with status 2.
+fn refuse(comm: &MpiComm, message: &str) -> ExitCode {
+    if comm.rank() == 0 {
         eprintln!("error: {message}");
     }
+    comm.any(true);
     ExitCode::from(2)
 }

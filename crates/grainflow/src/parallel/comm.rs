@@ -65,3 +65,19 @@ pub(crate) fn decode_f64(bytes: &[u8]) -> Vec<f64> {
 pub(crate) fn encode_f64(values: &[f64]) -> Vec<u8> {
     values.iter().flat_map(|v| v.to_le_bytes()).collect()
 }
+
+/// A borrowed communicator is one too: a caller keeps its world (to report an error on
+/// every rank, say) while an engine uses it.
+impl<C: Comm + ?Sized> Comm for &C {
+    fn rank(&self) -> usize {
+        (**self).rank()
+    }
+
+    fn size(&self) -> usize {
+        (**self).size()
+    }
+
+    fn exchange(&self, outgoing: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
+        (**self).exchange(outgoing)
+    }
+}

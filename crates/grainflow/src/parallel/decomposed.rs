@@ -62,10 +62,7 @@ impl GatheredState {
         GatheredState::sorted(spheres, pairs.into_iter().collect())
     }
 
-    fn sorted(
-        mut spheres: Vec<SphereRecord>,
-        mut pairs: Vec<PairHistory>,
-    ) -> Self {
+    fn sorted(mut spheres: Vec<SphereRecord>, mut pairs: Vec<PairHistory>) -> Self {
         spheres.sort_by_key(|s| s.id);
         pairs.sort_by_key(|(ids, _)| *ids);
         GatheredState { spheres, pairs }

@@ -88,6 +88,9 @@ pub struct RunSpec {
     /// `until_steady = { average_time = … }`: stop once the detected steady part spans
     /// this much simulated time (`steps`/`time` is then the longest the run may go).
     pub until_steady: Option<UntilSteadySpec>,
+    /// The process grid `[px, py, pz]` of a soft run on several processes (docs/mpi.md);
+    /// chosen from the box when absent.
+    pub ranks: Option<[usize; 3]>,
 }
 
 /// `[run] timestep`: a fixed step, or a name (only `"auto"` is valid, checked when built).

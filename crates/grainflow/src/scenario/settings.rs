@@ -31,6 +31,9 @@ pub struct RunSettings {
     /// Stop once the detected steady part spans this much simulated time (the run length
     /// is then a maximum); `None`: run the full length.
     pub until_steady: Option<f64>,
+    /// The process grid of a run on several processes, each count ≥ 1; `None`: chosen
+    /// from the box.
+    pub ranks: Option<[usize; 3]>,
 }
 
 impl RunSettings {
@@ -178,7 +181,17 @@ impl RunSpec {
                 Some(t)
             }
         };
+        if let Some(grid) = self.ranks {
+            if grid.contains(&0) || !self.engine.has_steps() {
+                return Err(InvalidParameter::new(
+                    "ranks",
+                    format!("{grid:?}"),
+                    "[px, py, pz], each ≥ 1, for the soft engine (the event-driven engine runs on one process)",
+                ));
+            }
+        }
         Ok(RunSettings {
+            ranks: self.ranks,
             engine: self.engine,
             timestep,
             length,
@@ -409,6 +422,7 @@ mod tests {
             length,
             force_timestep: false,
             skin: 0.1,
+            ranks: None,
             seed: 0,
             until_steady: None,
         }

@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# The MPI third of the test suite (the README's test command runs it after the Rust and
+# Python halves; docs/mpi.md): builds the `mpi_ranks` example with the `mpi` feature and
+# runs it under mpirun. Same physics: the dense sheared gas on 2 and 4 ranks (and a given
+# grid) must give the serial engine's state bit for bit (the example exits 1 otherwise).
+# Bad configurations: one error line on rank 0 and a non-zero exit of every rank, no hang.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --quiet -p grainflow --features mpi --release --example mpi_ranks
+bin=target/release/examples/mpi_ranks
+if [ "$(id -u)" -eq 0 ]; then
+    export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+fi
+# One thread per rank: the ranks share the machine's cores.
+export RAYON_NUM_THREADS=1
+mpirun=(mpirun)
+if mpirun --version 2>&1 | grep -q "Open MPI"; then
+    mpirun+=(--oversubscribe)   # MPICH oversubscribes without being asked
+fi
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+shear=examples/mpi/dense-shear-4k.toml
+sed 's/^\[run\]$/[run]\nranks = [2, 1, 2]/' "$shear" >"$work/given-grid.toml"
+
+for case in "2 $shear" "4 $shear" "4 $work/given-grid.toml"; do
+    set -- $case
+    echo "== same physics: $1 ranks, $2"
+    timeout 120 "${mpirun[@]}" -np "$1" "$bin" "$2"
+done
+
+# A box of 1.3 with walls and spheres of diameter 0.5, skin 0.2: the ghost width 0.7 fits
+# once along each axis.
+cat >"$work/tiny.toml" <<'TOML'
+[run]
+engine = "soft"
+timestep = 1e-4
+steps = 10
+skin = 0.2
+
+[domain]
+lo = [0.0, 0.0, 0.0]
+hi = [1.3, 1.3, 1.3]
+periodic = [false, false, false]
+wall_material = "grain"
+
+[[materials]]
+name = "grain"
+density = 1.0
+
+[[interactions]]
+normal = { model = "linear", stiffness = 2e5, damping = 10.0 }
+
+[[particles]]
+kind = "random"
+count = 2
+diameter = 0.5
+material = "grain"
+TOML
+sed 's/^\[run\]$/[run]\nranks = [2, 1, 1]/' "$work/tiny.toml" >"$work/thin.toml"
+sed 's/^\[run\]$/[run]\nranks = [4, 1, 1]/' "$shear" >"$work/wrong-count.toml"
+
+refused() { # ranks, scenario, expected text
+    echo "== refused: $1 ranks, $2"
+    set +e
+    timeout 60 "${mpirun[@]}" -np "$1" "$bin" "$2" >"$work/out" 2>"$work/err"
+    status=$?
+    set -e
+    if [ "$status" -eq 0 ] || [ "$status" -eq 124 ]; then
+        echo "FAIL: exit status $status (0: accepted, 124: hung)"; cat "$work/err"; exit 1
+    fi
+    if [ "$(grep -c '^error: ' "$work/err")" -ne 1 ] || ! grep -q "$3" "$work/err"; then
+        echo "FAIL: want one error line with '$3'"; cat "$work/err"; exit 1
+    fi
+    grep '^error: ' "$work/err"
+}
+refused 2 "$work/wrong-count.toml" "the grid has 4 sub-boxes for 2 processes"
+refused 2 "$work/thin.toml" "thinner than the ghost width 0.7"
+refused 2 "$work/tiny.toml" "more processes than the 1 cells"
+echo "MPI tests passed"
