@@ -75,14 +75,11 @@ fn main() -> ExitCode {
         );
     };
     let size = comm.size();
-    let engine = DecomposedEngine::new(
-        &comm,
-        built.particles.clone(),
-        built.domain.clone(),
-        laws.clone(),
-        settings,
-        built.run.ranks,
-    );
+    let serial = match SoftEngine::new(built.particles, built.domain, laws, settings) {
+        Ok(e) => e,
+        Err(e) => return refuse(&comm, &format!("{}: {e}", args.scenario)),
+    };
+    let engine = DecomposedEngine::new(&comm, &serial, built.run.ranks);
     let mut engine = match engine {
         Ok(e) => e,
         Err(e) => return refuse(&comm, &format!("{}: {e}", args.scenario)),
@@ -114,8 +111,7 @@ fn main() -> ExitCode {
     if args.time_only {
         return ExitCode::SUCCESS;
     }
-    let mut serial = SoftEngine::new(built.particles, built.domain, laws, settings)
-        .expect("the ranks accepted it");
+    let mut serial = serial;
     for _ in 0..steps {
         serial.step();
     }

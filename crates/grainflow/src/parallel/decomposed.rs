@@ -1,9 +1,10 @@
 //! The soft engine decomposed over ranks: each rank a [`SoftEngine`] of the spheres it owns
 //! and their ghosts, stepped in lock-step with the others.
 //!
-//! A step is the serial step with three collectives in it: after the drift, the largest
+//! A step is the serial step with two collectives in it: after the drift, the largest
 //! peculiar displacements of all ranks (a maximum, exact in any order) feed every rank's
-//! rebuild decision and the ranks rebuild together when any must; a rebuild migrates the
+//! rebuild decision, the serial engine's (each rank's bound reads the whole system's
+//! listing distance), so the ranks rebuild together; a rebuild migrates the
 //! spheres that left their sub-box, with their wall histories and the histories of their
 //! pairs, and sends new ghosts; after the forces, every ghost receives its owner's velocity,
 //! spin, force and torque ([`HaloPlan`]).
@@ -19,7 +20,7 @@ use super::halo::{reaches, HaloPlan, SphereRecord};
 use super::{Comm, Decomposition};
 use crate::contact::{ContactHistory, PairTable};
 use crate::error::InvalidParameter;
-use crate::soft::engine::Drift;
+use crate::soft::engine::{Drift, HistoriesById};
 use crate::soft::{SoftEngine, SoftSettings};
 use crate::{Domain, Engine, Particles};
 use serde::{Deserialize, Serialize};
@@ -39,6 +40,9 @@ pub struct DecomposedEngine<C: Comm> {
     ghost_width: f64,
     /// The id the next sphere of the whole system would get.
     next_id: u64,
+    /// Spheres in the whole system, and Σ over steps of them (the serial engine's work).
+    spheres: u64,
+    particle_steps: u64,
     bytes_sent: u64,
     migrations: u64,
 }
@@ -70,19 +74,17 @@ impl GatheredState {
 }
 
 impl<C: Comm> DecomposedEngine<C> {
-    /// This rank's part of the system `particles` (the same on every rank) in `domain`,
-    /// over the process grid `grid` (or one chosen from the box). Refused where
-    /// [`Decomposition::new`] or [`SoftEngine::new`] refuses (on any rank: every rank then
-    /// returns the first rank's error), and with triangle meshes, which a decomposed run
-    /// does not carry.
+    /// This rank's part of the run `serial` (the same on every rank: a new engine, or one
+    /// loaded from a checkpoint), over the process grid `grid` (or one chosen from the
+    /// box). Refused where [`Decomposition::new`] or [`SoftEngine::new`] refuses (on any
+    /// rank: every rank then returns the first rank's error), and with triangle meshes,
+    /// which a decomposed run does not carry.
     pub fn new(
         comm: C,
-        particles: Particles,
-        domain: Domain,
-        laws: PairTable,
-        settings: SoftSettings,
+        serial: &SoftEngine,
         grid: Option<[usize; 3]>,
     ) -> Result<Self, InvalidParameter> {
+        let (particles, domain) = (serial.particles(), serial.domain());
         if let Some(m) = domain.meshes.first() {
             return Err(InvalidParameter::new(
                 "domain.meshes",
@@ -90,32 +92,41 @@ impl<C: Comm> DecomposedEngine<C> {
                 "meshes are not supported by a run on several processes",
             ));
         }
+        let settings = *serial.settings();
         let ghost_width = 2.0 * particles.max_radius() + settings.skin;
-        let decomposition = Decomposition::new(&domain, comm.size(), grid, ghost_width)?;
+        let decomposition = Decomposition::new(domain, comm.size(), grid, ghost_width)?;
         let me = comm.rank();
         let owned: Vec<SphereRecord> = (0..particles.len())
             .filter(|&i| decomposition.owner(particles.pos[i]) == me)
-            .map(|i| SphereRecord::of(&particles, i))
+            .map(|i| SphereRecord::of(particles, i))
             .collect();
         let mut bytes_sent = 0;
         let (local, flags, plan) = exchange_ghosts(
             &comm,
             &decomposition,
-            &domain,
+            domain,
             ghost_width,
             owned,
             particles.next_id,
             &mut bytes_sent,
         );
-        let engine = agree(&comm, SoftEngine::new(local, domain, laws, settings))?;
+        let particle_steps = serial.work().amount as u64;
+        let clock = (serial.step_count(), particle_steps, serial.rebuild_count());
+        let carried = serial.histories_by_id(&particles.id, |_| true);
+        let laws = serial.laws().clone();
+        let engine = SoftEngine::resumed(local, domain.clone(), laws, settings, clock, &carried);
+        let mut engine = agree(&comm, engine)?;
+        engine.widen_listing_range(ghost_width);
         let mut this = DecomposedEngine {
+            engine,
             comm,
             decomposition,
-            engine,
             owned: flags,
             plan,
             ghost_width,
             next_id: particles.next_id,
+            spheres: particles.len() as u64,
+            particle_steps,
             bytes_sent,
             migrations: 0,
         };
@@ -128,16 +139,16 @@ impl<C: Comm> DecomposedEngine<C> {
         let drift = self.engine.drift();
         let most = self.comm.max(&[drift.max_peculiar2, drift.max_peculiar_y]);
         self.bytes_sent += 16 * (self.comm.size() as u64 - 1);
+        // Every rank has the system's maxima and listing distance: all decide alike.
         let expired = self.engine.list_expired(Drift {
             max_peculiar2: most[0],
             max_peculiar_y: most[1],
         });
-        let rebuild = self.comm.any(expired);
-        self.bytes_sent += 8 * (self.comm.size() as u64 - 1);
-        if rebuild {
+        if expired {
             self.redistribute();
         }
         self.engine.finish_step();
+        self.particle_steps += self.spheres;
         self.refresh_ghosts();
     }
 
@@ -168,16 +179,60 @@ impl<C: Comm> DecomposedEngine<C> {
 
     /// The whole system at rank 0 (collective; `None` on the other ranks).
     pub fn gather(&self) -> Option<GatheredState> {
+        let (spheres, pairs) = self.gather_parts()?;
+        let spheres = spheres
+            .into_iter()
+            .map(|s| SphereRecord {
+                walls: Vec::new(),
+                ..s
+            })
+            .collect();
+        Some(GatheredState::sorted(spheres, pairs))
+    }
+
+    /// The whole run as one serial engine at rank 0, from which a run continues on any
+    /// number of ranks (through [`DecomposedEngine::new`]) or on one, and which a checkpoint
+    /// keeps (collective; `None` on the other ranks).
+    pub fn gather_engine(&self) -> Option<SoftEngine> {
+        let (spheres, pairs) = self.gather_parts()?;
+        let mut particles = Particles {
+            next_id: self.next_id,
+            ..Default::default()
+        };
+        let mut carried = HistoriesById::default();
+        let mut spheres = spheres;
+        spheres.sort_by_key(|s| s.id);
+        for s in &spheres {
+            s.push_into(&mut particles);
+            carried
+                .walls
+                .extend(s.walls.iter().map(|&(w, h)| ((s.id, w), h)));
+        }
+        carried.pairs.extend(pairs);
+        let e = &self.engine;
+        let clock = (e.step_count(), self.particle_steps, e.rebuild_count());
+        let (domain, laws) = (e.domain().clone(), e.laws().clone());
+        let engine = SoftEngine::resumed(particles, domain, laws, *e.settings(), clock, &carried);
+        Some(engine.expect("the gathered spheres passed the same checks on their ranks"))
+    }
+
+    /// The owned spheres of every rank with their wall histories, and the pair histories
+    /// (each reported by the owner of its first sphere), at rank 0 (collective).
+    fn gather_parts(&self) -> Option<(Vec<SphereRecord>, Vec<PairHistory>)> {
         let p = self.engine.particles();
+        let nw = self.engine.domain().walls.len();
+        let histories = self.engine.histories_by_id(&p.id, |i| self.owned[i]);
         let spheres: Vec<SphereRecord> = (0..p.len())
             .filter(|&i| self.owned[i])
-            .map(|i| SphereRecord::of(p, i))
+            .map(|i| SphereRecord {
+                walls: (0..nw)
+                    .filter_map(|w| histories.walls.get(&(p.id[i], w)).map(|h| (w, *h)))
+                    .collect(),
+                ..SphereRecord::of(p, i)
+            })
             .collect();
-        // A pair is reported by the owner of its first sphere.
-        let first = |k: usize| self.owned[k];
-        let histories = self.engine.histories_by_id(&p.id, first);
         let index: HashMap<u64, usize> = p.id.iter().enumerate().map(|(i, &d)| (d, i)).collect();
-        let pairs: Vec<_> = histories
+        let pairs: Vec<PairHistory> = histories
             .pairs
             .into_iter()
             .filter(|((a, _), _)| self.owned[index[a]])
@@ -191,7 +246,7 @@ impl<C: Comm> DecomposedEngine<C> {
             spheres.extend(s);
             pairs.extend(h);
         }
-        Some(GatheredState::sorted(spheres, pairs))
+        Some((spheres, pairs))
     }
 
     /// Sends every ghost its owner's state at the end of the step.
@@ -268,6 +323,7 @@ impl<C: Comm> DecomposedEngine<C> {
             &mut self.bytes_sent,
         );
         self.engine.replace_spheres(local, &carried);
+        self.engine.widen_listing_range(self.ghost_width);
         (self.owned, self.plan) = (flags, plan);
     }
 }

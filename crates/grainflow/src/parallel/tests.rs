@@ -45,12 +45,8 @@ material = "grain"
 velocity = { distribution = "gaussian", std = 6.0, zero_momentum = true }
 "#;
 
-struct Serial {
-    state: GatheredState,
-    sheared_crossings: usize,
-}
-
-fn serial(text: &str, steps: u64) -> Serial {
+/// The serial engine of a scenario at step 0.
+fn start(text: &str) -> SoftEngine {
     let built = Scenario::parse(text, "test.toml".as_ref())
         .unwrap()
         .build()
@@ -58,8 +54,17 @@ fn serial(text: &str, steps: u64) -> Serial {
     let EngineSetup::Soft { laws, settings } = built.engine else {
         panic!("a soft scenario")
     };
-    let ly = built.domain.lengths().y;
-    let mut engine = SoftEngine::new(built.particles, built.domain, laws, settings).unwrap();
+    SoftEngine::new(built.particles, built.domain, laws, settings).unwrap()
+}
+
+struct Serial {
+    state: GatheredState,
+    sheared_crossings: usize,
+}
+
+fn serial(text: &str, steps: u64) -> Serial {
+    let mut engine = start(text);
+    let ly = engine.domain().lengths().y;
     let mut sheared_crossings = 0;
     for _ in 0..steps {
         let before: Vec<f64> = engine.particles().pos.iter().map(|x| x.y).collect();
@@ -78,40 +83,32 @@ fn serial(text: &str, steps: u64) -> Serial {
     }
 }
 
-/// The gathered state after `steps` on `ranks` virtual ranks, and the spheres that
-/// migrated.
+/// `from` continued for `steps` on `ranks` virtual ranks: at rank 0 the gathered state and
+/// the gathered engine, and the spheres that migrated on all ranks.
 fn decomposed(
-    text: &str,
+    from: &SoftEngine,
     ranks: usize,
     grid: Option<[usize; 3]>,
     steps: u64,
-) -> (GatheredState, u64) {
-    let built = Scenario::parse(text, "test.toml".as_ref())
-        .unwrap()
-        .build()
-        .unwrap();
-    let EngineSetup::Soft { laws, settings } = built.engine else {
-        panic!("a soft scenario")
-    };
+) -> (GatheredState, SoftEngine, u64) {
     let results: Vec<_> = std::thread::scope(|s| {
         let handles: Vec<_> = LocalComm::world(ranks)
             .into_iter()
             .map(|comm| {
-                let (p, d, l) = (built.particles.clone(), built.domain.clone(), laws.clone());
                 s.spawn(move || {
-                    let mut e = DecomposedEngine::new(comm, p, d, l, settings, grid).unwrap();
+                    let mut e = DecomposedEngine::new(comm, from, grid).unwrap();
                     for _ in 0..steps {
                         e.step();
                     }
-                    (e.gather(), e.migrations())
+                    (e.gather(), e.gather_engine(), e.migrations())
                 })
             })
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
-    let migrations = results.iter().map(|(_, m)| m).sum();
-    let state = results.into_iter().next().unwrap().0.unwrap();
-    (state, migrations)
+    let migrations = results.iter().map(|(_, _, m)| m).sum();
+    let (state, engine, _) = results.into_iter().next().unwrap();
+    (state.unwrap(), engine.unwrap(), migrations)
 }
 
 #[test]
@@ -125,13 +122,9 @@ fn sheared_dense_gas_is_bit_identical_on_one_two_and_four_ranks() {
     );
     let touching = reference.state.pairs.len();
     assert!(touching > 100, "a dense gas, many in contact: {touching}");
-    eprintln!(
-        "{touching} pair histories, {} sheared-face crossings",
-        reference.sheared_crossings
-    );
+    let initial = start(DENSE_SHEAR);
     for (ranks, grid) in [(1, None), (2, None), (4, None), (4, Some([1, 2, 2]))] {
-        let (state, migrations) = decomposed(DENSE_SHEAR, ranks, grid, steps);
-        eprintln!("{ranks} ranks {grid:?}: {migrations} migrations");
+        let (state, _, migrations) = decomposed(&initial, ranks, grid, steps);
         if ranks > 1 {
             assert!(migrations > 20, "{ranks} ranks: {migrations} migrations");
         }
@@ -146,7 +139,36 @@ fn sheared_dense_gas_is_bit_identical_on_one_two_and_four_ranks() {
 fn walls_and_gravity_are_bit_identical_on_four_ranks() {
     let steps = 200;
     let reference = serial(WALLED_BED, steps);
-    let (state, migrations) = decomposed(WALLED_BED, 4, None, steps);
+    let (state, _, migrations) = decomposed(&start(WALLED_BED), 4, None, steps);
     assert!(migrations > 10, "{migrations} migrations");
     assert!(state == reference.state, "the states differ");
+}
+
+#[test]
+fn a_run_checkpointed_on_two_ranks_resumes_on_one_and_four() {
+    for text in [DENSE_SHEAR, WALLED_BED] {
+        let reference = serial(text, 200);
+        let (_, halfway, _) = decomposed(&start(text), 2, None, 100);
+        assert_eq!(halfway.step_count(), 100);
+        // Through the checkpoint's encoding and its checks.
+        let bytes = postcard::to_allocvec(&halfway).unwrap();
+        let mut loaded: SoftEngine = postcard::from_bytes(&bytes).unwrap();
+        loaded.validate_restored().unwrap();
+        for ranks in [1, 4] {
+            let (state, end, _) = decomposed(&loaded, ranks, None, 100);
+            assert_eq!(end.step_count(), 200);
+            assert!(
+                state == reference.state,
+                "resumed on {ranks}: the states differ"
+            );
+        }
+        // And on the serial engine itself.
+        for _ in 0..100 {
+            loaded.step();
+        }
+        assert!(
+            GatheredState::of(&loaded) == reference.state,
+            "resumed serially"
+        );
+    }
 }

@@ -170,6 +170,34 @@ impl SoftEngine {
         Ok(engine)
     }
 
+    /// An engine that continues a run at step `step` (with `particle_steps` of work done
+    /// and `rebuilds` neighbour-list builds) from `particles` (their forces those of the last evaluation), `domain` (its shear
+    /// offset where the run left it) and the contact histories `carried` by id: the list is
+    /// built afresh, as at a rebuild, which never changes a force. A decomposed run's
+    /// spheres are gathered into one and handed out again through this (`crate::parallel`),
+    /// so a run continues on any number of ranks.
+    pub(crate) fn resumed(
+        particles: Particles,
+        domain: Domain,
+        laws: PairTable,
+        settings: SoftSettings,
+        (step, particle_steps, rebuilds): (u64, u64, u64),
+        carried: &HistoriesById,
+    ) -> Result<Self, InvalidParameter> {
+        let mut engine = SoftEngine::new(particles.clone(), domain, laws, settings)?;
+        engine.replace_spheres(particles, carried);
+        (engine.step, engine.particle_steps, engine.rebuilds) = (step, particle_steps, rebuilds);
+        Ok(engine)
+    }
+
+    /// Widens the listing distance that the streaming bound of
+    /// [`SoftEngine::needs_rebuild`] reads to `range`, the whole system's 2 R_max + skin
+    /// (until the next rebuild): the ranks of a decomposed run, whose lists hold a part of
+    /// the spheres, then accumulate the serial engine's bound and decide alike.
+    pub(crate) fn widen_listing_range(&mut self, range: f64) {
+        self.list.range = self.list.range.max(range);
+    }
+
     /// The spheres, for a decomposed run's ghost refresh (`crate::parallel::halo`), which
     /// overwrites the state of ghost spheres with their owners' (never their number or
     /// order).
