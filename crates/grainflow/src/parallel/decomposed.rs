@@ -18,10 +18,10 @@
 
 use super::halo::{reaches, HaloPlan, SphereRecord};
 use super::{Comm, Decomposition};
-use crate::contact::{ContactHistory, PairTable};
+use crate::contact::ContactHistory;
 use crate::error::InvalidParameter;
 use crate::soft::engine::{Drift, HistoriesById};
-use crate::soft::{SoftEngine, SoftSettings};
+use crate::soft::SoftEngine;
 use crate::{Domain, Engine, Particles};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
