@@ -1,0 +1,174 @@
+//! The decomposed engine against the serial one, with virtual ranks (threads of this
+//! process): the same states bit for bit, with spheres crossing rank boundaries and the
+//! sheared face.
+
+use super::{DecomposedEngine, GatheredState, LocalComm};
+use crate::scenario::{EngineSetup, Scenario};
+use crate::soft::SoftEngine;
+use crate::Engine;
+
+/// examples/mpi/dense-shear-4k.toml: 4,096 spheres of diameters 0.9–1 at random at
+/// ν ≈ 0.3 in Lees–Edwards shear, so that in 200 steps spheres cross the rank boundaries and
+/// the sheared face.
+const DENSE_SHEAR: &str = include_str!("../../../../examples/mpi/dense-shear-4k.toml");
+
+/// Frictional spheres falling onto the floor of a box with walls in z, periodic in x and
+/// y, under gravity: walls and their histories across ranks.
+const WALLED_BED: &str = r#"
+[run]
+engine = "soft"
+timestep = 2e-4
+steps = 200
+skin = 0.2
+seed = 5
+
+[domain]
+lo = [0.0, 0.0, 0.0]
+hi = [12.0, 12.0, 6.0]
+periodic = [true, true, false]
+gravity = [0.0, 0.0, -200.0]
+wall_material = "grain"
+
+[[materials]]
+name = "grain"
+density = 1.909859317102744
+
+[[interactions]]
+normal = { model = "linear", stiffness = 2e5, damping = 44.81 }
+tangential = { model = "coulomb", stiffness = 57142.857142857145, damping = 22.405, friction = 0.5 }
+
+[[particles]]
+kind = "random"
+count = 500
+diameter = 1.0
+material = "grain"
+velocity = { distribution = "gaussian", std = 6.0, zero_momentum = true }
+"#;
+
+/// The serial engine of a scenario at step 0.
+fn start(text: &str) -> SoftEngine {
+    let built = Scenario::parse(text, "test.toml".as_ref())
+        .unwrap()
+        .build()
+        .unwrap();
+    let EngineSetup::Soft { laws, settings } = built.engine else {
+        panic!("a soft scenario")
+    };
+    SoftEngine::new(built.particles, built.domain, laws, settings).unwrap()
+}
+
+struct Serial {
+    state: GatheredState,
+    sheared_crossings: usize,
+}
+
+fn serial(text: &str, steps: u64) -> Serial {
+    let mut engine = start(text);
+    let ly = engine.domain().lengths().y;
+    let mut sheared_crossings = 0;
+    for _ in 0..steps {
+        let before: Vec<f64> = engine.particles().pos.iter().map(|x| x.y).collect();
+        engine.step();
+        sheared_crossings += engine
+            .particles()
+            .pos
+            .iter()
+            .zip(&before)
+            .filter(|(x, y0)| (x.y - *y0).abs() > 0.5 * ly)
+            .count();
+    }
+    Serial {
+        state: GatheredState::of(&engine),
+        sheared_crossings,
+    }
+}
+
+/// `from` continued for `steps` on `ranks` virtual ranks: at rank 0 the gathered state and
+/// the gathered engine, and the spheres that migrated on all ranks.
+fn decomposed(
+    from: &SoftEngine,
+    ranks: usize,
+    grid: Option<[usize; 3]>,
+    steps: u64,
+) -> (GatheredState, SoftEngine, u64) {
+    let results: Vec<_> = std::thread::scope(|s| {
+        let handles: Vec<_> = LocalComm::world(ranks)
+            .into_iter()
+            .map(|comm| {
+                s.spawn(move || {
+                    let mut e = DecomposedEngine::new(comm, from, grid).unwrap();
+                    for _ in 0..steps {
+                        e.step();
+                    }
+                    (e.gather(), e.gather_engine(), e.migrations())
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    let migrations = results.iter().map(|(_, _, m)| m).sum();
+    let (state, engine, _) = results.into_iter().next().unwrap();
+    (state.unwrap(), engine.unwrap(), migrations)
+}
+
+#[test]
+fn sheared_dense_gas_is_bit_identical_on_one_two_and_four_ranks() {
+    let steps = 200;
+    let reference = serial(DENSE_SHEAR, steps);
+    assert!(
+        reference.sheared_crossings > 20,
+        "spheres must cross the sheared face: {}",
+        reference.sheared_crossings
+    );
+    let touching = reference.state.pairs.len();
+    assert!(touching > 100, "a dense gas, many in contact: {touching}");
+    let initial = start(DENSE_SHEAR);
+    for (ranks, grid) in [(1, None), (2, None), (4, None), (4, Some([1, 2, 2]))] {
+        let (state, _, migrations) = decomposed(&initial, ranks, grid, steps);
+        if ranks > 1 {
+            assert!(migrations > 20, "{ranks} ranks: {migrations} migrations");
+        }
+        assert!(
+            state == reference.state,
+            "{ranks} ranks {grid:?}: the states differ"
+        );
+    }
+}
+
+#[test]
+fn walls_and_gravity_are_bit_identical_on_four_ranks() {
+    let steps = 200;
+    let reference = serial(WALLED_BED, steps);
+    let (state, _, migrations) = decomposed(&start(WALLED_BED), 4, None, steps);
+    assert!(migrations > 10, "{migrations} migrations");
+    assert!(state == reference.state, "the states differ");
+}
+
+#[test]
+fn a_run_checkpointed_on_two_ranks_resumes_on_one_and_four() {
+    for text in [DENSE_SHEAR, WALLED_BED] {
+        let reference = serial(text, 200);
+        let (_, halfway, _) = decomposed(&start(text), 2, None, 100);
+        assert_eq!(halfway.step_count(), 100);
+        // Through the checkpoint's encoding and its checks.
+        let bytes = postcard::to_allocvec(&halfway).unwrap();
+        let mut loaded: SoftEngine = postcard::from_bytes(&bytes).unwrap();
+        loaded.validate_restored().unwrap();
+        for ranks in [1, 4] {
+            let (state, end, _) = decomposed(&loaded, ranks, None, 100);
+            assert_eq!(end.step_count(), 200);
+            assert!(
+                state == reference.state,
+                "resumed on {ranks}: the states differ"
+            );
+        }
+        // And on the serial engine itself.
+        for _ in 0..100 {
+            loaded.step();
+        }
+        assert!(
+            GatheredState::of(&loaded) == reference.state,
+            "resumed serially"
+        );
+    }
+}
