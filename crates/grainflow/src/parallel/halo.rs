@@ -9,6 +9,7 @@
 //! of the serial list that involves a sphere the rank owns is then in its own list.
 
 use super::comm::{decode_f64, encode_f64};
+use crate::boundary::Motion;
 use crate::contact::ContactHistory;
 use crate::{Domain, Particles};
 use glam::DVec3;
@@ -99,6 +100,9 @@ impl SphereRecord {
         p.inertia.push(self.inertia);
         p.material.push(self.material);
         p.fixed.push(self.fixed);
+        // Glued where frozen: carried sets are refused on several ranks
+        // (`DecomposedEngine::new`).
+        p.motion.push(Motion::default());
         p.id.push(self.id);
     }
 }
