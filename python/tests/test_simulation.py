@@ -2,6 +2,7 @@
 
 import json
 import os
+import signal
 import subprocess
 import sys
 import threading
@@ -284,15 +285,15 @@ def test_no_memory_growth_over_many_short_runs():
 
 
 def test_ctrl_c_stops_a_run_cleanly(tmp_path):
+    # SIGINT comes from outside, as a terminal's Ctrl-C does: the handler only sets a flag,
+    # which run() must see between its chunks (with the GIL released during each).
     script = tmp_path / "interrupt.py"
     script.write_text(
         """
-import os, signal, threading
 import grainflow
 from conftest import SOFT
 sim = grainflow.Simulation.from_toml(SOFT.replace("steps = 400 ", "steps = 100000000 "))
-# The timer thread needs the GIL to fire: run() must release it.
-threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+print("running", flush=True)
 try:
     sim.run()
     print("finished")
@@ -303,12 +304,20 @@ except KeyboardInterrupt:
 """
     )
     env = dict(os.environ, PYTHONPATH=str(Path(__file__).parent))
-    out = subprocess.run(
-        [sys.executable, str(script)], capture_output=True, text=True, timeout=120, env=env
+    child = subprocess.Popen(
+        [sys.executable, str(script)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
     )
-    assert out.returncode == 0, out.stderr
-    words = out.stdout.split()
-    assert words[0] == "interrupted", out.stdout
+    assert child.stdout.readline().strip() == "running"
+    time.sleep(0.5)
+    child.send_signal(signal.SIGINT)
+    stdout, stderr = child.communicate(timeout=120)
+    assert child.returncode == 0, stderr
+    words = stdout.split()
+    assert words[0] == "interrupted", stdout
     assert 0 < int(words[1]) < 100_000_000 and int(words[2]) == 10
 
 
