@@ -145,6 +145,26 @@ fn walls_and_gravity_are_bit_identical_on_four_ranks() {
 }
 
 #[test]
+fn a_carried_frozen_set_is_refused_on_several_ranks() {
+    // A frozen base layer sliding along x, placed before the falling spheres.
+    let base = "[[particles]]\nkind = \"lattice\"\nlattice = \"sc\"\n\
+                region = { lo = [0.0, 0.0, 0.0], hi = [12.0, 12.0, 1.0] }\nspacing = 1.0\n\
+                diameter = 1.0\nmaterial = \"grain\"\nfixed = true\n\
+                motion = { velocity = [1.0, 0.0, 0.0] }\n\n[[particles]]\nkind = \"random\"";
+    let text = WALLED_BED
+        .replace("[[particles]]\nkind = \"random\"", base)
+        .replace("count = 500", "count = 100");
+    let serial = start(&text);
+    for comm in LocalComm::world(2) {
+        let e = DecomposedEngine::new(comm, &serial, None)
+            .err()
+            .expect("refused");
+        assert_eq!(e.key, "particles.motion");
+        assert!(e.allowed.contains("several processes"), "{}", e.allowed);
+    }
+}
+
+#[test]
 fn a_run_checkpointed_on_two_ranks_resumes_on_one_and_four() {
     for text in [DENSE_SHEAR, WALLED_BED] {
         let reference = serial(text, 200);
