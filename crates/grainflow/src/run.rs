@@ -387,10 +387,11 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
         outputs.checkpoint(&state)?;
         summary::write_json(&out.join("summary.json"), &summary)?;
         if let Some(series) = &outputs.profiles {
-            profile::write_profile_csv(&out.join("profile.csv"), series)?;
-            profile::write_profile_png(&out.join("profile.png"), series)?;
+            let rows = series.averages();
+            profile::write_profile_csv(&out.join("profile.csv"), &series.grid, &rows)?;
+            profile::write_profile_png(&out.join("profile.png"), &series.grid, &rows)?;
             if series.grid.line.is_none() {
-                vtk::write_profile_vtu(&out.join("profile.vtu"), &series.averages())?;
+                vtk::write_profile_vtu(&out.join("profile.vtu"), &rows)?;
             }
         }
     }

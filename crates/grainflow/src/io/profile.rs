@@ -14,7 +14,7 @@ use std::path::Path;
 use crate::error::Result;
 use crate::io::atomic::write_atomic_with;
 use crate::io::plot::{Figure, Series, SeriesStyle};
-use crate::measure::profile::ProfileSeries;
+use crate::measure::profile::{CellAverage, Grid};
 use crate::measure::Estimate;
 
 const AXES: [&str; 3] = ["x", "y", "z"];
@@ -53,13 +53,14 @@ fn number(x: f64) -> String {
     }
 }
 
-/// Writes the time averages of `series` as `profile.csv` at `path`, atomically.
-pub fn write_profile_csv(path: &Path, series: &ProfileSeries) -> Result<()> {
-    let rows = series.averages();
-    let line = series.grid.line;
+/// Writes `rows`, the time averages of a series over `grid`
+/// ([`crate::measure::profile::ProfileSeries::averages`]), as `profile.csv` at `path`,
+/// atomically.
+pub fn write_profile_csv(path: &Path, grid: &Grid, rows: &[CellAverage]) -> Result<()> {
+    let line = grid.line;
     write_atomic_with(path, |w| {
         writeln!(w, "{}", header(line.is_some()).join(","))?;
-        for r in &rows {
+        for r in rows {
             let mut cells = match line {
                 Some(axis) => vec![number(r.centre[axis])],
                 None => r.centre.to_array().map(number).to_vec(),
@@ -80,16 +81,15 @@ pub fn write_profile_csv(path: &Path, series: &ProfileSeries) -> Result<()> {
     })
 }
 
-/// Plots the solid fraction, the temperature and the diagonal stresses of a profile
-/// along an axis against position, each normalised by its largest magnitude so that one
+/// Plots `rows` (as for [`write_profile_csv`]) of a profile along an axis: the solid
+/// fraction, the temperature and the diagonal stresses against position, each normalised by its largest magnitude so that one
 /// figure holds them (the values are in `profile.csv`), as a PNG at `path` and an SVG
 /// beside it. A grid has no such figure (nothing is written): its `profile.vtu` is for
 /// ParaView.
-pub fn write_profile_png(path: &Path, series: &ProfileSeries) -> Result<()> {
-    let Some(line) = series.grid.line else {
+pub fn write_profile_png(path: &Path, grid: &Grid, rows: &[CellAverage]) -> Result<()> {
+    let Some(line) = grid.line else {
         return Ok(());
     };
-    let rows = series.averages();
     let axis = AXES[line];
     let mut figure = Figure::new(
         "time-averaged profiles (each over its largest magnitude)",

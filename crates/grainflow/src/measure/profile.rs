@@ -180,8 +180,16 @@ impl Grid {
     /// Calls `f(cell, weight)` for the pieces of the segment from `start` along `branch`
     /// between the planes of the grid, `weight` the piece's fraction of the segment's
     /// length (all of it to the start's cell for a zero segment).
-    fn split_segment(&self, start: DVec3, branch: DVec3, mut f: impl FnMut(usize, f64)) {
-        let mut cuts = vec![0.0, 1.0];
+    fn split_segment(
+        &self,
+        start: DVec3,
+        branch: DVec3,
+        buffers: &mut SplitBuffers,
+        mut f: impl FnMut(usize, f64),
+    ) {
+        let cuts = &mut buffers.cuts;
+        cuts.clear();
+        cuts.extend([0.0, 1.0]);
         for (a, slabs) in self.slabs.iter().enumerate() {
             let d = branch[a];
             if slabs.bins == 1 || d == 0.0 {
@@ -212,10 +220,17 @@ impl Grid {
 
     /// Calls `f(cell, volume)` for the parts of a sphere of radius `r` at `x` in each cell
     /// (see the module documentation for the split).
-    fn split_sphere(&self, x: DVec3, r: f64, mut f: impl FnMut(usize, f64)) {
+    fn split_sphere(
+        &self,
+        x: DVec3,
+        r: f64,
+        buffers: &mut SplitBuffers,
+        mut f: impl FnMut(usize, f64),
+    ) {
         let whole = 4.0 / 3.0 * PI * r * r * r;
         // Per axis: (slab, share), the first split axis in volumes, the others in fractions.
-        let mut parts: [Vec<(usize, f64)>; 3] = Default::default();
+        let parts = &mut buffers.parts;
+        parts.iter_mut().for_each(Vec::clear);
         let mut first = true;
         for (a, slabs) in self.slabs.iter().enumerate() {
             if slabs.bins == 1 {
@@ -244,6 +259,15 @@ impl Grid {
             }
         }
     }
+}
+
+/// Working space of [`Grid`]'s splits, kept across the spheres and contacts of a frame.
+#[derive(Default)]
+struct SplitBuffers {
+    /// A segment's cut parameters.
+    cuts: Vec<f64>,
+    /// A sphere's (slab, share) along each axis.
+    parts: [Vec<(usize, f64)>; 3],
 }
 
 /// Volume of the part of a sphere of radius `r` centred at 0 between planes `u0 < u1`.
@@ -288,8 +312,9 @@ impl ProfileFrame {
         let mut mass = vec![0.0; n];
         let mut momentum = vec![DVec3::ZERO; n];
         let home: Vec<usize> = p.pos.iter().map(|x| grid.cell(*x)).collect();
+        let mut buffers = SplitBuffers::default();
         for i in 0..p.len() {
-            grid.split_sphere(p.pos[i], p.radius[i], |b, v| solid[b] += v);
+            grid.split_sphere(p.pos[i], p.radius[i], &mut buffers, |b, v| solid[b] += v);
             if !p.fixed[i] {
                 mass[home[i]] += p.mass[i];
                 momentum[home[i]] += p.mass[i] * p.vel[i];
@@ -314,7 +339,9 @@ impl ProfileFrame {
         let mut contact = vec![DMat3::ZERO; n];
         for seg in contacts {
             let dyad = outer(seg.branch, seg.force);
-            grid.split_segment(seg.start, seg.branch, |b, w| contact[b] += dyad * w);
+            grid.split_segment(seg.start, seg.branch, &mut buffers, |b, w| {
+                contact[b] += dyad * w
+            });
         }
         let per_volume = 1.0 / slab_volume;
         ProfileFrame {
@@ -449,6 +476,7 @@ mod tests {
         grid.split_segment(
             DVec3::new(0.1, 0.2, 0.3),
             DVec3::new(0.8, 0.4, 0.0),
+            &mut SplitBuffers::default(),
             |c, w| pieces.push((c, w)),
         );
         let cell = |i: usize, j: usize| grid.index([i, j, 0]);
@@ -475,12 +503,12 @@ mod tests {
         let whole = 4.0 / 3.0 * PI * r * r * r;
         let grid = Grid::of(&d, [2, 3, 4]);
         let mut cells = vec![0.0; grid.len()];
-        grid.split_sphere(x, r, |c, v| cells[c] += v);
+        grid.split_sphere(x, r, &mut SplitBuffers::default(), |c, v| cells[c] += v);
         assert!((cells.iter().sum::<f64>() - whole).abs() < 1e-14 * whole);
         // Summed over the x and y cells, each z slab holds its exact spherical segment.
         let line = Grid::along(&d, 2, 4);
         let mut slabs = [0.0; 4];
-        line.split_sphere(x, r, |c, v| slabs[c] += v);
+        line.split_sphere(x, r, &mut SplitBuffers::default(), |c, v| slabs[c] += v);
         for (k, want) in slabs.iter().enumerate() {
             let got: f64 = (0..grid.len())
                 .filter(|&c| c % 4 == k)
