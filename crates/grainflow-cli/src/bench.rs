@@ -145,6 +145,7 @@ pub fn run(args: &BenchArgs) -> grainflow::Result<ExitCode> {
                 allow_changes: false,
                 interrupt: None,
                 on_progress: None,
+                comm: None,
             },
         )?;
         let wall = started.elapsed().as_secs_f64();

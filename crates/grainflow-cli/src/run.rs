@@ -153,6 +153,7 @@ pub fn run(args: &RunArgs) -> grainflow::Result<ExitCode> {
             allow_changes,
             interrupt: Some(&interrupt),
             on_progress: Some(&mut report),
+            comm: None,
         },
     )?;
     reporter.finish();

@@ -27,8 +27,9 @@ use crate::material::Material;
 use crate::measure::network::contact_records;
 use crate::measure::per_sphere::SphereFields;
 use crate::measure::profile::{Grid, ProfileSeries};
+use crate::parallel::BoxedComm;
 use crate::scenario::{Built, OutputSettings, ProfileCells, SnapshotFormat};
-use crate::simulation::{Simulation, Summary, Trigger};
+use crate::simulation::{Simulation, Summary, Trigger, Whole};
 use crate::Domain;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -36,7 +37,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// Everything a run needs to continue after an interruption.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Debug, Serialize, Deserialize)]
 pub struct RunState {
     /// The simulation, with its engine, samples and thermo rows.
     pub simulation: Simulation,
@@ -91,6 +92,11 @@ pub struct RunOptions<'a> {
     pub interrupt: Option<&'a AtomicBool>,
     /// Called after every chunk of work.
     pub on_progress: Option<&'a mut dyn FnMut(&Progress)>,
+    /// The processes of a run on several (under `mpirun`, docs/mpi.md): the soft engine is
+    /// decomposed over them ([`Simulation::decompose`], the process grid `[run] ranks` or
+    /// one chosen from the box), every process reads the scenario and the checkpoint, and
+    /// rank 0 alone writes the files. `None` (or one process): the run is serial.
+    pub comm: Option<BoxedComm>,
 }
 
 /// What a finished (or interrupted) run reports.
@@ -116,9 +122,12 @@ pub const THERMO_COLUMNS_FILE: &str = "thermo.columns.csv";
 /// quadratic in their row count.
 const THERMO_WRITE_SECONDS: f64 = 2.0;
 
-/// The file outputs of a run and when each is due.
+/// The file outputs of a run and when each is due. On several processes every rank
+/// keeps the schedule and gathers with the others; rank 0 alone writes.
 struct Outputs<'a> {
     dir: &'a Path,
+    /// Whether this process writes the files.
+    writes: bool,
     settings: &'a OutputSettings,
     materials: &'a [Material],
     snapshot: Trigger,
@@ -140,11 +149,15 @@ fn profile_grid(domain: &Domain, cells: ProfileCells) -> Grid {
 }
 
 impl Outputs<'_> {
-    /// Writes a snapshot of the simulation in every format asked for.
+    /// Writes a snapshot of the simulation in every format asked for (collective on
+    /// several processes).
     fn snapshot(&self, state: &mut RunState) -> Result<()> {
-        let e = state.simulation.engine();
+        let Some(whole) = state.simulation.whole() else {
+            return Ok(());
+        };
+        let e = whole.engine();
         let index = state.snapshots.entries().len() as u64;
-        let fields = SphereFields::of(&state.simulation);
+        let fields = SphereFields::of(&whole);
         for format in &self.settings.formats {
             match format {
                 SnapshotFormat::Vtk | SnapshotFormat::VtkBinary => {
@@ -183,7 +196,7 @@ impl Outputs<'_> {
                     let step = e.step_count();
                     // The event engine's step is its collision count, which can stay the
                     // same over several snapshots: its dumps are numbered by frame.
-                    let number = match (state.simulation.hard(), self.snapshot.period()) {
+                    let number = match (whole.hard(), self.snapshot.period()) {
                         (Some(_), Some(every)) => (e.time() / every).round() as u64,
                         _ => step,
                     };
@@ -199,7 +212,7 @@ impl Outputs<'_> {
                 SnapshotFormat::Contacts => {
                     let step = e.step_count();
                     let name = numbered_file_name("contacts", step, "lammpstrj");
-                    let records = contact_records(&state.simulation);
+                    let records = contact_records(&whole);
                     contact_dump::write_contact_dump(
                         &self.dir.join(name),
                         &records,
@@ -213,11 +226,14 @@ impl Outputs<'_> {
     }
 
     /// Writes thermo.csv, the checkpoint and final.data (its state as a LAMMPS data file),
-    /// so the three always agree.
+    /// so the three always agree (collective on several processes: the checkpoint keeps
+    /// the run gathered into one serial engine, which continues on any number).
     fn checkpoint(&mut self, state: &RunState) -> Result<()> {
+        let Some(whole) = state.simulation.whole() else {
+            return Ok(());
+        };
         self.thermo(state)?;
-        checkpoint::save(&self.dir.join(CHECKPOINT_FILE), state, self.fingerprint)?;
-        let e = state.simulation.engine();
+        let e = whole.engine();
         write_lammps_data(
             &self.dir.join(FINAL_DATA_FILE),
             e.particles(),
@@ -225,6 +241,17 @@ impl Outputs<'_> {
             self.materials,
             e.time(),
         )?;
+        let path = self.dir.join(CHECKPOINT_FILE);
+        match whole {
+            Whole::Itself(_) => checkpoint::save(&path, state, self.fingerprint)?,
+            Whole::Gathered(simulation) => {
+                let gathered = RunState {
+                    simulation: *simulation,
+                    snapshots: state.snapshots.clone(),
+                };
+                checkpoint::save(&path, &gathered, self.fingerprint)?;
+            }
+        }
         self.checkpoint_written = Instant::now();
         Ok(())
     }
@@ -236,9 +263,13 @@ impl Outputs<'_> {
         every > 0.0 && self.checkpoint_written.elapsed().as_secs_f64() >= every
     }
 
-    /// Writes thermo.csv, and its sidecar thermo.columns.csv the first time.
+    /// Writes thermo.csv, and its sidecar thermo.columns.csv the first time (rank 0 of
+    /// several processes: every rank has the same rows).
     fn thermo(&mut self, state: &RunState) -> Result<()> {
         self.thermo_written = Instant::now();
+        if !self.writes {
+            return Ok(());
+        }
         let table = state.simulation.thermo();
         if !self.thermo_columns_written && !table.columns.is_empty() {
             let path = self.dir.join(THERMO_COLUMNS_FILE);
@@ -253,12 +284,18 @@ impl Outputs<'_> {
 /// [`crate::scenario::changes::physics_fingerprint`]) into `options.out_dir`.
 pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<RunReport> {
     let out = options.out_dir.as_path();
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let processes = options.comm.as_ref().map_or(1, |c| c.size());
+    let writes = options.comm.as_ref().is_none_or(|c| c.rank() == 0);
+    if writes {
+        std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    }
+    let (grid, source) = (built.run.ranks, built.source.clone());
     let dt = built.run.timestep;
     let settings = built.output.clone();
     let materials = built.materials.clone();
     let mut outputs = Outputs {
         dir: out,
+        writes,
         settings: &settings,
         materials: &materials,
         snapshot: Trigger::every(settings.snapshot_every.time(dt)),
@@ -297,11 +334,20 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
             simulation: Simulation::new(built)?,
             snapshots: PvdCollection::new(),
         };
-        if outputs.snapshot.is_on() {
+        if outputs.snapshot.is_on() && writes {
             outputs.snapshot(&mut state)?;
         }
         state
     };
+    if let Some(comm) = options.comm.filter(|_| processes > 1) {
+        state
+            .simulation
+            .decompose(comm, grid)
+            .map_err(|invalid| Error::Invalid {
+                path: source.clone(),
+                invalid,
+            })?;
+    }
     outputs.profiles = settings
         .profile
         .map(|p| ProfileSeries::new(profile_grid(state.simulation.domain(), p.cells)));
@@ -309,6 +355,9 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
     // a summary taken now would count no contacts (forces are recomputed by a step) and
     // no throughput (no work in this session).
     let finished_before = options.resume && state.simulation.finished();
+    let keep_summary = state
+        .simulation
+        .in_any_process(finished_before && out.join("summary.json").exists());
     let end = state.simulation.schedule().end_time;
     let chunk = state.simulation.engine().progress_interval(end);
     let mut on_progress = options.on_progress;
@@ -338,7 +387,8 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
         // Nothing non-finite reaches a file: the state is scanned before a snapshot or a
         // checkpoint (a new thermo row was scanned when it was taken, and the periodic
         // scans of the simulation stop a run in between).
-        let failure = if snapshot || checkpoint || outputs.wall_checkpoint_due() {
+        let wall_checkpoint = sim.in_any_process(outputs.wall_checkpoint_due());
+        let failure = if snapshot || checkpoint || wall_checkpoint {
             sim.check_failure()
         } else {
             sim.failure_found()
@@ -350,15 +400,15 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
             });
         }
         let engine = sim.engine();
-        if outputs.profile.fired_since(engine, t) {
-            if let Some(series) = outputs.profiles.as_mut() {
-                series.sample(&state.simulation);
+        if outputs.profile.fired_since(engine, t) && outputs.profiles.is_some() {
+            if let (Some(whole), Some(series)) = (sim.whole(), outputs.profiles.as_mut()) {
+                series.sample(&whole);
             }
         }
         if snapshot {
             outputs.snapshot(&mut state)?;
         }
-        if checkpoint || outputs.wall_checkpoint_due() {
+        if checkpoint || wall_checkpoint {
             outputs.checkpoint(&state)?;
         } else if new_rows && outputs.thermo_written.elapsed().as_secs_f64() >= THERMO_WRITE_SECONDS
         {
@@ -367,10 +417,10 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
         if let Some(report) = on_progress.as_deref_mut() {
             report(&progress(&state.simulation, end));
         }
-        if options
+        let interrupt = options
             .interrupt
-            .is_some_and(|flag| flag.load(Ordering::Relaxed))
-        {
+            .is_some_and(|flag| flag.load(Ordering::Relaxed));
+        if state.simulation.in_any_process(interrupt) {
             interrupted = !state.simulation.finished();
             break;
         }
@@ -383,10 +433,12 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
     }
     let mut summary = state.simulation.summary();
     summary.interrupted = interrupted;
-    if !(finished_before && out.join("summary.json").exists()) {
+    if !keep_summary {
         outputs.checkpoint(&state)?;
-        summary::write_json(&out.join("summary.json"), &summary)?;
-        if let Some(series) = &outputs.profiles {
+        if writes {
+            summary::write_json(&out.join("summary.json"), &summary)?;
+        }
+        if let Some(series) = outputs.profiles.as_ref().filter(|_| writes) {
             let rows = series.averages();
             profile::write_profile_csv(&out.join("profile.csv"), &series.grid, &rows)?;
             profile::write_profile_png(&out.join("profile.png"), &series.grid, &rows)?;

@@ -24,6 +24,7 @@ fn run(text: &str, dir: &Path, resume: bool, fingerprint: u64) -> grainflow::Res
         allow_changes: false,
         interrupt: None,
         on_progress: None,
+        comm: None,
     };
     execute(built, fingerprint, options).map(|_| ())
 }

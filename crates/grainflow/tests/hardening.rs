@@ -215,6 +215,7 @@ fn run_dir(text: &str, dir: &Path, resume: bool, fingerprint: u64) -> grainflow:
             allow_changes: false,
             interrupt: None,
             on_progress: None,
+            comm: None,
         },
     )
     .map(|_| ())

@@ -74,6 +74,7 @@ fn options(dir: &Path) -> RunOptions<'static> {
         allow_changes: false,
         interrupt: None,
         on_progress: None,
+        comm: None,
     }
 }
 
@@ -189,6 +190,7 @@ fn every_checkpoint_writes_final_data_of_its_state() {
     };
     let options = RunOptions {
         on_progress: Some(&mut look),
+        comm: None,
         ..options(&out)
     };
     execute(built, 9, options).unwrap();

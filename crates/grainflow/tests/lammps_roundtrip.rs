@@ -34,6 +34,7 @@ fn sheared_run(out: &Path) {
         allow_changes: false,
         interrupt: None,
         on_progress: None,
+        comm: None,
     };
     execute(
         scenario.build().unwrap(),

@@ -62,6 +62,7 @@ fn run(text: &str, dir: &Path, resume: bool, allow_changes: bool) -> grainflow::
             allow_changes,
             interrupt: None,
             on_progress: None,
+            comm: None,
         },
     )
     .map(|_| ())

@@ -23,6 +23,7 @@ fn plain(dir: &Path, resume: bool) -> RunOptions<'static> {
         allow_changes: false,
         interrupt: None,
         on_progress: None,
+        comm: None,
     }
 }
 
@@ -52,6 +53,7 @@ fn interrupted_and_resumed_run_matches_a_straight_run_bit_for_bit() {
         RunOptions {
             interrupt: Some(&flag),
             on_progress: Some(&mut stop_early),
+            comm: None,
             ..plain(split.path(), false)
         },
     )
@@ -139,6 +141,7 @@ fn interrupted_hard_sphere_run_resumes_bit_for_bit() {
         RunOptions {
             interrupt: Some(&flag),
             on_progress: Some(&mut stop_early),
+            comm: None,
             ..plain(split.path(), false)
         },
     )

@@ -98,6 +98,7 @@ fn hard_scenario_without_interactions_runs() {
         allow_changes: false,
         interrupt: None,
         on_progress: None,
+        comm: None,
     };
     execute(built, 1, options).unwrap();
     let summary: serde_json::Value =

@@ -47,6 +47,7 @@ fn run_into(text: &str, dir: &Path, resume: bool, stop_after: Option<usize>) -> 
             allow_changes: false,
             interrupt: Some(&flag),
             on_progress: Some(&mut on_progress),
+            comm: None,
         },
     )
     .unwrap()
@@ -75,6 +76,7 @@ fn sheared_run_reports_averaged_stress_with_errors() {
             allow_changes: false,
             interrupt: None,
             on_progress: None,
+            comm: None,
         },
     )
     .unwrap();

@@ -35,6 +35,7 @@ fn a_simulation_driven_in_memory_equals_the_file_driven_run() {
         allow_changes: false,
         interrupt: None,
         on_progress: None,
+        comm: None,
     };
     execute(scenario.build().unwrap(), fingerprint(&text), options).unwrap();
     let on_disk =

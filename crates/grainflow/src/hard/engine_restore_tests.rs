@@ -29,7 +29,7 @@ fn refusal(edit: impl FnOnce(&mut HardEngine)) -> String {
     let mut sim = Simulation::from_bytes(&checkpoint()).expect("the real checkpoint loads");
     match sim.engine_state_mut() {
         EngineState::Hard(e) => edit(e),
-        EngineState::Soft(_) => unreachable!("a hard scenario"),
+        EngineState::Soft(_) | EngineState::Ranked(_) => unreachable!("a hard scenario"),
     }
     match Simulation::from_bytes(&sim.to_bytes().unwrap()) {
         Err(Error::Checkpoint { message, .. }) => message,

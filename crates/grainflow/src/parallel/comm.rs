@@ -81,3 +81,18 @@ impl<C: Comm + ?Sized> Comm for &C {
         (**self).exchange(outgoing)
     }
 }
+
+/// A boxed communicator is one too (an engine that does not name its transport).
+impl<C: Comm + ?Sized> Comm for Box<C> {
+    fn rank(&self) -> usize {
+        (**self).rank()
+    }
+
+    fn size(&self) -> usize {
+        (**self).size()
+    }
+
+    fn exchange(&self, outgoing: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
+        (**self).exchange(outgoing)
+    }
+}

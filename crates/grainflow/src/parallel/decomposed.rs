@@ -160,6 +160,35 @@ impl<C: Comm> DecomposedEngine<C> {
         self.refresh_ghosts();
     }
 
+    /// The communicator.
+    pub fn comm(&self) -> &C {
+        &self.comm
+    }
+
+    /// Whether each local sphere (in [`DecomposedEngine::local`]'s order) is owned here;
+    /// the others are ghosts.
+    pub fn owned(&self) -> &[bool] {
+        &self.owned
+    }
+
+    /// Spheres in the whole system.
+    pub fn sphere_count(&self) -> usize {
+        self.spheres as usize
+    }
+
+    /// Particle-steps of the whole system so far (the serial engine's work).
+    pub fn particle_steps(&self) -> u64 {
+        self.particle_steps
+    }
+
+    /// Sets the gravitational acceleration from now on, as [`Engine::set_gravity`] does
+    /// for a serial engine (collective: the ghosts are refreshed).
+    pub fn set_gravity(&mut self, gravity: glam::DVec3) {
+        self.engine.set_gravity(gravity);
+        self.engine.widen_listing_range(self.ghost_width);
+        self.refresh_ghosts();
+    }
+
     /// The process grid.
     pub fn decomposition(&self) -> &Decomposition {
         &self.decomposition

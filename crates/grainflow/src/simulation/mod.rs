@@ -31,6 +31,7 @@ use crate::io::checkpoint;
 use crate::io::number::Exact;
 use crate::io::thermo::ThermoTable;
 use crate::measure::{series, Averages, Sample, SampleSum};
+use crate::parallel::{BoxedComm, RankedEngine};
 use crate::scenario::{Built, EngineSetup};
 use crate::soft::{PairContact, SoftEngine};
 use crate::{Domain, Engine, Particles};
@@ -40,12 +41,17 @@ use std::time::Instant;
 
 /// The engine of a simulation, whichever kind: the one place that names both (for
 /// serialisation); everything else goes through [`Engine`].
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Debug, Serialize, Deserialize)]
 pub enum EngineState {
     /// Time-driven soft spheres.
     Soft(Box<SoftEngine>),
     /// Event-driven hard spheres.
     Hard(Box<HardEngine>),
+    /// One rank of a soft-sphere run on several processes ([`Simulation::decompose`]).
+    /// Never serialised: a checkpoint keeps the run gathered into one serial engine
+    /// ([`Simulation::whole`]).
+    #[serde(skip)]
+    Ranked(Box<RankedEngine>),
 }
 
 impl EngineState {
@@ -54,6 +60,7 @@ impl EngineState {
         match self {
             EngineState::Soft(e) => e.as_ref(),
             EngineState::Hard(e) => e.as_ref(),
+            EngineState::Ranked(e) => e.as_ref(),
         }
     }
 
@@ -62,6 +69,7 @@ impl EngineState {
         match self {
             EngineState::Soft(e) => e.as_mut(),
             EngineState::Hard(e) => e.as_mut(),
+            EngineState::Ranked(e) => e.as_mut(),
         }
     }
 }
@@ -75,6 +83,26 @@ impl From<SoftEngine> for EngineState {
 impl From<HardEngine> for EngineState {
     fn from(e: HardEngine) -> Self {
         EngineState::Hard(Box::new(e))
+    }
+}
+
+/// A whole simulation ([`Simulation::whole`]): the simulation itself, or a serial copy
+/// gathered from the ranks of a run on several processes.
+pub enum Whole<'a> {
+    /// A simulation on one process.
+    Itself(&'a Simulation),
+    /// A run on several processes, gathered at rank 0.
+    Gathered(Box<Simulation>),
+}
+
+impl std::ops::Deref for Whole<'_> {
+    type Target = Simulation;
+
+    fn deref(&self) -> &Simulation {
+        match self {
+            Whole::Itself(sim) => sim,
+            Whole::Gathered(sim) => sim,
+        }
     }
 }
 
@@ -158,7 +186,7 @@ struct Session {
 
 /// One simulation in memory: an engine, its schedule, its samples and thermo rows (the
 /// crate's quickstart shows it in use).
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Debug, Serialize, Deserialize)]
 pub struct Simulation {
     engine: EngineState,
     schedule: Schedule,
@@ -322,7 +350,7 @@ impl Simulation {
     pub fn soft(&self) -> Option<&SoftEngine> {
         match &self.engine {
             EngineState::Soft(e) => Some(e),
-            EngineState::Hard(_) => None,
+            EngineState::Hard(_) | EngineState::Ranked(_) => None,
         }
     }
 
@@ -330,7 +358,89 @@ impl Simulation {
     pub fn hard(&self) -> Option<&HardEngine> {
         match &self.engine {
             EngineState::Hard(e) => Some(e),
-            EngineState::Soft(_) => None,
+            EngineState::Soft(_) | EngineState::Ranked(_) => None,
+        }
+    }
+
+    /// Continues this soft-sphere simulation decomposed over the ranks of `comm` (a run on
+    /// several processes, docs/mpi.md), over the process grid `grid` or one chosen from
+    /// the box; every rank calls it with the same simulation (collective). Refused, on every
+    /// rank, for the event engine, for particle sources and sinks, and where
+    /// [`RankedEngine::new`] refuses (a box too small for the ranks, meshes, carried sets).
+    pub fn decompose(
+        &mut self,
+        comm: BoxedComm,
+        grid: Option<[usize; 3]>,
+    ) -> std::result::Result<(), InvalidParameter> {
+        let processes = comm.size();
+        let refuse = |key: &str, value: &str, what: &str| {
+            InvalidParameter::new(
+                key,
+                value,
+                format!("{what} run on one process only, not on {processes}"),
+            )
+        };
+        let EngineState::Soft(serial) = &self.engine else {
+            return Err(refuse(
+                "run.engine",
+                self.engine().name(),
+                "the event engine and a decomposed run",
+            ));
+        };
+        if !self.flows.is_empty() {
+            return Err(refuse(
+                "sources",
+                "particle sources or sinks",
+                "runs with sources or sinks",
+            ));
+        }
+        let ranked = RankedEngine::new(comm, serial, grid)?;
+        self.engine = EngineState::Ranked(Box::new(ranked));
+        Ok(())
+    }
+
+    /// The whole simulation as one process holds it, for the outputs that need every
+    /// sphere and contact: this one, or, for a rank of a run on several processes, a copy
+    /// with the run gathered into one serial engine at rank 0 (its contact forces
+    /// evaluated, [`SoftEngine::evaluate_contacts`]) and `None` on the other ranks
+    /// (collective).
+    pub fn whole(&self) -> Option<Whole<'_>> {
+        let EngineState::Ranked(ranked) = &self.engine else {
+            return Some(Whole::Itself(self));
+        };
+        let mut engine = ranked.gather_engine()?;
+        engine.evaluate_contacts();
+        Some(Whole::Gathered(Box::new(Simulation {
+            engine: engine.into(),
+            schedule: self.schedule,
+            samples: self.samples.clone(),
+            interval: self.interval.clone(),
+            next_sample: self.next_sample,
+            thermo: self.thermo.clone(),
+            flows: self.flows.clone(),
+            wall_seconds: self.wall_seconds,
+            session: self.session,
+            failed: self.failed.clone(),
+            scanned_at: self.scanned_at,
+        })))
+    }
+
+    /// Whether `flag` holds in any process of the run (collective on several processes;
+    /// `flag` itself on one): for a decision taken from what one process alone sees — a
+    /// signal, its wall clock — which every rank must take alike.
+    pub fn in_any_process(&self, flag: bool) -> bool {
+        match &self.engine {
+            EngineState::Ranked(ranked) => ranked.any(flag),
+            _ => flag,
+        }
+    }
+
+    /// Whether this process writes the run's files: always on one process; rank 0 of a
+    /// run on several.
+    pub fn writes_files(&self) -> bool {
+        match &self.engine {
+            EngineState::Ranked(ranked) => ranked.is_root(),
+            _ => true,
         }
     }
 
@@ -457,11 +567,12 @@ impl Simulation {
     }
 
     /// Sphere–sphere contacts now touching, with their forces and histories (soft
-    /// engine; the event engine's spheres never stay in contact, so none).
+    /// engine; the event engine's spheres never stay in contact, so none; a rank of a run
+    /// on several processes has them in [`Simulation::whole`]).
     pub fn contacts(&self) -> Vec<PairContact> {
         match &self.engine {
             EngineState::Soft(e) => e.pair_contacts(),
-            EngineState::Hard(_) => Vec::new(),
+            EngineState::Hard(_) | EngineState::Ranked(_) => Vec::new(),
         }
     }
 

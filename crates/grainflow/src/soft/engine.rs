@@ -212,6 +212,12 @@ impl SoftEngine {
         Ok(engine)
     }
 
+    /// Simulated time between progress reports of a run of `spheres` spheres at time step
+    /// `dt`: whole steps worth about [`PROGRESS_WORK`] particle-steps.
+    pub(crate) fn progress_interval_of(spheres: usize, dt: f64) -> f64 {
+        (PROGRESS_WORK / spheres.max(1) as f64).ceil() * dt
+    }
+
     /// Widens the listing distance that the streaming bound of
     /// [`SoftEngine::needs_rebuild`] reads to `range`, the whole system's 2 R_max + skin
     /// (until the next rebuild): the ranks of a decomposed run, whose lists hold a part of
@@ -461,14 +467,45 @@ impl SoftEngine {
         self.relist_by_id(&carried);
         self.mesh_candidates
             .take_histories(&self.particles.id, &meshes);
-        // The forces of the edited state, evaluated on copies: an evaluation without time
-        // passing still rounds a history (a spring re-projected onto its tangent plane),
-        // and the edit must leave every carried history exactly as it was.
+        self.forces_keeping_histories();
+    }
+
+    /// The forces of the present state, evaluated on copies of the histories: an
+    /// evaluation without time passing still rounds a history (a spring re-projected onto
+    /// its tangent plane), and an edit or a measurement must leave every history exactly
+    /// as it was.
+    fn forces_keeping_histories(&mut self) {
         let (pairs, walls) = (self.history.clone(), self.wall_history.clone());
         let meshes = self.mesh_candidates.history.clone();
         self.compute_forces(0.0, self.time());
         (self.history, self.wall_history) = (pairs, walls);
         self.mesh_candidates.history = meshes;
+    }
+
+    /// Evaluates the contact forces of the present state for the measurements that read
+    /// them contact by contact ([`SoftEngine::contact_terms`]), leaving every history and
+    /// every sphere's state as it was: for an engine whose list was built afresh
+    /// ([`SoftEngine::resumed`], a decomposed run gathered for its outputs), whose contacts
+    /// hold no forces until its next step. A step evaluates the forces with the half-step
+    /// velocities, so these are taken back from the step's end by the half kick the step
+    /// ended with, v − (Δt/2) F/m and ω − (Δt/2) T/I: the damping and friction forces are
+    /// the step's to round-off.
+    pub(crate) fn evaluate_contacts(&mut self) {
+        let p = &mut self.particles;
+        let saved = (
+            p.vel.clone(),
+            p.omega.clone(),
+            p.force.clone(),
+            p.torque.clone(),
+        );
+        let half = 0.5 * self.settings.dt;
+        for i in (0..p.len()).filter(|&i| !p.fixed[i]) {
+            p.vel[i] -= half * p.force[i] / p.mass[i];
+            p.omega[i] -= half * p.torque[i] / p.inertia[i];
+        }
+        self.forces_keeping_histories();
+        let p = &mut self.particles;
+        (p.vel, p.omega, p.force, p.torque) = saved;
     }
 
     /// The non-empty histories of the listed pairs and sphere–wall contacts, keyed by the
@@ -606,16 +643,19 @@ impl SoftEngine {
     /// Number of sphere–sphere pairs now touching (those [`SoftEngine::pair_contacts`]
     /// lists), counted without collecting them.
     pub fn touching_pair_count(&self) -> usize {
+        self.touching_pairs().count()
+    }
+
+    /// The sphere–sphere pairs now touching, (first, second) in neighbour-list order.
+    pub fn touching_pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         let images = self.domain.images();
-        (0..self.list.len())
-            .filter(|&k| {
-                if !self.may_touch(k) {
-                    return false;
-                }
-                let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
-                forces::pair_kinematics::<true>(&self.particles, &images, a, b, 0.0).is_some()
-            })
-            .count()
+        (0..self.list.len()).filter_map(move |k| {
+            if !self.may_touch(k) {
+                return None;
+            }
+            let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
+            forces::pair_kinematics::<true>(&self.particles, &images, a, b, 0.0).map(|_| (a, b))
+        })
     }
 
     /// Sphere–sphere contacts now touching, in canonical order.
@@ -731,14 +771,20 @@ impl SoftEngine {
     /// point on the surface, a the wall's pivot at the current time. The couples of
     /// rolling-resistance laws are not included.
     pub fn wall_loads(&self) -> Vec<WallLoad> {
+        self.wall_loads_of(|_| true)
+    }
+
+    /// [`SoftEngine::wall_loads`] of the contacts of the spheres `counted` (a rank of a
+    /// decomposed run counts those it owns).
+    pub(crate) fn wall_loads_of(&self, counted: impl Fn(usize) -> bool) -> Vec<WallLoad> {
         let nw = self.domain.walls.len();
         let mut loads = vec![WallLoad::default(); nw];
         let (p, t) = (&self.particles, self.time());
         for (k, s) in self.wall_slots.iter().enumerate() {
-            if s.force == DVec3::ZERO {
+            let (a, w) = (k / nw, k % nw);
+            if s.force == DVec3::ZERO || !counted(a) {
                 continue;
             }
-            let (a, w) = (k / nw, k % nw);
             let wall = &self.domain.walls[w];
             let contact = wall.contact_at(p.pos[a], p.radius[a], t);
             let arm = contact.point(p.pos[a]) - wall.motion().pivot_at(t);
@@ -746,7 +792,10 @@ impl SoftEngine {
             loads[w].torque += arm.cross(s.force);
         }
         let mut mesh_loads = vec![WallLoad::default(); self.domain.meshes.len()];
-        for (a, k, force) in self.touching_mesh_candidates() {
+        for (a, k, force) in self
+            .touching_mesh_candidates()
+            .filter(|&(a, ..)| counted(a))
+        {
             let m = self.mesh_candidates.mesh[k] as usize;
             let contact = self.mesh_candidates.contact(&self.domain, p, a, k, t);
             let arm = contact.point(p.pos[a]) - self.domain.meshes[m].motion().pivot_at(t);
@@ -767,16 +816,20 @@ impl SoftEngine {
             .count()
     }
 
-    /// Elastic energy stored in all contacts, and the largest overlap relative to the
-    /// smaller diameter of its pair.
-    fn contact_energy_and_overlap(&self) -> (f64, f64) {
+    /// Elastic energy stored in the contacts of the spheres `counted` (a pair by its first
+    /// sphere; a rank of a decomposed run counts those it owns), and the largest overlap
+    /// relative to the smaller diameter of its pair.
+    pub(crate) fn contact_energy_and_overlap(
+        &self,
+        counted: impl Fn(usize) -> bool + Sync,
+    ) -> (f64, f64) {
         let p = &self.particles;
         let images = self.domain.images();
         let per_pair: Vec<(f64, f64)> = (0..self.list.len())
             .into_par_iter()
             .map(|k| {
                 let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
-                if !self.may_touch(k) {
+                if !self.may_touch(k) || !counted(a) {
                     return (0.0, 0.0);
                 }
                 match forces::pair_kinematics::<true>(p, &images, a, b, 0.0) {
@@ -794,6 +847,9 @@ impl SoftEngine {
         let nw = self.domain.walls.len();
         let per_wall = (0..p.len() * nw).filter_map(|k| {
             let (a, w) = (k / nw, k % nw);
+            if !counted(a) {
+                return None;
+            }
             let (kin, _) = forces::wall_kinematics(p, &self.domain, a, w, 0.0, self.time())?;
             let law = self
                 .laws
@@ -805,6 +861,9 @@ impl SoftEngine {
         });
         let t = self.time();
         let per_mesh = self.touching_mesh_candidates().filter_map(|(a, k, _)| {
+            if !counted(a) {
+                return None;
+            }
             let c = self.mesh_candidates.contact(&self.domain, p, a, k, t);
             let (kin, _) = forces::surface_kinematics(p, a, &c, 0.0)?;
             let m = self.mesh_candidates.mesh[k] as usize;
@@ -865,7 +924,7 @@ impl Engine for SoftEngine {
     }
 
     fn progress_interval(&self, _end: f64) -> f64 {
-        (PROGRESS_WORK / self.particles.len().max(1) as f64).ceil() * self.settings.dt
+        SoftEngine::progress_interval_of(self.particles.len(), self.settings.dt)
     }
 
     fn contact_virial(&mut self) -> ContactVirial {
@@ -1000,7 +1059,7 @@ impl Engine for SoftEngine {
     }
 
     fn thermo(&self) -> Vec<(&'static str, f64)> {
-        let (elastic, max_overlap) = self.contact_energy_and_overlap();
+        let (elastic, max_overlap) = self.contact_energy_and_overlap(|_| true);
         vec![
             ("step", self.step as f64),
             ("elastic_energy", elastic),

@@ -59,7 +59,7 @@ fn refusal(edit: impl FnOnce(&mut SoftEngine)) -> String {
     let mut sim = Simulation::from_bytes(&checkpoint()).expect("the real checkpoint loads");
     match sim.engine_state_mut() {
         EngineState::Soft(e) => edit(e),
-        EngineState::Hard(_) => unreachable!("a soft scenario"),
+        EngineState::Hard(_) | EngineState::Ranked(_) => unreachable!("a soft scenario"),
     }
     match Simulation::from_bytes(&sim.to_bytes().unwrap()) {
         Err(Error::Checkpoint { message, .. }) => message,

@@ -127,6 +127,7 @@ impl Study {
                 allow_changes: false,
                 interrupt,
                 on_progress: None,
+                comm: None,
             },
         )?;
         let summary = report.summary.to_json();

@@ -171,6 +171,7 @@ pub fn run_into_temp(text: &str) -> tempfile::TempDir {
         allow_changes: false,
         interrupt: None,
         on_progress: None,
+        comm: None,
     };
     grainflow::run::execute(scenario.build().unwrap(), 1, options).unwrap();
     dir
