@@ -12,7 +12,9 @@
 macro_rules! say {
     ($($arg:tt)*) => {{
         use std::io::Write as _;
-        let _ = writeln!(std::io::stderr(), $($arg)*);
+        if !$crate::processes::silent() {
+            let _ = writeln!(std::io::stderr(), $($arg)*);
+        }
     }};
 }
 
@@ -20,6 +22,7 @@ mod bench;
 mod collide;
 mod new;
 mod outdir;
+mod processes;
 mod progress;
 mod run;
 mod signals;
@@ -42,8 +45,9 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
-    /// Worker threads (default: all cores; at most the number of cores, more is capped
-    /// there with a warning; results do not depend on it).
+    /// Worker threads (default: all cores, shared among the processes of an `mpirun` on
+    /// this machine; at most the number of cores, more is capped there with a warning;
+    /// results do not depend on it).
     #[arg(long, global = true)]
     threads: Option<usize>,
 }
@@ -120,7 +124,54 @@ const WORKER_STACK_BYTES: usize = 16 << 20;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    let launch = processes::launch();
+    #[cfg(feature = "mpi")]
+    let session = match launch.map(|_| grainflow::parallel::MpiSession::init()) {
+        Some(Err(e)) => {
+            say!("error: cannot start MPI: {e}");
+            return ExitCode::from(2);
+        }
+        Some(Ok(session)) => Some(session),
+        None => None,
+    };
+    #[cfg(feature = "mpi")]
+    let comm = match (&session, launch) {
+        (Some(session), Some(l)) => {
+            use grainflow::parallel::Comm as _;
+            let world = session.world();
+            if world.size() != l.size {
+                say!(
+                    "error: started as one of {} processes, but MPI sees {}: this grainflow \
+                     is linked to another MPI than the launcher's (mpirun) — use the mpirun \
+                     of the MPI it was built with (docs/mpi.md)",
+                    l.size,
+                    world.size()
+                );
+                return ExitCode::from(2);
+            }
+            Some(Box::new(world) as grainflow::parallel::BoxedComm)
+        }
+        _ => None,
+    };
+    #[cfg(not(feature = "mpi"))]
+    let comm = match launch {
+        Some(l) => {
+            say!(
+                "error: started as one of {} processes (mpirun), but this grainflow was built \
+                 without MPI: build it with `cargo build --release -p grainflow-cli --features \
+                 mpi` (docs/mpi.md), or run it as one process",
+                l.size
+            );
+            return ExitCode::from(2);
+        }
+        None => None,
+    };
     let mut pool = rayon::ThreadPoolBuilder::new().stack_size(WORKER_STACK_BYTES);
+    if let (None, Some(l)) = (cli.threads, launch) {
+        // The processes on one machine share its cores.
+        let cores = std::thread::available_parallelism().map_or(1, usize::from);
+        pool = pool.num_threads((cores / l.local_size).max(1));
+    }
     if let Some(requested) = cli.threads {
         match threads(requested) {
             Ok(n) => pool = pool.num_threads(n),
@@ -140,8 +191,8 @@ fn main() -> ExitCode {
     // The whole command runs on a worker of the pool, so a parallel loop starts its work
     // there instead of handing it over from the main thread and sleeping until it is done:
     // with one thread a loop then runs inline, without waking or parking any thread.
-    let outcome = pool.install(|| match &cli.command {
-        Command::Run(args) => run::run(args),
+    let outcome = pool.install(move || match &cli.command {
+        Command::Run(args) => run::run(args, comm),
         Command::Bench(args) => bench::run(args),
         Command::Collide(args) => collide::run(args).map(|()| ExitCode::SUCCESS),
         Command::Sweep(args) => sweep::run(args),
@@ -167,6 +218,13 @@ fn main() -> ExitCode {
         Ok(code) => code,
         Err(e) => {
             say!("error: {e}");
+            // Every process meets the same scenario, checkpoint, refusal or failure; a file
+            // error is rank 0's alone, while the others may wait in a collective for it:
+            // MPI_Abort ends them all.
+            #[cfg(feature = "mpi")]
+            if let (Some(session), grainflow::Error::Io { .. }) = (&session, &e) {
+                session.world().abort(2);
+            }
             ExitCode::from(2)
         }
     }

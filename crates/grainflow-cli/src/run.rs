@@ -5,6 +5,7 @@ use crate::{outdir, signals};
 use clap::Args;
 use grainflow::io::checkpoint::read_fingerprint;
 use grainflow::io::write_atomic;
+use grainflow::parallel::BoxedComm;
 use grainflow::run::{execute, RunOptions, CHECKPOINT_FILE};
 use grainflow::scenario::changes::{compare, physics_fingerprint, Change};
 use grainflow::scenario::{Scenario, DEFAULT_SCENARIO, DEFAULT_SCENARIO_NAME};
@@ -118,31 +119,55 @@ fn resume_check(
     Ok(true)
 }
 
-/// Runs `grainflow run`.
-pub fn run(args: &RunArgs) -> grainflow::Result<ExitCode> {
+/// The output directory taken for a run (rank 0 of several processes: the others leave it
+/// to rank 0): its lock, and whether a resumed run continues under allowed changes.
+fn take_out_dir(
+    args: &RunArgs,
+    scenario: &Scenario,
+    fingerprint: u64,
+    text: &str,
+) -> Result<(outdir::Lock, bool), String> {
+    let lock = outdir::lock(&args.out)?;
+    let mut allow_changes = false;
+    if args.resume {
+        allow_changes = resume_check(scenario, fingerprint, &args.out, args.allow_changes)?;
+    } else {
+        outdir::prepare_fresh(&args.out, fingerprint, args.force)?;
+    }
+    write_atomic(&args.out.join(SCENARIO_COPY), text.as_bytes()).map_err(|e| e.to_string())?;
+    Ok((lock, allow_changes))
+}
+
+/// Runs `grainflow run`, on the processes of `comm` when there are several (under
+/// `mpirun`): every process reads the scenario, rank 0 takes the output directory and
+/// writes the files.
+pub fn run(args: &RunArgs, comm: Option<BoxedComm>) -> grainflow::Result<ExitCode> {
     let (scenario, text) = load(args.scenario.as_ref())?;
     let fingerprint = physics_fingerprint(&scenario);
     let built = scenario.build()?;
-    let refuse = |message: String| {
-        say!("error: {message}");
-        Ok(ExitCode::from(2))
+    let root = comm.as_ref().is_none_or(|c| c.rank() == 0);
+    let taken = if root {
+        take_out_dir(args, &scenario, fingerprint, &text).map(|(lock, allow)| (Some(lock), allow))
+    } else {
+        Ok((None, false))
     };
-    let _lock = match outdir::lock(&args.out) {
-        Ok(lock) => lock,
-        Err(message) => return refuse(message),
+    // Every process learns rank 0's outcome.
+    let (refused, allow_changes) = match &comm {
+        Some(c) => (
+            c.any(taken.is_err()),
+            c.any(taken.as_ref().is_ok_and(|t| t.1)),
+        ),
+        None => (taken.is_err(), taken.as_ref().is_ok_and(|t| t.1)),
     };
-    let mut allow_changes = false;
-    if args.resume {
-        match resume_check(&scenario, fingerprint, &args.out, args.allow_changes) {
-            Ok(changed) => allow_changes = changed,
-            Err(message) => return refuse(message),
+    if refused {
+        if let Err(message) = &taken {
+            say!("error: {message}");
         }
-    } else if let Err(message) = outdir::prepare_fresh(&args.out, fingerprint, args.force) {
-        return refuse(message);
+        return Ok(ExitCode::from(2));
     }
-    write_atomic(&args.out.join(SCENARIO_COPY), text.as_bytes())?;
+    let _lock = taken.ok().and_then(|t| t.0);
     let interrupt = signals::interrupt_flag();
-    let mut reporter = Reporter::new(args.quiet);
+    let mut reporter = Reporter::new(args.quiet || !root);
     let mut report = |p: &grainflow::run::Progress| reporter.report(p);
     let outcome = execute(
         built,
@@ -153,11 +178,11 @@ pub fn run(args: &RunArgs) -> grainflow::Result<ExitCode> {
             allow_changes,
             interrupt: Some(&interrupt),
             on_progress: Some(&mut report),
-            comm: None,
+            comm,
         },
     )?;
     reporter.finish();
-    if !args.quiet {
+    if !args.quiet && root {
         let s = &outcome.summary;
         say!(
             "{} {} spheres, t = {:.4e}, {:.1} s wall, {:.3e} {}/s → {}",

@@ -11,7 +11,7 @@
 //! decomposed steps, the machine's load and the bytes each rank sent per step. A bad
 //! configuration prints one line on rank 0 and every rank exits with status 2.
 
-use grainflow::parallel::{Comm, DecomposedEngine, GatheredState, MpiComm};
+use grainflow::parallel::{Comm, DecomposedEngine, GatheredState, MpiComm, MpiSession};
 use grainflow::scenario::{EngineSetup, RunLength, Scenario};
 use grainflow::soft::SoftEngine;
 use grainflow::Engine;
@@ -51,7 +51,14 @@ fn parse_args() -> Result<Args, String> {
 }
 
 fn main() -> ExitCode {
-    let comm = MpiComm::init().expect("MPI is initialised once");
+    let session = match MpiSession::init() {
+        Ok(session) => session,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let comm = session.world();
     let rank = comm.rank();
     // Every rank parses and builds the same scenario, so every rank finds the same error.
     let setup = parse_args().and_then(|args| {

@@ -96,3 +96,22 @@ impl<C: Comm + ?Sized> Comm for Box<C> {
         (**self).exchange(outgoing)
     }
 }
+
+/// A communicator behind a lock is one too: an engine that several threads may read
+/// (a `Sync` one, as Python's bindings need) over a transport that one thread at a time may
+/// call (`MpiComm`). Every call takes the lock for its duration.
+impl<C: Comm> Comm for std::sync::Mutex<C> {
+    fn rank(&self) -> usize {
+        self.lock().unwrap_or_else(|e| e.into_inner()).rank()
+    }
+
+    fn size(&self) -> usize {
+        self.lock().unwrap_or_else(|e| e.into_inner()).size()
+    }
+
+    fn exchange(&self, outgoing: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
+        self.lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .exchange(outgoing)
+    }
+}

@@ -18,7 +18,7 @@ pub use decomposed::{DecomposedEngine, GatheredState};
 pub use decomposition::Decomposition;
 pub use local_comm::LocalComm;
 #[cfg(feature = "mpi")]
-pub use mpi_comm::MpiComm;
+pub use mpi_comm::{MpiComm, MpiSession};
 pub use ranked::{BoxedComm, RankedEngine};
 
 #[cfg(test)]

@@ -3,27 +3,69 @@
 
 use super::Comm;
 use mpi::datatype::{Partition, PartitionMut};
+use mpi::environment::Threading;
 use mpi::topology::{Communicator, SimpleCommunicator};
 use mpi::traits::CommunicatorCollectives;
 use mpi::Count;
+use std::cell::Cell;
+use std::marker::PhantomData;
 
-/// `MPI_COMM_WORLD` of an initialised MPI, which stays initialised while this lives.
-pub struct MpiComm {
-    // The world before the universe: dropping the universe finalises MPI.
-    world: SimpleCommunicator,
-    _universe: mpi::environment::Universe,
+/// MPI initialised, for as long as this lives: dropping it finalises MPI. It stays on the
+/// thread that initialised MPI (it is not `Send`), which MPI requires of the finalisation.
+pub struct MpiSession {
+    universe: mpi::environment::Universe,
+    /// Kept on its thread (a raw pointer is neither `Send` nor `Sync`).
+    not_send: PhantomData<*const ()>,
 }
 
-impl MpiComm {
-    /// Initialises MPI (once per process; `None` when it was initialised before).
-    pub fn init() -> Option<Self> {
-        let universe = mpi::initialize()?;
-        Some(MpiComm {
-            world: universe.world(),
-            _universe: universe,
+impl MpiSession {
+    /// Initialises MPI for calls from any one thread at a time (`MPI_THREAD_SERIALIZED`:
+    /// `grainflow run` calls it from a worker of its thread pool). `Err` when MPI was
+    /// initialised before or offers less thread support.
+    pub fn init() -> Result<Self, String> {
+        let (universe, threading) = mpi::initialize_with_threading(Threading::Serialized)
+            .ok_or("MPI was initialised before")?;
+        if !matches!(threading, Threading::Serialized | Threading::Multiple) {
+            return Err(format!(
+                "this MPI offers thread support {threading:?}; grainflow needs Serialized                  (MPI_THREAD_SERIALIZED) or Multiple"
+            ));
+        }
+        Ok(MpiSession {
+            universe,
+            not_send: PhantomData,
         })
     }
 
+    /// `MPI_COMM_WORLD`, for an engine (or any thread) to use.
+    pub fn world(&self) -> MpiComm {
+        MpiComm {
+            world: self.universe.world(),
+            not_sync: PhantomData,
+        }
+    }
+}
+
+/// `MPI_COMM_WORLD` of an initialised MPI ([`MpiSession::world`]).
+pub struct MpiComm {
+    world: SimpleCommunicator,
+    /// One thread at a time: never shared between threads (see the `Send` impl).
+    not_sync: PhantomData<Cell<()>>,
+}
+
+// SAFETY: `MpiComm` holds rsmpi's handle of MPI_COMM_WORLD, a unit variant that carries no
+// pointer and frees nothing when dropped, so moving it between threads moves no data.
+// What remains is MPI's rule on threads: `MpiSession::init` refuses an MPI without
+// MPI_THREAD_SERIALIZED, under which any thread may call MPI provided no two calls
+// overlap. `MpiComm` is not `Sync` (the `PhantomData<Cell<()>>` field; checked below at
+// compile time), so only the one thread that holds it can call through it: moving it to
+// another thread cannot make two calls overlap. Finalisation stays with `MpiSession`, which
+// is not `Send`. A call after the session ended is an MPI error, which aborts the process
+// (MPI_ERRORS_ARE_FATAL), not undefined behaviour.
+unsafe impl Send for MpiComm {}
+static_assertions::assert_not_impl_any!(MpiComm: Sync);
+static_assertions::assert_not_impl_any!(MpiSession: Send);
+
+impl MpiComm {
     /// Ends every rank of the world with `code` (`MPI_Abort`): for an error found on one
     /// rank only, after it has been printed.
     pub fn abort(&self, code: i32) -> ! {

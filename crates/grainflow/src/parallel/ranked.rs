@@ -28,16 +28,20 @@ use crate::parallel::halo::SphereRecord;
 use crate::soft::{Bearers, SoftEngine};
 use crate::{Domain, Engine, Particles};
 use glam::{DMat3, DVec3};
-use std::cell::OnceCell;
+use std::sync::{Mutex, OnceLock};
 
 /// The communicator of a run on several processes: any transport, owned by the engine.
 pub type BoxedComm = Box<dyn Comm + Send>;
 
+/// The communicator as the engine keeps it: behind a lock, so that the engine can be read
+/// from several threads while the transport is called by one at a time.
+pub type SharedComm = Mutex<BoxedComm>;
+
 /// One rank of a decomposed soft-sphere run, as an [`Engine`].
 pub struct RankedEngine {
-    ranks: DecomposedEngine<BoxedComm>,
+    ranks: DecomposedEngine<SharedComm>,
     /// The whole system's spheres, gathered since the last step (see the module docs).
-    whole: OnceCell<Particles>,
+    whole: OnceLock<Particles>,
 }
 
 impl std::fmt::Debug for RankedEngine {
@@ -60,13 +64,13 @@ impl RankedEngine {
         grid: Option<[usize; 3]>,
     ) -> Result<Self, InvalidParameter> {
         Ok(RankedEngine {
-            ranks: DecomposedEngine::new(comm, serial, grid)?,
-            whole: OnceCell::new(),
+            ranks: DecomposedEngine::new(Mutex::new(comm), serial, grid)?,
+            whole: OnceLock::new(),
         })
     }
 
     /// The decomposed engine of this rank.
-    pub fn ranks(&self) -> &DecomposedEngine<BoxedComm> {
+    pub fn ranks(&self) -> &DecomposedEngine<SharedComm> {
         &self.ranks
     }
 
@@ -109,7 +113,7 @@ impl RankedEngine {
             while self.local().step_count() < target {
                 self.ranks.step();
             }
-            self.whole = OnceCell::new();
+            self.whole = OnceLock::new();
         }
     }
 
@@ -266,6 +270,6 @@ impl Engine for RankedEngine {
         // Every rank's engine, owned spheres and ghosts alike, takes the same gravity: the
         // forces of this instant are re-evaluated as a serial engine's are.
         self.ranks.set_gravity(gravity);
-        self.whole = OnceCell::new();
+        self.whole = OnceLock::new();
     }
 }
