@@ -3,6 +3,7 @@
 use clap::Args;
 use grainflow::engine::EngineReport;
 use grainflow::io::checkpoint::fingerprint;
+use grainflow::parallel::BoxedComm;
 use grainflow::run::{execute, RunOptions};
 use grainflow::scenario::Scenario;
 use std::path::Path;
@@ -95,13 +96,30 @@ pub struct BenchArgs {
 }
 
 /// Runs `grainflow bench`.
-pub fn run(args: &BenchArgs) -> grainflow::Result<ExitCode> {
+/// Runs `grainflow bench`; a soft case on the processes of `comm` when there are several
+/// (under `mpirun`, one run: each run takes the processes for itself).
+pub fn run(args: &BenchArgs, comm: Option<BoxedComm>) -> grainflow::Result<ExitCode> {
     let Some(wanted) = args.name.as_deref().filter(|_| !args.list) else {
         list();
         return Ok(ExitCode::SUCCESS);
     };
+    if HARD_CASES.contains(&wanted) && comm.is_some() {
+        crate::say!(
+            "error: the hard cases ({}) run on one process",
+            HARD_CASES.join(", ")
+        );
+        return Ok(ExitCode::from(2));
+    }
     if HARD_CASES.contains(&wanted) {
         return Ok(run_hard(args, wanted));
+    }
+    if comm.is_some() && args.repeat > 1 {
+        crate::say!(
+            "error: --repeat {}: on several processes a benchmark runs once; repeat the \
+             mpirun instead",
+            args.repeat
+        );
+        return Ok(ExitCode::from(2));
     }
     let Some((name, text)) = CASES.iter().find(|(n, _)| *n == wanted) else {
         let names: Vec<&str> = CASES
@@ -131,6 +149,8 @@ pub fn run(args: &BenchArgs) -> grainflow::Result<ExitCode> {
     let label = format!("<embedded examples/bench/{name}.toml>");
     let scenario = Scenario::parse(text, Path::new(&label))?;
     let out = std::env::temp_dir().join(format!("grainflow-bench-{name}-{}", std::process::id()));
+    let processes = comm.as_ref().map_or(1, |c| c.size());
+    let mut comm = comm;
     let mut rates = Vec::new();
     for run in 0..args.repeat {
         // Startup (building the state, the first neighbour list) is part of the timed run.
@@ -145,7 +165,7 @@ pub fn run(args: &BenchArgs) -> grainflow::Result<ExitCode> {
                 allow_changes: false,
                 interrupt: None,
                 on_progress: None,
-                comm: None,
+                comm: comm.take(),
             },
         )?;
         let wall = started.elapsed().as_secs_f64();
@@ -154,22 +174,31 @@ pub fn run(args: &BenchArgs) -> grainflow::Result<ExitCode> {
             EngineReport::Hard { .. } => 0.0,
         };
         let rate = work / wall;
-        println!(
-            "{name} run {}: {:.3e} particle-steps/s ({wall:.2} s, {} threads)",
+        say_out(&format!(
+            "{name} run {}: {:.3e} particle-steps/s ({wall:.2} s, {processes} process{}, {} \
+             threads each)",
             run + 1,
             rate,
+            if processes == 1 { "" } else { "es" },
             rayon::current_num_threads()
-        );
+        ));
         rates.push(rate);
     }
     rates.sort_by(f64::total_cmp);
-    println!(
+    say_out(&format!(
         "{name}: median {:.3e} particle-steps/s over {} runs",
         rates[rates.len() / 2],
         rates.len()
-    );
+    ));
     let _ = std::fs::remove_dir_all(&out);
     Ok(ExitCode::SUCCESS)
+}
+
+/// Prints a result line on stdout (rank 0 alone of several processes).
+fn say_out(line: &str) {
+    if !crate::processes::silent() {
+        println!("{line}");
+    }
 }
 
 /// Runs a hard-sphere case `repeat` times and prints collisions/s and events/s.

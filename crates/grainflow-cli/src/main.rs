@@ -125,6 +125,13 @@ const WORKER_STACK_BYTES: usize = 16 << 20;
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let launch = processes::launch();
+    if launch.is_some() && !matches!(cli.command, Command::Run(_) | Command::Bench(_)) {
+        say!(
+            "error: started as one of several processes (mpirun): only `grainflow run` and \
+             `grainflow bench` run on several; start this command as one process"
+        );
+        return ExitCode::from(2);
+    }
     #[cfg(feature = "mpi")]
     let session = match launch.map(|_| grainflow::parallel::MpiSession::init()) {
         Some(Err(e)) => {
@@ -193,7 +200,7 @@ fn main() -> ExitCode {
     // with one thread a loop then runs inline, without waking or parking any thread.
     let outcome = pool.install(move || match &cli.command {
         Command::Run(args) => run::run(args, comm),
-        Command::Bench(args) => bench::run(args),
+        Command::Bench(args) => bench::run(args, comm),
         Command::Collide(args) => collide::run(args).map(|()| ExitCode::SUCCESS),
         Command::Sweep(args) => sweep::run(args),
         Command::New(args) => Ok(new::run(args)),
