@@ -157,7 +157,9 @@ impl Outputs<'_> {
         };
         let e = whole.engine();
         let index = state.snapshots.entries().len() as u64;
-        let fields = SphereFields::of(&whole);
+        // The per-sphere fields, computed once for the formats that carry them.
+        let fields = std::cell::OnceCell::new();
+        let fields = || fields.get_or_init(|| SphereFields::of(&whole));
         for format in &self.settings.formats {
             match format {
                 SnapshotFormat::Vtk | SnapshotFormat::VtkBinary => {
@@ -176,7 +178,7 @@ impl Outputs<'_> {
                         e.particles(),
                         e.domain(),
                         e.time(),
-                        &fields,
+                        fields(),
                         encoding,
                     )?;
                     state
@@ -206,7 +208,7 @@ impl Outputs<'_> {
                         e.particles(),
                         e.domain(),
                         step,
-                        &fields,
+                        fields(),
                     )?;
                 }
                 SnapshotFormat::Contacts => {
