@@ -38,6 +38,28 @@ pub(super) struct GivenSphere {
     pub material: u16,
 }
 
+impl GivenSphere {
+    /// The sphere on line `line` of a file: its centre, velocity and angular velocity
+    /// `[pos, vel, omega]`, its diameter (checked) and material.
+    fn read(
+        origin: &Origin,
+        set: &str,
+        line: usize,
+        [pos, vel, omega]: [DVec3; 3],
+        diameter: f64,
+        material: u16,
+    ) -> Result<Self, InvalidParameter> {
+        Ok(GivenSphere {
+            at: line,
+            pos,
+            vel,
+            omega,
+            radius: check_diameter(origin, set, line, diameter)?,
+            material,
+        })
+    }
+}
+
 /// Where a set's spheres came from, for the messages about them.
 #[derive(Clone, Debug)]
 pub(super) enum Origin {
@@ -250,14 +272,14 @@ pub(super) fn from_lammps_data(
                     ),
                 ));
             }
-            Ok(GivenSphere {
-                at: a.line,
-                pos: a.pos,
-                vel: a.vel,
-                omega: a.omega,
-                radius: check_diameter(&origin, set, a.line, a.diameter)?,
+            GivenSphere::read(
+                &origin,
+                set,
+                a.line,
+                [a.pos, a.vel, a.omega],
+                a.diameter,
                 material,
-            })
+            )
         })
         .collect()
 }
@@ -280,14 +302,15 @@ pub(super) fn from_lammps_dump(
     atoms
         .iter()
         .map(|a| {
-            Ok(GivenSphere {
-                at: a.line,
-                pos: a.pos,
-                vel: a.vel,
-                omega: a.omega,
-                radius: check_diameter(&origin, set, a.line, a.diameter)?,
-                material: atom_types.material(&origin, set, a.line, a.atom_type)?,
-            })
+            let material = atom_types.material(&origin, set, a.line, a.atom_type)?;
+            GivenSphere::read(
+                &origin,
+                set,
+                a.line,
+                [a.pos, a.vel, a.omega],
+                a.diameter,
+                material,
+            )
         })
         .collect()
 }
@@ -335,14 +358,14 @@ pub(super) fn from_csv(
                     })?
                 }
             };
-            Ok(GivenSphere {
-                at: r.line,
-                pos: r.pos,
-                vel: r.vel,
-                omega: r.omega,
-                radius: check_diameter(&origin, set, r.line, r.diameter)?,
+            GivenSphere::read(
+                &origin,
+                set,
+                r.line,
+                [r.pos, r.vel, r.omega],
+                r.diameter,
                 material,
-            })
+            )
         })
         .collect()
 }
