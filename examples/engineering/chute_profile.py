@@ -1,7 +1,7 @@
 """The inclined chute (examples/engineering/chute.toml): settled pile, runs, analysis.
 
     python3 examples/engineering/chute_profile.py pile OUT                # the two CSV files
-    python3 examples/engineering/chute_profile.py run THETA T1 T2 OUT     # one angle
+    python3 examples/engineering/chute_profile.py run THETA OUT           # one angle
     python3 examples/engineering/chute_profile.py analyse OUT...          # table, CSV, figures
 
 `pile` fills a 10 d × 10 d periodic box with 2,900 spheres under vertical gravity (run in
@@ -11,8 +11,8 @@ grains (chute-pile.csv), both moved down by 4.5 d so the base's lowest centres s
 z ≈ 0.5 on the box's floor; the grains are given a Bagnold velocity profile of surface
 speed 2 √(g d) along x, so that every angle starts flowing (a pile at rest need not start
 below θ_start). `run` writes the scenario tilted to THETA degrees, runs it to
-time T1 (the start of the flow) and continues it with `--resume` to T2: the profile of the
-continued part (T1 < t ≤ T2, the averaging window) is OUT/profile.csv. GRAINFLOW names the
+t = 150 (the start of the flow) and continues it with `--resume` to t = 350: the profile
+of the continued part (the averaging window 150 < t ≤ 350) is OUT/profile.csv. GRAINFLOW names the
 binary (default target/release/grainflow). `analyse` reads the runs (numpy; matplotlib
 for the figures) and writes docs/img/chute.csv and docs/img/chute.{png,svg}
 (docs/chute.md explains every number).
@@ -33,6 +33,10 @@ SCENARIO = HERE / "chute.toml"
 # everything moved down by SHIFT, GRAINS spheres kept above the slab.
 BASE_LO, BASE_THICKNESS, SHIFT, GRAINS = 5.0, 1.2, 4.5, 2000
 KICK = 2.0    # the grains' starting surface speed (√(g d)), a Bagnold profile below it
+BASE_TOP = BASE_THICKNESS + 0.5   # the base's highest centres once moved: z = 1.7
+# The campaign's times: each angle flows from the pile to FLOW_START, then the profile and
+# the steadiness check are taken over FLOW_START < t ≤ FLOW_END.
+FLOW_START, FLOW_END = 150.0, 350.0
 
 
 def binary():
@@ -119,10 +123,10 @@ def tilted(theta, time):
     return text
 
 
-def run(theta, t1, t2, out):
+def run(theta, out):
     scenario = HERE / f".chute-{theta}.toml"
     try:
-        for time, extra in ((t1, []), (t2, ["--resume"])):
+        for time, extra in ((FLOW_START, []), (FLOW_END, ["--resume"])):
             scenario.write_text(tilted(theta, time))
             subprocess.run([binary(), "run", str(scenario), "-o", out, "--threads", "1",
                             "--quiet"] + extra, check=True)
@@ -130,11 +134,168 @@ def run(theta, t1, t2, out):
         scenario.unlink()
 
 
+def read_csv(path):
+    """A CSV file of numbers as {column: array}."""
+    import numpy as np
+    names = Path(path).read_text().splitlines()[0].split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return dict(zip(names, data.T))
+
+
+def angle(out):
+    """The chute angle (degrees) of a run, from the gravity of its kept scenario copy."""
+    text = (Path(out) / "scenario.toml").read_text()
+    g = [float(v) for v in re.search(r"(?m)^gravity = \[(.*)\]", text).group(1).split(",")]
+    return math.degrees(math.atan2(g[0], -g[2]))
+
+
+def bagnold(z, u, z_surface):
+    """The least-squares Bagnold profile u = A (h^{3/2} − (h − (z − z0))^{3/2}),
+    h = z_surface − z0, over the given points: A and the base level z0 (searched on a
+    0.01 d grid, A linear for each): (A, z0, rms residual)."""
+    import numpy as np
+    best = None
+    for z0 in np.arange(z.min() - 3.0, z.min(), 0.01):
+        h = z_surface - z0
+        shape = h**1.5 - np.clip(h - (z - z0), 0.0, None)**1.5
+        a = float(shape @ u / (shape @ shape))
+        rms = float(np.sqrt(np.mean((u - a * shape)**2)))
+        if best is None or rms < best[2]:
+            best = (a, float(z0), rms)
+    return best
+
+
+def measure(out):
+    """One angle's steady means from its profile (the averaging window) and thermo."""
+    import numpy as np
+    theta = angle(out)
+    c, s = math.cos(math.radians(theta)), math.sin(math.radians(theta))
+    prof = read_csv(Path(out) / "profile.csv")
+    thermo = read_csv(Path(out) / "thermo.csv")
+    z, phi, u = prof["position"], prof["solid_fraction"], prof["u_x"]
+    width = z[1] - z[0]
+    # The free surface: the top of the solid fraction's integral, z_s = z_b + ∫φ dz / φ_b,
+    # iterated from the mid-layer mean φ_b (a step profile of the same content).
+    grains = z > BASE_TOP
+    content = float(np.sum(phi[grains]) * width)
+    phi_b = float(np.median(phi[grains & (phi > 0.3)]))
+    for _ in range(5):
+        z_s = BASE_TOP + content / phi_b
+        mid = (z > BASE_TOP + 0.25 * (z_s - BASE_TOP)) & (z < BASE_TOP + 0.75 * (z_s - BASE_TOP))
+        phi_b = float(np.mean(phi[mid]))
+    row = {"theta": theta, "phi_bulk": phi_b,
+           "phi_bulk_error": float(np.mean(prof["solid_fraction_error"][mid])),
+           "phi_bulk_spread": float(np.std(phi[mid], ddof=1)), "surface": z_s}
+    # The Bagnold fit over the flowing layer less its top 2 d (the dilute surface).
+    fit = (z > BASE_TOP) & (z < z_s - 2.0)
+    a, z0, rms = bagnold(z[fit], u[fit], z_s)
+    h = z_s - z0
+    row.update({"base_level": z0, "height": h, "bagnold_a": a,
+                "u_surface": a * h**1.5, "fit_rms_over_u_surface": rms / (a * h**1.5)})
+    # Depth-averaged speed over the layer and the flow rule's Froude number.
+    layer = (z > z0) & (z < z_s)
+    u_mean = float(np.sum(phi[layer] * u[layer]) / np.sum(phi[layer]))
+    row.update({"u_mean": u_mean, "froude": u_mean / math.sqrt(c * h)})
+    # The inertial number of the Bagnold profile, uniform in depth: γ̇ d / √(p/ρ_s) with
+    # γ̇ = (3/2) A √(h − ζ) and p = φ_b g cos θ (h − ζ) (ρ_s = 1 in these units' ratio).
+    row["inertial_number"] = 1.5 * a / math.sqrt(phi_b * c)
+    # Normal and shear stress against the weight above: g cos θ ∫_z^∞ ρ_s φ dz' (the
+    # measured φ, frozen base included, which lies below every bulk bin) and its sin θ.
+    rho_s = 6 / math.pi
+    above = rho_s * (np.cumsum(phi[::-1])[::-1] - 0.5 * phi) * width
+    for key, load, comp in (("normal", c, "p_zz"), ("shear", s, "p_xz")):
+        ratio = -prof[comp][mid] / (load * above[mid]) if comp == "p_xz" else \
+            prof[comp][mid] / (load * above[mid])
+        err = prof[comp + "_error"][mid] / (load * above[mid])
+        row[key + "_ratio"], row[key + "_ratio_error"] = float(np.mean(ratio)), float(
+            math.hypot(np.std(ratio, ddof=1), np.mean(err)))
+    # The same normal stress against ρ_b g cos θ × depth with the bulk's constant ρ_b.
+    depth = z_s - z[mid]
+    ratio = prof["p_zz"][mid] / (rho_s * phi_b * c * depth)
+    row["normal_bulk_ratio"], row["normal_bulk_ratio_error"] = float(np.mean(ratio)), float(
+        np.std(ratio, ddof=1))
+    # Steadiness: the kinetic energy over the window, its mean and linear trend.
+    t, ke = thermo["time"], thermo["kinetic_energy"]
+    window = t > FLOW_START
+    slope, _ = np.polyfit(t[window], ke[window], 1)
+    span = float(t[window][-1] - t[window][0])
+    row.update({"window_from": FLOW_START, "window_to": float(t[-1]),
+                "ke_mean": float(np.mean(ke[window])),
+                "ke_trend_over_window": float(slope * span / np.mean(ke[window]))})
+    return row, prof
+
+
+def analyse(outs):
+    import numpy as np
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from annular_shear import write_table
+
+    measured = sorted((measure(o) for o in outs), key=lambda m: m[0]["theta"])
+    rows = [m[0] for m in measured]
+    img = ROOT / "docs/img"
+    write_table(img / "chute.csv", rows)
+    for r in rows:
+        print(" ".join(f"{k}={v:.4g}" for k, v in r.items()))
+    fig, axes = plt.subplots(2, 3, figsize=(15, 9))
+    (phi_ax, u_ax, p_ax), (ke_ax, bulk_ax, rule_ax) = axes
+    for k, ((r, prof), out) in enumerate(zip(measured, outs)):
+        colour, label = f"C{k}", f"θ = {r['theta']:.0f}°"
+        z = prof["position"]
+        phi_ax.plot(prof["solid_fraction"], z, "-", color=colour, label=label)
+        u_ax.plot(prof["u_x"], z, "o", ms=3, color=colour, label=label)
+        zeta = np.linspace(r["base_level"], r["surface"], 100)
+        h = r["height"]
+        u_ax.plot(r["bagnold_a"] * (h**1.5 - (h - (zeta - r["base_level"]))**1.5), zeta,
+                  "-", lw=0.8, color=colour)
+        c = math.cos(math.radians(r["theta"]))
+        p_ax.plot(prof["p_zz"], z, "o", ms=3, color=colour, label=f"{label}: p_zz")
+        width = z[1] - z[0]
+        weight = 6 / math.pi * c * (np.cumsum(prof["solid_fraction"][::-1])[::-1]
+                                     - 0.5 * prof["solid_fraction"]) * width
+        p_ax.plot(weight, z, "-", lw=0.8, color=colour)
+        thermo = read_csv(Path(out) / "thermo.csv")
+        ke_ax.plot(thermo["time"], thermo["kinetic_energy"] / GRAINS, "-", lw=0.8,
+                   color=colour, label=label)
+    phi_ax.set_xlabel("solid fraction φ (bins of d/2)")
+    phi_ax.set_ylabel("height z (d); base centres 0.5 … 1.7")
+    phi_ax.set_title("solid fraction")
+    u_ax.set_xlabel("u_x (√(g d))")
+    u_ax.set_title("velocity: points, Bagnold fit (lines)")
+    p_ax.set_xlabel("p_zz (m g / d²)")
+    p_ax.set_title("p_zz (points) and g cos θ ∫ρ dz above (lines)")
+    ke_ax.axvspan(FLOW_START, FLOW_END, color="0.92")
+    ke_ax.set_xlabel("time (√(d/g))")
+    ke_ax.set_ylabel("kinetic energy per grain (m g d)")
+    ke_ax.set_title("kinetic energy (grey: the averaging window)")
+    theta = [r["theta"] for r in rows]
+    bulk_ax.errorbar(theta, [r["phi_bulk"] for r in rows],
+                     yerr=[math.hypot(r["phi_bulk_error"], r["phi_bulk_spread"]) for r in rows],
+                     fmt="o", color="k")
+    bulk_ax.set_xlabel("θ (degrees)")
+    bulk_ax.set_ylabel("bulk solid fraction φ_b")
+    bulk_ax.set_title("φ_b: mean over the middle half of the layer")
+    rule_ax.plot(theta, [r["froude"] for r in rows], "o", color="k",
+                 label="u_mean / √(g h cos θ)")
+    rule_ax.plot(theta, [10 * r["inertial_number"] for r in rows], "s", mfc="none",
+                 color="k", label="10 × inertial number I of the fit")
+    rule_ax.set_xlabel("θ (degrees)")
+    rule_ax.set_title("flow rule")
+    for ax in (phi_ax, u_ax, p_ax, ke_ax, rule_ax):
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    for ext in ("png", "svg"):
+        fig.savefig(img / f"chute.{ext}", dpi=100)
+
+
 if __name__ == "__main__":
     command, args = (sys.argv[1], sys.argv[2:]) if len(sys.argv) > 1 else ("", [])
     if command == "pile" and len(args) == 1:
         pile(args[0])
-    elif command == "run" and len(args) == 4:
+    elif command == "run" and len(args) == 2:
         run(*args)
+    elif command == "analyse" and args:
+        analyse(args)
     else:
         sys.exit(__doc__)

@@ -247,3 +247,57 @@ fn measurements_leave_frozen_spheres_out() {
     assert!((kinetic.x_axis.x - 2.0 * m * 0.09 / 1000.0).abs() < 1e-15);
     assert_eq!(kinetic.y_axis.y, 0.0);
 }
+
+/// The inclined chute example (docs/chute.md) builds as documented — a frozen slice of a
+/// random packing under 2,000 grains started on a Bagnold profile of surface speed 2, and
+/// gravity tilted by 22° about y — and a few hundred steps leave the base where it was and
+/// the grains on it, still flowing downhill.
+#[test]
+fn the_chute_example_builds_on_its_frozen_base_and_flows() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/engineering/chute.toml");
+    let built = Scenario::load(&path).unwrap().build().unwrap();
+    let theta = built.domain.gravity.x.atan2(-built.domain.gravity.z);
+    assert!(
+        (theta.to_degrees() - 22.0).abs() < 1e-9,
+        "{}",
+        theta.to_degrees()
+    );
+    assert!((built.domain.gravity.length() - 1.0).abs() < 1e-12);
+    let p = &built.particles;
+    let (base, grains) = (0..141, 141..p.len());
+    assert_eq!(p.len(), 141 + 2000);
+    assert!(base
+        .clone()
+        .all(|i| p.fixed[i] && (0.5..1.7).contains(&p.pos[i].z)));
+    assert!(grains.clone().all(|i| !p.fixed[i] && p.pos[i].z >= 1.7));
+    // u_x = 2 (1 − (1 − s)^{3/2}), s the height over the grains' span (the CSV keeps
+    // six digits of u).
+    let top = grains.clone().map(|i| p.pos[i].z).fold(0.0, f64::max);
+    for i in grains.clone() {
+        let s = (p.pos[i].z - 1.7) / (top - 1.7);
+        let u = 2.0 * (1.0 - (1.0 - s).powf(1.5));
+        assert!(
+            (p.vel[i].x - u).abs() < 1e-5 * u.max(1.0),
+            "grain {i}: {}",
+            p.vel[i]
+        );
+        assert_eq!((p.vel[i].y, p.vel[i].z), (0.0, 0.0));
+    }
+    let start = p.clone();
+    let mut sim = grainflow::Simulation::new(built).unwrap();
+    sim.advance_steps(400);
+    let p = sim.particles();
+    for i in base {
+        assert_eq!(p.pos[i], start.pos[i]);
+    }
+    let mean_u = grains.clone().map(|i| p.vel[i].x).sum::<f64>() / 2000.0;
+    let start_u = grains.clone().map(|i| start.vel[i].x).sum::<f64>() / 2000.0;
+    assert!(
+        mean_u > 0.5 * start_u,
+        "{mean_u} against {start_u} at the start"
+    );
+    assert!(grains
+        .clone()
+        .all(|i| p.pos[i].z > 1.0 && p.pos[i].z < top + 1.0));
+}
