@@ -1,7 +1,7 @@
 """The inclined chute (examples/engineering/chute.toml): settled pile, runs, analysis.
 
     python3 examples/engineering/chute_profile.py pile OUT                # the two CSV files
-    python3 examples/engineering/chute_profile.py run THETA OUT           # one angle
+    python3 examples/engineering/chute_profile.py run THETA OUT [T1 T2]   # one angle
     python3 examples/engineering/chute_profile.py analyse OUT...          # table, CSV, figures
 
 `pile` fills a 10 d × 10 d periodic box with 2,900 spheres under vertical gravity (run in
@@ -11,8 +11,9 @@ grains (chute-pile.csv), both moved down by 4.5 d so the base's lowest centres s
 z ≈ 0.5 on the box's floor; the grains are given a Bagnold velocity profile of surface
 speed 2 √(g d) along x, so that every angle starts flowing (a pile at rest need not start
 below θ_start). `run` writes the scenario tilted to THETA degrees, runs it to
-t = 150 (the start of the flow) and continues it with `--resume` to t = 350: the profile
-of the continued part (the averaging window 150 < t ≤ 350) is OUT/profile.csv. GRAINFLOW names the
+t = T1 (default 150: the start of the flow) and continues it with `--resume` to t = T2
+(default 350): the profile of the continued part (the averaging window T1 < t ≤ T2) is
+OUT/profile.csv, and OUT/window.txt keeps T1 and T2. GRAINFLOW names the
 binary (default target/release/grainflow). `analyse` reads the runs (numpy; matplotlib
 for the figures) and writes docs/img/chute.csv and docs/img/chute.{png,svg}
 (docs/chute.md explains every number).
@@ -34,8 +35,8 @@ SCENARIO = HERE / "chute.toml"
 BASE_LO, BASE_THICKNESS, SHIFT, GRAINS = 5.0, 1.2, 4.5, 2000
 KICK = 2.0    # the grains' starting surface speed (√(g d)), a Bagnold profile below it
 BASE_TOP = BASE_THICKNESS + 0.5   # the base's highest centres once moved: z = 1.7
-# The campaign's times: each angle flows from the pile to FLOW_START, then the profile and
-# the steadiness check are taken over FLOW_START < t ≤ FLOW_END.
+# The default times of a run: each angle flows from the pile to FLOW_START, then the
+# profile and the steadiness check are taken over FLOW_START < t ≤ FLOW_END.
 FLOW_START, FLOW_END = 150.0, 350.0
 
 
@@ -123,15 +124,19 @@ def tilted(theta, time):
     return text
 
 
-def run(theta, out):
+def run(theta, out, start=FLOW_START, end=FLOW_END):
+    """One angle: the flow to `start`, then its continuation to `end`, whose profile is the
+    averaging window; OUT/window.txt keeps the window for `analyse`."""
     scenario = HERE / f".chute-{theta}.toml"
+    Path(out, "window.txt").unlink(missing_ok=True)
     try:
-        for time, extra in ((FLOW_START, []), (FLOW_END, ["--resume"])):
+        for time, extra in ((start, []), (end, ["--resume"])):
             scenario.write_text(tilted(theta, time))
             subprocess.run([binary(), "run", str(scenario), "-o", out, "--threads", "1",
                             "--quiet"] + extra, check=True)
     finally:
         scenario.unlink()
+    Path(out, "window.txt").write_text(f"{start} {end}\n")
 
 
 def read_csv(path):
@@ -215,11 +220,12 @@ def measure(out):
     row["normal_bulk_ratio"], row["normal_bulk_ratio_error"] = float(np.mean(ratio)), float(
         np.std(ratio, ddof=1))
     # Steadiness: the kinetic energy over the window, its mean and linear trend.
+    start = float((Path(out) / "window.txt").read_text().split()[0])
     t, ke = thermo["time"], thermo["kinetic_energy"]
-    window = t > FLOW_START
+    window = t > start
     slope, _ = np.polyfit(t[window], ke[window], 1)
     span = float(t[window][-1] - t[window][0])
-    row.update({"window_from": FLOW_START, "window_to": float(t[-1]),
+    row.update({"window_from": start, "window_to": float(t[-1]),
                 "ke_mean": float(np.mean(ke[window])),
                 "ke_trend_over_window": float(slope * span / np.mean(ke[window]))})
     return row, prof
@@ -258,6 +264,7 @@ def analyse(outs):
         thermo = read_csv(Path(out) / "thermo.csv")
         ke_ax.plot(thermo["time"], thermo["kinetic_energy"] / GRAINS, "-", lw=0.8,
                    color=colour, label=label)
+        ke_ax.axvline(r["window_from"], ls=":", color=colour)
     phi_ax.set_xlabel("solid fraction φ (bins of d/2)")
     phi_ax.set_ylabel("height z (d); base centres 0.5 … 1.7")
     phi_ax.set_title("solid fraction")
@@ -265,10 +272,9 @@ def analyse(outs):
     u_ax.set_title("velocity: points, Bagnold fit (lines)")
     p_ax.set_xlabel("p_zz (m g / d²)")
     p_ax.set_title("p_zz (points) and g cos θ ∫ρ dz above (lines)")
-    ke_ax.axvspan(FLOW_START, FLOW_END, color="0.92")
     ke_ax.set_xlabel("time (√(d/g))")
     ke_ax.set_ylabel("kinetic energy per grain (m g d)")
-    ke_ax.set_title("kinetic energy (grey: the averaging window)")
+    ke_ax.set_title("kinetic energy (dotted: each window's start)")
     theta = [r["theta"] for r in rows]
     bulk_ax.errorbar(theta, [r["phi_bulk"] for r in rows],
                      yerr=[math.hypot(r["phi_bulk_error"], r["phi_bulk_spread"]) for r in rows],
@@ -282,6 +288,8 @@ def analyse(outs):
                  color="k", label="10 × inertial number I of the fit")
     rule_ax.set_xlabel("θ (degrees)")
     rule_ax.set_title("flow rule")
+    for ax in (phi_ax, u_ax, p_ax):
+        ax.set_ylim(0.0, max(r["surface"] for r in rows) + 3.0)
     for ax in (phi_ax, u_ax, p_ax, ke_ax, rule_ax):
         ax.legend(fontsize=8)
     fig.tight_layout()
@@ -293,7 +301,7 @@ if __name__ == "__main__":
     command, args = (sys.argv[1], sys.argv[2:]) if len(sys.argv) > 1 else ("", [])
     if command == "pile" and len(args) == 1:
         pile(args[0])
-    elif command == "run" and len(args) == 2:
+    elif command == "run" and len(args) in (2, 4):
         run(*args)
     elif command == "analyse" and args:
         analyse(args)
