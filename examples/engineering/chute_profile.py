@@ -155,14 +155,15 @@ def angle(out):
 
 
 def bagnold(z, u, z_surface):
-    """The least-squares Bagnold profile u = A (h^{3/2} − (h − (z − z0))^{3/2}),
-    h = z_surface − z0, over the given points: A and the base level z0 (searched on a
-    0.01 d grid, A linear for each): (A, z0, rms residual)."""
+    """The least-squares Bagnold profile u = A (h^{3/2} − (h − (z − z0))^{3/2}) above z0
+    and u = 0 below, h = z_surface − z0, over the given points: A and the level z0 where
+    the flow starts (searched on a 0.01 d grid within 2 d of the lowest point, A linear
+    for each): (A, z0, rms residual)."""
     import numpy as np
     best = None
-    for z0 in np.arange(z.min() - 3.0, z.min(), 0.01):
+    for z0 in np.arange(z.min() - 2.0, z.min() + 2.0, 0.01):
         h = z_surface - z0
-        shape = h**1.5 - np.clip(h - (z - z0), 0.0, None)**1.5
+        shape = np.where(z > z0, h**1.5 - np.clip(h - (z - z0), 0.0, None)**1.5, 0.0)
         a = float(shape @ u / (shape @ shape))
         rms = float(np.sqrt(np.mean((u - a * shape)**2)))
         if best is None or rms < best[2]:
@@ -227,6 +228,7 @@ def measure(out):
     span = float(t[window][-1] - t[window][0])
     row.update({"window_from": start, "window_to": float(t[-1]),
                 "ke_mean": float(np.mean(ke[window])),
+                "ke_relative_std": float(np.std(ke[window]) / np.mean(ke[window])),
                 "ke_trend_over_window": float(slope * span / np.mean(ke[window]))})
     return row, prof
 
@@ -250,7 +252,8 @@ def analyse(outs):
         colour, label = f"C{k}", f"θ = {r['theta']:.0f}°"
         z = prof["position"]
         phi_ax.plot(prof["solid_fraction"], z, "-", color=colour, label=label)
-        u_ax.plot(prof["u_x"], z, "o", ms=3, color=colour, label=label)
+        filled = prof["solid_fraction"] > 0.05
+        u_ax.plot(prof["u_x"][filled], z[filled], "o", ms=3, color=colour, label=label)
         zeta = np.linspace(r["base_level"], r["surface"], 100)
         h = r["height"]
         u_ax.plot(r["bagnold_a"] * (h**1.5 - (h - (zeta - r["base_level"]))**1.5), zeta,
