@@ -240,7 +240,10 @@ def analyse(outs):
     import matplotlib.pyplot as plt
     from annular_shear import write_table
 
-    measured = sorted((measure(o) for o in outs), key=lambda m: m[0]["theta"])
+    # A run without window.txt (stopped before its window) shows only its kinetic energy.
+    partial = [o for o in outs if not (Path(o) / "window.txt").exists()]
+    outs = sorted((o for o in outs if o not in partial), key=angle)
+    measured = [measure(o) for o in outs]
     rows = [m[0] for m in measured]
     img = ROOT / "docs/img"
     write_table(img / "chute.csv", rows)
@@ -268,6 +271,10 @@ def analyse(outs):
         ke_ax.plot(thermo["time"], thermo["kinetic_energy"] / GRAINS, "-", lw=0.8,
                    color=colour, label=label)
         ke_ax.axvline(r["window_from"], ls=":", color=colour)
+    for k, out in enumerate(partial):
+        thermo = read_csv(Path(out) / "thermo.csv")
+        ke_ax.plot(thermo["time"], thermo["kinetic_energy"] / GRAINS, "--", lw=0.8,
+                   color=f"C{len(outs) + k}", label=f"θ = {angle(out):.0f}° (no window)")
     phi_ax.set_xlabel("solid fraction φ (bins of d/2)")
     phi_ax.set_ylabel("height z (d); base centres 0.5 … 1.7")
     phi_ax.set_title("solid fraction")
@@ -277,6 +284,7 @@ def analyse(outs):
     p_ax.set_title("p_zz (points) and g cos θ ∫ρ dz above (lines)")
     ke_ax.set_xlabel("time (√(d/g))")
     ke_ax.set_ylabel("kinetic energy per grain (m g d)")
+    ke_ax.set_yscale("log")
     ke_ax.set_title("kinetic energy (dotted: each window's start)")
     theta = [r["theta"] for r in rows]
     bulk_ax.errorbar(theta, [r["phi_bulk"] for r in rows],
