@@ -3,6 +3,7 @@
 use super::force_slots::ForceSlots;
 use super::forces::{self, ContactSlot, SurfaceSlots};
 use super::mesh_contacts::{mesh_forces, MeshCandidates};
+use super::pair_contacts::PairContacts;
 use super::verlet::VerletList;
 use super::PARTICLES_PER_TASK;
 use crate::boundary::WallLoad;
@@ -102,7 +103,9 @@ pub struct SoftEngine {
     /// Σ over steps of the spheres present: the work done, for throughput.
     particle_steps: u64,
     list: VerletList,
-    history: Vec<ContactHistory>,
+    /// The touching pairs of the list: their histories and last force evaluations, kept in
+    /// a checkpoint so a loaded engine continues and measures as the running one does.
+    contacts: PairContacts,
     wall_history: Vec<ContactHistory>,
     /// Peculiar displacement of each sphere since the list was built: ∫ (v − u(x)) dt, u
     /// the streaming velocity (the plain displacement without shear). See
@@ -113,10 +116,9 @@ pub struct SoftEngine {
     streaming_approach: f64,
     rebuilds: u64,
     rebuild_requested: bool,
-    /// The last evaluation's forces, kept in a checkpoint (sparsely: the touching
-    /// contacts' forces, see [`ForceSlots`]) so a loaded engine measures what the running
-    /// one did.
-    pair_slots: ForceSlots,
+    /// The last evaluation's sphere–wall forces, kept in a checkpoint (sparsely: the
+    /// touching contacts' forces, see [`ForceSlots`]) so a loaded engine measures what the
+    /// running one did.
     wall_slots: ForceSlots,
     /// Sphere–facet candidates of the meshes and their histories (see
     /// [`super::mesh_contacts`]), found at each rebuild.
@@ -126,10 +128,6 @@ pub struct SoftEngine {
     /// how far a facet can have come towards a sphere. See [`SoftEngine::needs_rebuild`].
     mesh_speed: f64,
     mesh_travel: f64,
-    /// Pairs whose slot or history may be non-zero (see [`forces::pair_forces`]); all set
-    /// after a rebuild or a checkpoint load, when the slots are not yet trustworthy.
-    #[serde(skip)]
-    pair_active: Vec<bool>,
 }
 
 /// Work between progress reports, in particle-steps.
@@ -167,7 +165,7 @@ impl SoftEngine {
             .map(|m| m.fastest_point_speed())
             .fold(0.0, f64::max);
         let mut engine = SoftEngine {
-            history: vec![ContactHistory::default(); list.len()],
+            contacts: PairContacts::apart(list.len()),
             wall_history: vec![ContactHistory::default(); n * domain.walls.len()],
             peculiar_displacement: vec![DVec3::ZERO; n],
             particles,
@@ -180,13 +178,11 @@ impl SoftEngine {
             streaming_approach: 0.0,
             rebuilds: 0,
             rebuild_requested: false,
-            pair_slots: ForceSlots::default(),
             wall_slots: ForceSlots::default(),
             mesh_candidates,
             mesh_slots: ForceSlots::default(),
             mesh_speed,
             mesh_travel: 0.0,
-            pair_active: Vec::new(),
         };
         engine.compute_forces(0.0, 0.0);
         Ok(engine)
@@ -297,11 +293,6 @@ impl SoftEngine {
     }
 
     fn resize_slots(&mut self) {
-        if self.pair_active.len() != self.list.len() {
-            self.pair_active = vec![true; self.list.len()];
-        }
-        self.pair_slots
-            .resize(self.list.len(), ContactSlot::default());
         self.wall_slots.resize(
             self.particles.len() * self.domain.walls.len(),
             ContactSlot::default(),
@@ -429,20 +420,14 @@ impl SoftEngine {
     /// Rebuilds the neighbour list and the mesh candidates, the meshes being where they are
     /// at time `t`.
     fn rebuild(&mut self, t: f64) {
-        // The force pass after a rebuild rewrites every pair slot (all pairs are marked
-        // active), so the old slots go first: the new list and its carried histories are
-        // built beside the old ones, and that peak is then the smaller one.
-        self.pair_slots = ForceSlots::default();
-        self.pair_active = Vec::new();
         let list = VerletList::build(&self.particles, &self.domain, self.settings.skin);
-        self.history = list.carry_history(&self.list, &self.history);
+        self.contacts = PairContacts::carried(&list, &self.list, &self.contacts);
         self.list = list;
         let mut candidates =
             MeshCandidates::build(&self.particles, &self.domain, self.settings.skin, t);
         candidates.carry_history(&self.mesh_candidates);
         self.mesh_candidates = candidates;
         self.mesh_travel = 0.0;
-        self.pair_active = vec![true; self.list.len()];
         self.peculiar_displacement
             .iter_mut()
             .for_each(|d| *d = DVec3::ZERO);
@@ -464,10 +449,11 @@ impl SoftEngine {
         // The forces of the edited state, evaluated on copies: an evaluation without time
         // passing still rounds a history (a spring re-projected onto its tangent plane),
         // and the edit must leave every carried history exactly as it was.
-        let (pairs, walls) = (self.history.clone(), self.wall_history.clone());
+        let (pairs, walls) = (self.contacts.clone(), self.wall_history.clone());
         let meshes = self.mesh_candidates.history.clone();
         self.compute_forces(0.0, self.time());
-        (self.history, self.wall_history) = (pairs, walls);
+        self.contacts.keep_histories_of(&pairs);
+        self.wall_history = walls;
         self.mesh_candidates.history = meshes;
     }
 
@@ -481,10 +467,10 @@ impl SoftEngine {
     ) -> HistoriesById {
         let nw = self.domain.walls.len();
         let mut carried = HistoriesById::default();
-        for k in 0..self.list.len() {
+        for (k, c) in self.contacts.iter() {
             let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
-            if self.history[k] != ContactHistory::default() && (trusted(a) || trusted(b)) {
-                carried.pairs.insert((id[a], id[b]), self.history[k]);
+            if c.history != ContactHistory::default() && (trusted(a) || trusted(b)) {
+                carried.pairs.insert((id[a], id[b]), c.history);
             }
         }
         for (k, h) in self.wall_history.iter().enumerate() {
@@ -518,16 +504,11 @@ impl SoftEngine {
             self.time(),
         );
         self.mesh_travel = 0.0;
-        self.history = (0..self.list.len())
-            .map(|k| {
-                let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
-                carried
-                    .pairs
-                    .get(&(id[a], id[b]))
-                    .copied()
-                    .unwrap_or_default()
-            })
-            .collect();
+        let list = &self.list;
+        self.contacts = PairContacts::from_histories(list.len(), |k| {
+            let (a, b) = (list.first[k] as usize, list.second[k] as usize);
+            carried.pairs.get(&(id[a], id[b])).copied()
+        });
         self.wall_history = (0..id.len() * nw)
             .map(|k| {
                 carried
@@ -537,8 +518,6 @@ impl SoftEngine {
                     .unwrap_or_default()
             })
             .collect();
-        self.pair_active = vec![true; self.list.len()];
-        self.pair_slots.clear();
         self.wall_slots.clear();
         self.mesh_slots.clear();
         self.peculiar_displacement = vec![DVec3::ZERO; id.len()];
@@ -559,9 +538,7 @@ impl SoftEngine {
             &self.laws,
             &self.list,
             dt,
-            &mut self.history,
-            &mut self.pair_slots,
-            &mut self.pair_active,
+            &mut self.contacts,
         );
         forces::wall_forces(
             p,
@@ -585,8 +562,7 @@ impl SoftEngine {
             &mut self.particles,
             &self.domain,
             &self.list,
-            &self.pair_slots,
-            &self.pair_active,
+            &self.contacts,
             SurfaceSlots {
                 walls: &self.wall_slots,
                 meshes: &self.mesh_candidates,
@@ -596,52 +572,38 @@ impl SoftEngine {
         );
     }
 
-    /// Whether listed pair `k` may touch now: false only when the last force pass, which
-    /// every step and every edit ends with, found it apart (`pair_active`), so the
-    /// measurements can skip the many listed pairs that are apart.
-    fn may_touch(&self, k: usize) -> bool {
-        self.pair_active.get(k).copied().unwrap_or(true)
-    }
-
     /// Number of sphere–sphere pairs now touching (those [`SoftEngine::pair_contacts`]
     /// lists), counted without collecting them.
     pub fn touching_pair_count(&self) -> usize {
-        let images = self.domain.images();
-        (0..self.list.len())
-            .filter(|&k| {
-                if !self.may_touch(k) {
-                    return false;
-                }
-                let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
-                forces::pair_kinematics::<true>(&self.particles, &images, a, b, 0.0).is_some()
-            })
-            .count()
+        self.pair_contacts_with_slot().count()
     }
 
     /// Sphere–sphere contacts now touching, in canonical order.
     pub fn pair_contacts(&self) -> Vec<PairContact> {
+        self.pair_contacts_with_slot().map(|(c, _)| c).collect()
+    }
+
+    /// The touching pairs of the last force pass (which every step and every edit ends
+    /// with) that touch now, in list order, with their list numbers.
+    fn pair_contacts_with_slot(&self) -> impl Iterator<Item = (PairContact, usize)> + '_ {
         let images = self.domain.images();
-        (0..self.list.len())
-            .filter_map(|k| {
-                if !self.may_touch(k) {
-                    return None;
-                }
-                let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
-                let (kin, _, _) =
-                    forces::pair_kinematics::<true>(&self.particles, &images, a, b, 0.0)?;
-                Some(PairContact {
-                    a,
-                    b,
-                    delta: self
-                        .domain
-                        .separation(self.particles.pos[a], self.particles.pos[b])
-                        .delta,
-                    overlap: kin.overlap,
-                    force: self.pair_slots.get(k).map_or(DVec3::ZERO, |s| s.force),
-                    history: self.history[k],
-                })
-            })
-            .collect()
+        self.contacts.iter().filter_map(move |(k, c)| {
+            let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
+            let (kin, _, _) =
+                forces::pair_kinematics::<true>(&self.particles, &images, a, b, 0.0)?;
+            let contact = PairContact {
+                a,
+                b,
+                delta: self
+                    .domain
+                    .separation(self.particles.pos[a], self.particles.pos[b])
+                    .delta,
+                overlap: kin.overlap,
+                force: c.slot.force,
+                history: c.history,
+            };
+            Some((contact, k))
+        })
     }
 
     /// Branch vector r_ab and force F_b←a on b of every contact carrying a force, for the
@@ -661,16 +623,15 @@ impl SoftEngine {
         let images = self.domain.images();
         let pos = &self.particles.pos;
         let pairs = self
-            .pair_slots
+            .contacts
             .iter()
-            .enumerate()
-            .filter(|(_, s)| s.force != DVec3::ZERO)
-            .map(move |(k, s)| {
+            .filter(|(_, c)| c.slot.force != DVec3::ZERO)
+            .map(move |(k, c)| {
                 let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
                 ContactTerm {
                     bearers: Bearers::Pair(a, b),
                     branch: images.separation(pos[a], pos[b]).delta,
-                    force: s.force,
+                    force: c.slot.force,
                 }
             });
         let nw = self.domain.walls.len();
@@ -759,8 +720,8 @@ impl SoftEngine {
 
     /// Number of touching sphere–sphere and sphere–wall contacts.
     pub fn contact_count(&self) -> usize {
-        self.pair_slots
-            .iter()
+        let pairs = self.contacts.iter().map(|(_, c)| &c.slot);
+        pairs
             .chain(self.wall_slots.iter())
             .chain(self.mesh_slots.iter())
             .filter(|s| s.force != DVec3::ZERO)
@@ -772,25 +733,17 @@ impl SoftEngine {
     fn contact_energy_and_overlap(&self) -> (f64, f64) {
         let p = &self.particles;
         let images = self.domain.images();
-        let per_pair: Vec<(f64, f64)> = (0..self.list.len())
-            .into_par_iter()
-            .map(|k| {
-                let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
-                if !self.may_touch(k) {
-                    return (0.0, 0.0);
-                }
-                match forces::pair_kinematics::<true>(p, &images, a, b, 0.0) {
-                    None => (0.0, 0.0),
-                    Some((kin, _, _)) => {
-                        let law = self.laws.get(p.material[a], p.material[b]);
-                        (
-                            law.elastic_energy(&kin, &self.history[k]),
-                            kin.overlap / (2.0 * p.radius[a].min(p.radius[b])),
-                        )
-                    }
-                }
-            })
-            .collect();
+        // Only the touching pairs of the last pass, in list order: the pairs apart add
+        // nothing, and a vector over all listed pairs would be 16 bytes each.
+        let per_pair = self.contacts.iter().filter_map(|(k, c)| {
+            let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
+            let (kin, _, _) = forces::pair_kinematics::<true>(p, &images, a, b, 0.0)?;
+            let law = self.laws.get(p.material[a], p.material[b]);
+            Some((
+                law.elastic_energy(&kin, &c.history),
+                kin.overlap / (2.0 * p.radius[a].min(p.radius[b])),
+            ))
+        });
         let nw = self.domain.walls.len();
         let per_wall = (0..p.len() * nw).filter_map(|k| {
             let (a, w) = (k / nw, k % nw);
@@ -815,7 +768,6 @@ impl SoftEngine {
             ))
         });
         per_pair
-            .into_iter()
             .chain(per_wall)
             .chain(per_mesh)
             .fold((0.0, 0.0), |(e, m), (de, o)| (e + de, m.max(o)))
@@ -919,9 +871,10 @@ impl Engine for SoftEngine {
     }
 
     /// The spheres as [`SoftEngine::new`] checks them, the neighbour list
-    /// ([`VerletList::validate`]) and mesh candidates for these spheres, one history per
-    /// listed pair, per sphere–wall pair and per mesh candidate, no more force slots than
-    /// contacts, and every history, displacement, force and rebuild bound finite.
+    /// ([`VerletList::validate`]) and mesh candidates for these spheres, touching pairs
+    /// among the listed ones ([`PairContacts::place_restored`]), one history per
+    /// sphere–wall pair and per mesh candidate, no more force slots than contacts, and
+    /// every history, displacement, force and rebuild bound finite.
     fn validate_restored(&mut self) -> Result<(), String> {
         let (p, s) = (&self.particles, self.settings);
         let (n, nw) = (p.len(), self.domain.walls.len());
@@ -935,7 +888,6 @@ impl Engine for SoftEngine {
         self.list.validate(n, 2.0 * p.max_radius() + s.skin)?;
         self.mesh_candidates.validate(n, &self.domain.meshes)?;
         let lengths = [
-            ("contact histories", self.history.len(), self.list.len()),
             ("wall histories", self.wall_history.len(), n * nw),
             (
                 "peculiar displacements",
@@ -946,16 +898,10 @@ impl Engine for SoftEngine {
         if let Some((what, len, want)) = lengths.iter().find(|(_, len, want)| len != want) {
             return Err(format!("{len} {what} where the state needs {want}"));
         }
-        self.pair_slots.place_restored(self.list.len(), "pair")?;
+        self.contacts.place_restored(self.list.len())?;
         self.wall_slots.place_restored(n * nw, "wall")?;
         self.mesh_slots
             .place_restored(self.mesh_candidates.len(), "mesh")?;
-        if let Some(k) = self.history.iter().position(|h| !h.is_finite()) {
-            let (a, b) = (self.list.first[k], self.list.second[k]);
-            return Err(format!(
-                "the contact history of pair {k} ({a}, {b}) is not finite"
-            ));
-        }
         if let Some(k) = self.wall_history.iter().position(|h| !h.is_finite()) {
             return Err(format!(
                 "the history of sphere {} at wall {} is not finite",
@@ -972,11 +918,7 @@ impl Engine for SoftEngine {
                 "the displacement of sphere {i} since the last rebuild is not finite"
             ));
         }
-        let forces = self
-            .pair_slots
-            .iter()
-            .chain(self.wall_slots.iter())
-            .chain(self.mesh_slots.iter());
+        let forces = self.wall_slots.iter().chain(self.mesh_slots.iter());
         if forces.into_iter().any(|slot| !slot.force.is_finite()) {
             return Err("a stored contact force is not finite".into());
         }

@@ -80,8 +80,9 @@ fn the_unedited_checkpoint_has_contacts_with_history_and_loads() {
     let sim = Simulation::from_bytes(&checkpoint()).unwrap();
     let e = sim.soft().unwrap();
     assert!(e.list.len() > 100 && e.touching_pair_count() > 50);
-    assert!(e.history.iter().any(|h| *h != ContactHistory::default()));
-    assert!(e.history.iter().all(ContactHistory::is_finite));
+    let histories = || e.contacts.iter().map(|(_, c)| c.history);
+    assert!(histories().any(|h| h != ContactHistory::default()));
+    assert!(histories().all(|h| h.is_finite()));
     assert!(!nan_history().is_finite());
 }
 
@@ -130,14 +131,21 @@ fn a_changed_listing_distance_is_refused() {
 }
 
 #[test]
-fn histories_of_the_wrong_count_or_not_finite_are_refused() {
+fn contacts_beyond_the_list_or_not_finite_are_refused() {
+    // A contact at a pair number past the list.
     let m = refusal(|e| {
-        e.history.pop();
+        let (k, c) = e.contacts.iter().last().unwrap();
+        let (k, history) = (k, c.history);
+        let pairs = e.list.len();
+        e.contacts = PairContacts::from_histories(pairs + 5, |j| {
+            (j == k || j == pairs + 4).then_some(history)
+        });
     });
-    assert!(m.contains("contact histories"), "{m}");
+    assert!(m.contains("pair contact at pair"), "{m}");
     let m = refusal(|e| {
-        let k = e.history.len() / 2;
-        e.history[k] = nan_history();
+        let pairs = e.list.len();
+        let k = e.contacts.iter().nth(3).unwrap().0;
+        e.contacts = PairContacts::from_histories(pairs, |j| (j == k).then(nan_history));
     });
     assert!(
         m.contains("history of pair") && m.contains("not finite"),
@@ -152,12 +160,17 @@ fn displacements_slots_and_bounds_are_checked() {
     let m = refusal(|e| e.peculiar_displacement.truncate(2));
     assert!(m.contains("peculiar displacements"), "{m}");
     let m = refusal(|e| {
-        let n = e.list.len() + 5;
-        e.pair_slots.resize(n, ContactSlot::default());
-        e.pair_slots[n - 1].force = DVec3::X;
+        let n = e.particles.len() * e.domain.walls.len() + 5;
+        e.wall_slots.resize(n, ContactSlot::default());
+        e.wall_slots[n - 1].force = DVec3::X;
     });
-    assert!(m.contains("pair contact force"), "{m}");
-    let m = refusal(|e| e.pair_slots[0].force = DVec3::splat(f64::INFINITY));
+    assert!(m.contains("wall contact force"), "{m}");
+    let m = refusal(|e| {
+        let pairs = e.list.len();
+        let k = e.contacts.iter().next().unwrap().0;
+        e.contacts = PairContacts::from_histories(pairs, |j| (j == k).then(Default::default));
+        e.contacts.get_mut(k).unwrap().slot.force = DVec3::splat(f64::INFINITY);
+    });
     assert!(m.contains("force is not finite"), "{m}");
     let m = refusal(|e| e.streaming_approach = f64::NAN);
     assert!(m.contains("rebuild bounds"), "{m}");

@@ -1,5 +1,6 @@
-//! The last force evaluation of one kind of contact (sphere pairs, sphere–wall pairs or
-//! mesh candidates), one [`ContactSlot`] per contact, and how a checkpoint keeps it.
+//! The last force evaluation of one kind of surface contact (sphere–wall pairs or mesh
+//! candidates; sphere pairs keep theirs in [`super::pair_contacts`]), one [`ContactSlot`]
+//! per contact, and how a checkpoint keeps it.
 //!
 //! A checkpoint keeps only the (slot, force) of the slots carrying a force, so that a
 //! loaded engine measures what the running one did (the torques are not kept: the next

@@ -16,6 +16,7 @@
 //! untouched, bit for bit.
 
 use super::mesh_contacts::MeshCandidates;
+use super::pair_contacts::{PairContacts, BLOCK};
 use super::verlet::VerletList;
 use super::PARTICLES_PER_TASK;
 use crate::boundary::WallContact;
@@ -24,9 +25,6 @@ use crate::domain::Images;
 use crate::{Domain, Particles};
 use glam::DVec3;
 use rayon::prelude::*;
-
-/// Pairs per parallel work unit.
-const CHUNK: usize = 4096;
 
 /// What one contact contributes: force on its second partner and the torques on both.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -97,70 +95,53 @@ fn reduced_mass<const FROZEN: bool>(p: &Particles, a: usize, b: usize) -> Option
     }
 }
 
-/// Pass 1 over pairs: fills `slots` (one per pair) and updates the pairs' histories.
-/// Pairs not in contact get an empty history and a zero slot. `active[k]` says whether
-/// pair k may hold a non-zero slot or history from an earlier pass (set it for every pair
-/// after the list is rebuilt); most listed pairs are apart and stay so, and for them the
-/// pass then writes nothing.
-#[allow(clippy::too_many_arguments)]
-pub fn pair_forces(
+/// Pass 1 over pairs: the contact of every touching pair gets its force and torques, and
+/// its history advances; a pair that separates loses its contact (and so its history).
+/// Most listed pairs are apart and stay so, and for them the pass writes nothing.
+pub(crate) fn pair_forces(
     p: &Particles,
     domain: &Domain,
     laws: &PairTable,
     list: &VerletList,
     dt: f64,
-    history: &mut [ContactHistory],
-    slots: &mut [ContactSlot],
-    active: &mut [bool],
+    contacts: &mut PairContacts,
 ) {
     if p.has_fixed() {
-        pair_forces_with::<true>(p, domain, laws, list, dt, history, slots, active);
+        pair_forces_with::<true>(p, domain, laws, list, dt, contacts);
     } else {
-        pair_forces_with::<false>(p, domain, laws, list, dt, history, slots, active);
+        pair_forces_with::<false>(p, domain, laws, list, dt, contacts);
     }
 }
 
 /// [`pair_forces`], with the frozen-sphere tests compiled in only when `FROZEN`.
-#[allow(clippy::too_many_arguments)]
 fn pair_forces_with<const FROZEN: bool>(
     p: &Particles,
     domain: &Domain,
     laws: &PairTable,
     list: &VerletList,
     dt: f64,
-    history: &mut [ContactHistory],
-    slots: &mut [ContactSlot],
-    active: &mut [bool],
+    contacts: &mut PairContacts,
 ) {
-    slots
-        .par_chunks_mut(CHUNK)
-        .zip(history.par_chunks_mut(CHUNK))
-        .zip(active.par_chunks_mut(CHUNK))
+    contacts
+        .blocks_mut()
         .enumerate()
-        .for_each(|(chunk, ((slots, history), active))| {
+        .for_each(|(block, mut contacts)| {
             // Per task, so that the box periods stay in registers through the loop.
             let images = domain.images();
-            let base = chunk * CHUNK;
-            let pairs = list.first[base..].iter().zip(&list.second[base..]);
-            for ((slot, hist), (act, (&a, &b))) in slots
-                .iter_mut()
-                .zip(history.iter_mut())
-                .zip(active.iter_mut().zip(pairs))
-            {
+            let base = block * BLOCK;
+            let end = (base + BLOCK).min(list.len());
+            let pairs = list.first[base..end].iter().zip(&list.second[base..end]);
+            for (pair, (&a, &b)) in pairs.enumerate() {
                 let (a, b) = (a as usize, b as usize);
                 match pair_kinematics::<FROZEN>(p, &images, a, b, dt) {
-                    None => {
-                        if *act {
-                            *hist = ContactHistory::default();
-                            *slot = ContactSlot::default();
-                            *act = false;
-                        }
-                    }
+                    None => contacts.apart(pair),
                     Some((kin, la, lb)) => {
                         let law = laws.get(p.material[a], p.material[b]);
-                        let f = law.force(&kin, hist);
+                        let contact = contacts.touching(pair);
+                        let f = law.force(&kin, &mut contact.history);
                         let total = f.total(kin.normal);
                         let c = kin.normal.cross(total);
+                        let slot = &mut contact.slot;
                         *slot = ContactSlot {
                             force: total,
                             torque_a: -la * c,
@@ -170,7 +151,6 @@ fn pair_forces_with<const FROZEN: bool>(
                             slot.torque_a -= couple;
                             slot.torque_b += couple;
                         }
-                        *act = true;
                     }
                 }
             }
@@ -285,32 +265,29 @@ pub(crate) struct SurfaceSlots<'a> {
 /// Pass 2: total force (contacts plus gravity) and torque on every sphere, gathered from
 /// the slots in a fixed order (pairs, walls, meshes), followed by the half kick
 /// v += F h/m, ω += τ h/I (h = Δt/2, 0 when the forces are only being evaluated) in the
-/// same pass. Only pairs marked in
-/// `active` by [`pair_forces`] are read: the slots of the others are zero, and most listed
-/// pairs are apart. Runs over chunks of [`PARTICLES_PER_TASK`] spheres with a plain loop
+/// same pass. Only the touching pairs' contacts are read: most listed pairs are apart. Runs over chunks of [`PARTICLES_PER_TASK`] spheres with a plain loop
 /// inside. Frozen spheres get their force and torque but no kick.
 pub fn gather_and_kick(
     p: &mut Particles,
     domain: &Domain,
     list: &VerletList,
-    pair_slots: &[ContactSlot],
-    active: &[bool],
+    contacts: &PairContacts,
     surfaces: SurfaceSlots,
     h: f64,
 ) {
     let with_surfaces = !domain.walls.is_empty() || !surfaces.meshes.row.is_empty();
     match (p.has_fixed(), with_surfaces) {
         (false, false) => {
-            gather_and_kick_with::<false, false>(p, domain, list, pair_slots, active, surfaces, h)
+            gather_and_kick_with::<false, false>(p, domain, list, contacts, surfaces, h)
         }
         (false, true) => {
-            gather_and_kick_with::<false, true>(p, domain, list, pair_slots, active, surfaces, h)
+            gather_and_kick_with::<false, true>(p, domain, list, contacts, surfaces, h)
         }
         (true, false) => {
-            gather_and_kick_with::<true, false>(p, domain, list, pair_slots, active, surfaces, h)
+            gather_and_kick_with::<true, false>(p, domain, list, contacts, surfaces, h)
         }
         (true, true) => {
-            gather_and_kick_with::<true, true>(p, domain, list, pair_slots, active, surfaces, h)
+            gather_and_kick_with::<true, true>(p, domain, list, contacts, surfaces, h)
         }
     }
 }
@@ -322,8 +299,7 @@ fn gather_and_kick_with<const FROZEN: bool, const SURFACES: bool>(
     p: &mut Particles,
     domain: &Domain,
     list: &VerletList,
-    pair_slots: &[ContactSlot],
-    active: &[bool],
+    contacts: &PairContacts,
     surfaces: SurfaceSlots,
     h: f64,
 ) {
@@ -353,20 +329,16 @@ fn gather_and_kick_with<const FROZEN: bool, const SURFACES: bool>(
                 for (k, (row, rev)) in rows.zip(reverse).enumerate() {
                     let mut fi = mass[k] * g;
                     let mut ti = DVec3::ZERO;
-                    let row = row[0] as usize..row[1] as usize;
-                    for (s, _) in pair_slots[row.clone()]
-                        .iter()
-                        .zip(&active[row])
-                        .filter(|(_, &on)| on)
-                    {
-                        fi -= s.force;
-                        ti += s.torque_a;
+                    for k in row[0] as usize..row[1] as usize {
+                        if let Some(s) = contacts.slot(k) {
+                            fi -= s.force;
+                            ti += s.torque_a;
+                        }
                     }
                     for &j in &list.rev_pair[rev[0] as usize..rev[1] as usize] {
-                        let j = j as usize;
-                        if active[j] {
-                            fi += pair_slots[j].force;
-                            ti += pair_slots[j].torque_b;
+                        if let Some(s) = contacts.slot(j as usize) {
+                            fi += s.force;
+                            ti += s.torque_b;
                         }
                     }
                     if SURFACES {

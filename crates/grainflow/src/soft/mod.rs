@@ -5,6 +5,7 @@ pub mod engine;
 pub(crate) mod force_slots;
 pub(crate) mod forces;
 pub(crate) mod mesh_contacts;
+pub(crate) mod pair_contacts;
 pub(crate) mod verlet;
 
 /// Smallest number of spheres one parallel task handles: below it the work runs on one

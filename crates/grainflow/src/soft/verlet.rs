@@ -8,7 +8,6 @@
 //! whatever the thread count.
 
 use super::cells::CellGrid;
-use crate::contact::ContactHistory;
 use crate::{Domain, Particles};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -116,8 +115,9 @@ impl VerletList {
     /// Checks a list restored from a checkpoint against the invariants the force loops
     /// index by, for `n` spheres and listing distance `range`: `row` the n + 1 monotone
     /// offsets of `first`, every pair i < j < n, each row's partners strictly ascending
-    /// (the order [`VerletList::carry_history`] merges by), and the reverse index exactly
-    /// the one [`VerletList::build`] derives. The message names the first violation.
+    /// (the order [`super::pair_contacts::PairContacts::carried`] searches by), and the
+    /// reverse index exactly the one [`VerletList::build`] derives. The message names the
+    /// first violation.
     pub(crate) fn validate(&self, n: usize, range: f64) -> Result<(), String> {
         let pairs = self.second.len();
         if self.row.len() != n + 1 || self.first.len() != pairs {
@@ -181,45 +181,6 @@ impl VerletList {
     #[cfg(test)]
     pub fn reverse_of(&self, j: usize) -> &[u32] {
         &self.rev_pair[self.rev_row[j] as usize..self.rev_row[j + 1] as usize]
-    }
-
-    /// Carries the contact history of pairs present in `old` over to this list (matched by
-    /// pair identity, so rebuilding never changes a force). Pairs new to the list start
-    /// with an empty history.
-    pub fn carry_history(
-        &self,
-        old: &VerletList,
-        old_history: &[ContactHistory],
-    ) -> Vec<ContactHistory> {
-        let n = self.row.len() - 1;
-        let mut history = vec![ContactHistory::default(); self.len()];
-        if old.row.len() != self.row.len() {
-            return history;
-        }
-        let mut rows: Vec<&mut [ContactHistory]> = Vec::with_capacity(n);
-        let mut rest = history.as_mut_slice();
-        for i in 0..n {
-            let (head, tail) = rest.split_at_mut(self.row_of(i).len());
-            rows.push(head);
-            rest = tail;
-        }
-        rows.into_par_iter()
-            .enumerate()
-            .with_min_len(super::PARTICLES_PER_TASK)
-            .for_each(|(i, row)| {
-                let old_range = old.row_of(i);
-                let old_partners = &old.second[old_range.clone()];
-                let mut o = 0;
-                for (slot, &j) in row.iter_mut().zip(&self.second[self.row_of(i)]) {
-                    while o < old_partners.len() && old_partners[o] < j {
-                        o += 1;
-                    }
-                    if o < old_partners.len() && old_partners[o] == j {
-                        *slot = old_history[old_range.start + o];
-                    }
-                }
-            });
-        history
     }
 }
 

@@ -1,0 +1,255 @@
+//! The touching pairs of a neighbour list: each one's contact history and last force
+//! evaluation, kept only while the pair touches.
+//!
+//! Most listed pairs are apart (in `shear-1m` 3 listed pairs per sphere, a quarter of a
+//! touching one): a listed pair that does not touch costs only its entry in
+//! [`PairContacts::index`]. The listed pairs are cut into blocks of [`BLOCK`] in list
+//! order, and each block keeps its touching pairs in a table of its own, which only the
+//! task running that block's pairs edits: a pair that comes into contact is appended, one
+//! that separates is swapped out for the table's last entry. The tables' order therefore
+//! depends on the history of the run, never on the thread count, and nothing reads it:
+//! every sum and every report goes through the pairs in list order.
+//!
+//! A checkpoint keeps the (pair, history, force) of each touching pair in list order (the
+//! torques are not kept: the next step recomputes every touching pair before reading
+//! them). A decoded checkpoint holds them as *restored* contacts until
+//! [`PairContacts::place_restored`] has checked them against the number of listed pairs.
+
+use super::forces::ContactSlot;
+use super::verlet::VerletList;
+use crate::contact::ContactHistory;
+use glam::DVec3;
+use rayon::prelude::*;
+use serde::ser::SerializeSeq;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+/// Listed pairs per block: the pair pass runs one block per task.
+pub(crate) const BLOCK: usize = 4096;
+
+/// [`PairContacts::index`] of a pair that does not touch.
+const APART: u32 = u32::MAX;
+
+/// One touching pair: its place in its block, its memory and its last force evaluation.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct TouchingPair {
+    /// The pair's number within its block.
+    pub pair: u32,
+    /// The contact's memory.
+    pub history: ContactHistory,
+    /// The last force evaluation.
+    pub slot: ContactSlot,
+}
+
+/// The touching pairs of a neighbour list of [`PairContacts::len`] pairs.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct PairContacts {
+    /// For each listed pair, the place of its contact in its block's table, or [`APART`].
+    index: Vec<u32>,
+    /// The touching pairs of each block of [`BLOCK`] listed pairs.
+    blocks: Vec<Vec<TouchingPair>>,
+    /// The (pair, history, force) of a decoded checkpoint, not yet placed.
+    restored: Vec<(u32, ContactHistory, DVec3)>,
+}
+
+/// One block's share of [`PairContacts`], for the task that runs its pairs.
+pub(crate) struct BlockContacts<'a> {
+    /// The block's entries of [`PairContacts::index`].
+    index: &'a mut [u32],
+    /// The block's table.
+    table: &'a mut Vec<TouchingPair>,
+}
+
+impl BlockContacts<'_> {
+    /// The contact of the block's pair `pair`, made (with an empty history) if the pair was
+    /// apart.
+    #[inline]
+    pub(crate) fn touching(&mut self, pair: usize) -> &mut TouchingPair {
+        let mut at = self.index[pair];
+        if at == APART {
+            at = self.table.len() as u32;
+            self.index[pair] = at;
+            self.table.push(TouchingPair {
+                pair: pair as u32,
+                ..Default::default()
+            });
+        }
+        &mut self.table[at as usize]
+    }
+
+    /// Forgets the contact of the block's pair `pair`, if it had one.
+    #[inline]
+    pub(crate) fn apart(&mut self, pair: usize) {
+        let at = self.index[pair];
+        if at == APART {
+            return;
+        }
+        self.index[pair] = APART;
+        self.table.swap_remove(at as usize);
+        if let Some(moved) = self.table.get(at as usize) {
+            self.index[moved.pair as usize] = at;
+        }
+    }
+}
+
+impl PairContacts {
+    /// No touching pair among `pairs` listed ones.
+    pub(crate) fn apart(pairs: usize) -> Self {
+        Self::from_histories(pairs, |_| None)
+    }
+
+    /// The contacts of `pairs` listed pairs, pair k touching with history `history(k)`
+    /// where that is `Some`.
+    pub(crate) fn from_histories(
+        pairs: usize,
+        history: impl Fn(usize) -> Option<ContactHistory> + Sync,
+    ) -> Self {
+        let mut index = vec![APART; pairs];
+        let blocks = index
+            .par_chunks_mut(BLOCK)
+            .enumerate()
+            .map(|(b, index)| {
+                let mut table = Vec::new();
+                for (pair, at) in index.iter_mut().enumerate() {
+                    if let Some(history) = history(b * BLOCK + pair) {
+                        *at = table.len() as u32;
+                        table.push(TouchingPair {
+                            pair: pair as u32,
+                            history,
+                            slot: ContactSlot::default(),
+                        });
+                    }
+                }
+                table
+            })
+            .collect();
+        PairContacts {
+            index,
+            blocks,
+            restored: Vec::new(),
+        }
+    }
+
+    /// The contacts of `list`, carried over from `old` on the list `old_list` by pair
+    /// identity (so rebuilding never changes a force): a pair touching in `old` keeps its
+    /// history, every other starts apart. Nothing is carried across a change of sphere
+    /// count.
+    pub(crate) fn carried(list: &VerletList, old_list: &VerletList, old: &PairContacts) -> Self {
+        let same_spheres = old_list.row.len() == list.row.len();
+        Self::from_histories(list.len(), |k| {
+            if !same_spheres {
+                return None;
+            }
+            let (a, b) = (list.first[k] as usize, list.second[k]);
+            let row = old_list.row_of(a);
+            let o = old_list.second[row.clone()].binary_search(&b).ok()?;
+            old.get(row.start + o).map(|c| c.history)
+        })
+    }
+
+    /// The contact of listed pair `k`, if it touches.
+    #[inline]
+    pub(crate) fn get(&self, k: usize) -> Option<&TouchingPair> {
+        let at = *self.index.get(k)?;
+        (at != APART).then(|| &self.blocks[k / BLOCK][at as usize])
+    }
+
+    /// The contact of listed pair `k` to edit, if it touches.
+    #[cfg(test)]
+    pub(crate) fn get_mut(&mut self, k: usize) -> Option<&mut TouchingPair> {
+        let at = *self.index.get(k)?;
+        (at != APART).then(|| &mut self.blocks[k / BLOCK][at as usize])
+    }
+
+    /// The last force evaluation of listed pair `k`, if it touches.
+    #[inline]
+    pub(crate) fn slot(&self, k: usize) -> Option<&ContactSlot> {
+        self.get(k).map(|c| &c.slot)
+    }
+
+    /// The history of listed pair `k` (empty when it does not touch).
+    pub(crate) fn history(&self, k: usize) -> ContactHistory {
+        self.get(k).map(|c| c.history).unwrap_or_default()
+    }
+
+    /// The touching pairs, in list order.
+    pub(crate) fn iter(&self) -> impl Iterator<Item = (usize, &TouchingPair)> + '_ {
+        self.index
+            .iter()
+            .enumerate()
+            .filter(|(_, &at)| at != APART)
+            .map(|(k, &at)| (k, &self.blocks[k / BLOCK][at as usize]))
+    }
+
+    /// Number of touching pairs.
+    pub(crate) fn count(&self) -> usize {
+        self.blocks.iter().map(Vec::len).sum()
+    }
+
+    /// Each block's share, in block order, for the pair pass.
+    pub(crate) fn blocks_mut(&mut self) -> impl IndexedParallelIterator<Item = BlockContacts<'_>> {
+        self.index
+            .par_chunks_mut(BLOCK)
+            .zip(self.blocks.par_iter_mut())
+            .map(|(index, table)| BlockContacts { index, table })
+    }
+
+    /// Sets the history of every touching pair to its history in `before` (empty for a
+    /// pair that did not touch there), on the same list.
+    pub(crate) fn keep_histories_of(&mut self, before: &PairContacts) {
+        for (b, table) in self.blocks.iter_mut().enumerate() {
+            for c in table {
+                c.history = before.history(b * BLOCK + c.pair as usize);
+            }
+        }
+    }
+
+    /// Places the restored contacts of a decoded checkpoint on a list of `pairs` pairs:
+    /// refused when their pairs are not ascending or not below `pairs`, or a history or
+    /// force is not finite.
+    pub(crate) fn place_restored(&mut self, pairs: usize) -> Result<(), String> {
+        let restored = std::mem::take(&mut self.restored);
+        let ascending = restored.windows(2).all(|w| w[0].0 < w[1].0);
+        if let Some(&(k, ..)) = restored.last() {
+            if !ascending || k as usize >= pairs {
+                return Err(format!(
+                    "a pair contact at pair {k} of only {pairs} listed pairs, or pairs out of order"
+                ));
+            }
+        }
+        if let Some((k, ..)) = restored.iter().find(|(_, h, _)| !h.is_finite()) {
+            return Err(format!("the contact history of pair {k} is not finite"));
+        }
+        if restored.iter().any(|(.., f)| !f.is_finite()) {
+            return Err("a stored contact force is not finite".into());
+        }
+        *self = Self::from_histories(pairs, |k| {
+            let i = restored.binary_search_by_key(&k, |r| r.0 as usize).ok()?;
+            Some(restored[i].1)
+        });
+        for (k, _, force) in restored {
+            let block = k as usize / BLOCK;
+            let i = self.index[k as usize] as usize;
+            self.blocks[block][i].slot.force = force;
+        }
+        Ok(())
+    }
+}
+
+impl Serialize for PairContacts {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut seq = s.serialize_seq(Some(self.count()))?;
+        for (k, c) in self.iter() {
+            seq.serialize_element(&(k as u32, c.history, c.slot.force))?;
+        }
+        seq.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for PairContacts {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        Ok(PairContacts {
+            restored: Vec::deserialize(d)?,
+            ..Default::default()
+        })
+    }
+}
