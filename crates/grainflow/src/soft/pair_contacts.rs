@@ -47,8 +47,9 @@ pub(crate) struct PairContacts {
     index: Vec<u32>,
     /// The touching pairs of each block of [`BLOCK`] listed pairs.
     blocks: Vec<Vec<TouchingPair>>,
-    /// The (pair, history, force) of a decoded checkpoint, not yet placed.
-    restored: Vec<(u32, ContactHistory, DVec3)>,
+    /// The contacts of a decoded checkpoint by list number, not yet placed (see
+    /// [`PairContacts::place_restored`]); [`PairContacts::iter`] reads them meanwhile.
+    restored: Vec<(usize, TouchingPair)>,
 }
 
 /// One block's share of [`PairContacts`], for the task that runs its pairs.
@@ -171,18 +172,21 @@ impl PairContacts {
         self.get(k).map(|c| c.history).unwrap_or_default()
     }
 
-    /// The touching pairs, in list order.
+    /// The touching pairs, in list order (those of a decoded checkpoint as decoded, until
+    /// they are placed).
     pub(crate) fn iter(&self) -> impl Iterator<Item = (usize, &TouchingPair)> + '_ {
-        self.index
+        let placed = self
+            .index
             .iter()
             .enumerate()
             .filter(|(_, &at)| at != APART)
-            .map(|(k, &at)| (k, &self.blocks[k / BLOCK][at as usize]))
+            .map(|(k, &at)| (k, &self.blocks[k / BLOCK][at as usize]));
+        placed.chain(self.restored.iter().map(|(k, c)| (*k, c)))
     }
 
     /// Number of touching pairs.
     pub(crate) fn count(&self) -> usize {
-        self.blocks.iter().map(Vec::len).sum()
+        self.blocks.iter().map(Vec::len).sum::<usize>() + self.restored.len()
     }
 
     /// Each block's share, in block order, for the pair pass.
@@ -209,27 +213,24 @@ impl PairContacts {
     pub(crate) fn place_restored(&mut self, pairs: usize) -> Result<(), String> {
         let restored = std::mem::take(&mut self.restored);
         let ascending = restored.windows(2).all(|w| w[0].0 < w[1].0);
-        if let Some(&(k, ..)) = restored.last() {
-            if !ascending || k as usize >= pairs {
+        if let Some(&(k, _)) = restored.last() {
+            if !ascending || k >= pairs {
                 return Err(format!(
                     "a pair contact at pair {k} of only {pairs} listed pairs, or pairs out of order"
                 ));
             }
         }
-        if let Some((k, ..)) = restored.iter().find(|(_, h, _)| !h.is_finite()) {
+        if let Some((k, _)) = restored.iter().find(|(_, c)| !c.history.is_finite()) {
             return Err(format!("the contact history of pair {k} is not finite"));
         }
-        if restored.iter().any(|(.., f)| !f.is_finite()) {
+        if restored.iter().any(|(_, c)| !c.slot.force.is_finite()) {
             return Err("a stored contact force is not finite".into());
         }
-        *self = Self::from_histories(pairs, |k| {
-            let i = restored.binary_search_by_key(&k, |r| r.0 as usize).ok()?;
-            Some(restored[i].1)
-        });
-        for (k, _, force) in restored {
-            let block = k as usize / BLOCK;
-            let i = self.index[k as usize] as usize;
-            self.blocks[block][i].slot.force = force;
+        let found = |k: usize| restored.binary_search_by_key(&k, |r| r.0).ok();
+        *self = Self::from_histories(pairs, |k| found(k).map(|i| restored[i].1.history));
+        for (k, c) in restored {
+            let i = self.index[k] as usize;
+            self.blocks[k / BLOCK][i].slot.force = c.slot.force;
         }
         Ok(())
     }
@@ -247,8 +248,23 @@ impl Serialize for PairContacts {
 
 impl<'de> Deserialize<'de> for PairContacts {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let stored = Vec::<(u32, ContactHistory, DVec3)>::deserialize(d)?;
+        let restored = stored
+            .into_iter()
+            .map(|(k, history, force)| {
+                let contact = TouchingPair {
+                    pair: (k as usize % BLOCK) as u32,
+                    history,
+                    slot: ContactSlot {
+                        force,
+                        ..Default::default()
+                    },
+                };
+                (k as usize, contact)
+            })
+            .collect();
         Ok(PairContacts {
-            restored: Vec::deserialize(d)?,
+            restored,
             ..Default::default()
         })
     }
