@@ -5,6 +5,11 @@
 //! nearest-image distances of the [`Domain`] (periodic axes wrap). The cell keys are hashed
 //! with FxHash: placing 10⁶ spheres does millions of lookups, and the keys are our own
 //! integers, so the standard library's attack-resistant SipHash buys nothing here.
+//!
+//! The spheres of a cell are a chain through one array rather than a `Vec` per cell: with
+//! about one sphere per cell, per-cell vectors (four entries at least, each its own
+//! allocation) cost about 270 bytes per sphere, and the grid lives beside the whole sphere
+//! state while a scenario is built; the chains cost about 100.
 
 use crate::domain::Domain;
 use glam::DVec3;
@@ -12,6 +17,9 @@ use rustc_hash::FxHashMap;
 
 /// Relative tolerance on contact: spheres that just touch do not overlap.
 const TOUCH_TOLERANCE: f64 = 1e-9;
+
+/// The end of a cell's chain.
+const NONE: usize = usize::MAX;
 
 /// Spheres placed so far, hashed by cell.
 #[derive(Clone, Debug)]
@@ -21,7 +29,13 @@ pub struct OverlapGrid {
     periodic: [bool; 3],
     lo: DVec3,
     max_radius: f64,
-    cells: FxHashMap<[i64; 3], Vec<(DVec3, f64)>>,
+    /// The last sphere stored in each non-empty cell.
+    cells: FxHashMap<[i64; 3], usize>,
+    /// Centre and radius of every stored sphere.
+    spheres: Vec<(DVec3, f64)>,
+    /// For each stored sphere, the one stored before it in its cell ([`NONE`] for the
+    /// first).
+    previous: Vec<usize>,
     /// Lowest and highest cell key stored along each axis (an empty range when none).
     stored: [(i64, i64); 3],
 }
@@ -38,6 +52,8 @@ impl OverlapGrid {
             lo: domain.lo,
             max_radius: 0.0,
             cells: FxHashMap::default(),
+            spheres: Vec::new(),
+            previous: Vec::new(),
             stored: [(i64::MAX, i64::MIN); 3],
         }
     }
@@ -62,7 +78,10 @@ impl OverlapGrid {
         for (axis, range) in self.stored.iter_mut().enumerate() {
             *range = (range.0.min(key[axis]), range.1.max(key[axis]));
         }
-        self.cells.entry(key).or_default().push((x, radius));
+        let index = self.spheres.len();
+        self.previous
+            .push(self.cells.insert(key, index).unwrap_or(NONE));
+        self.spheres.push((x, radius));
     }
 
     /// True when a sphere at `x` of radius `radius` would overlap a stored one.
@@ -92,14 +111,14 @@ impl OverlapGrid {
             for j in ranges[1].0..=ranges[1].1 {
                 for k in ranges[2].0..=ranges[2].1 {
                     let key = self.wrap_key([i, j, k]);
-                    let Some(spheres) = self.cells.get(&key) else {
-                        continue;
-                    };
-                    for &(y, r) in spheres {
+                    let mut at = self.cells.get(&key).copied().unwrap_or(NONE);
+                    while at != NONE {
+                        let (y, r) = self.spheres[at];
                         let contact = (radius + r) * (1.0 - TOUCH_TOLERANCE);
                         if domain.separation(x, y).delta.length_squared() < contact * contact {
                             return true;
                         }
+                        at = self.previous[at];
                     }
                 }
             }

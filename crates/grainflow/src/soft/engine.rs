@@ -589,8 +589,7 @@ impl SoftEngine {
         let images = self.domain.images();
         self.contacts.iter().filter_map(move |(k, c)| {
             let (a, b) = (self.list.first[k] as usize, self.list.second[k] as usize);
-            let (kin, _, _) =
-                forces::pair_kinematics::<true>(&self.particles, &images, a, b, 0.0)?;
+            let (kin, _, _) = forces::pair_kinematics::<true>(&self.particles, &images, a, b, 0.0)?;
             let contact = PairContact {
                 a,
                 b,

@@ -286,9 +286,7 @@ pub fn gather_and_kick(
         (true, false) => {
             gather_and_kick_with::<true, false>(p, domain, list, contacts, surfaces, h)
         }
-        (true, true) => {
-            gather_and_kick_with::<true, true>(p, domain, list, contacts, surfaces, h)
-        }
+        (true, true) => gather_and_kick_with::<true, true>(p, domain, list, contacts, surfaces, h),
     }
 }
 
