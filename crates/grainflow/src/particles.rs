@@ -42,9 +42,12 @@ pub struct Particles {
     pub material: Vec<u16>,
     /// Frozen spheres: not integrated, infinite mass for their contacts.
     pub fixed: Vec<bool>,
-    /// The prescribed rigid motion that carries a frozen sphere (docs/boundaries.md,
-    /// "Carried frozen spheres"); rest for a glued sphere and for every free one.
-    pub motion: Vec<Motion>,
+    /// The carried set of each sphere (docs/boundaries.md, "Carried frozen spheres"):
+    /// 0 for a sphere no motion carries (every free one and a glued frozen one), k for one
+    /// carried by `motions[k - 1]`. Two bytes a sphere, where a motion is 72.
+    pub carried: Vec<u16>,
+    /// The prescribed rigid motions of the carried sets, indexed by [`Particles::carried`].
+    pub motions: Vec<Motion>,
     /// Identity of each sphere: unique, never reused, kept through removals and sorting.
     pub id: Vec<u64>,
     /// The id the next sphere pushed gets.
@@ -76,7 +79,7 @@ impl Particles {
             .push(SPHERE_INERTIA_FACTOR * mass * radius * radius);
         self.material.push(material);
         self.fixed.push(false);
-        self.motion.push(Motion::default());
+        self.carried.push(0);
         self.id.push(self.next_id);
         self.next_id += 1;
     }
@@ -98,8 +101,22 @@ impl Particles {
         filter(&mut self.inertia, &kept);
         filter(&mut self.material, &kept);
         filter(&mut self.fixed, &kept);
-        filter(&mut self.motion, &kept);
+        filter(&mut self.carried, &kept);
         filter(&mut self.id, &kept);
+    }
+
+    /// The prescribed motion that carries sphere `i`, if a carried set holds it.
+    #[inline]
+    pub fn motion(&self, i: usize) -> Option<&Motion> {
+        motion_of(&self.motions, self.carried[i])
+    }
+
+    /// Adds `motion` to [`Particles::motions`] and returns the set number that carries
+    /// by it, or `None` when the 65,535 sets that fit are taken.
+    pub fn add_motion(&mut self, motion: Motion) -> Option<u16> {
+        let set = u16::try_from(self.motions.len() + 1).ok()?;
+        self.motions.push(motion);
+        Some(set)
     }
 
     /// Index of the sphere with identity `id`, if it is present.
@@ -107,8 +124,8 @@ impl Particles {
         self.id.iter().position(|&i| i == id)
     }
 
-    /// Whether every per-sphere array has one entry per sphere and the ids are unique and
-    /// below [`Particles::next_id`].
+    /// Whether every per-sphere array has one entry per sphere, every carried set is in
+    /// [`Particles::motions`], and the ids are unique and below [`Particles::next_id`].
     pub fn is_consistent(&self) -> bool {
         let n = self.len();
         let lengths = [
@@ -121,12 +138,16 @@ impl Particles {
             self.inertia.len(),
             self.material.len(),
             self.fixed.len(),
-            self.motion.len(),
+            self.carried.len(),
             self.id.len(),
         ];
         let mut ids = self.id.clone();
         ids.sort_unstable();
         lengths.iter().all(|&l| l == n)
+            && self
+                .carried
+                .iter()
+                .all(|&set| usize::from(set) <= self.motions.len())
             && ids.windows(2).all(|w| w[0] < w[1])
             && ids.last().is_none_or(|&last| last < self.next_id)
     }
@@ -194,4 +215,11 @@ impl Particles {
     pub fn max_radius(&self) -> f64 {
         self.radius.iter().copied().fold(0.0, f64::max)
     }
+}
+
+/// The motion of carried set `set` in `motions` (`None` for set 0, the spheres no motion
+/// carries), for loops that hold the per-sphere arrays apart.
+#[inline]
+pub fn motion_of(motions: &[Motion], set: u16) -> Option<&Motion> {
+    usize::from(set).checked_sub(1).and_then(|k| motions.get(k))
 }

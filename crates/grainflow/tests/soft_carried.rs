@@ -20,13 +20,14 @@ fn a_carried_ring_turns_at_its_angular_velocity_exactly() {
         pivot: DVec3::new(5.0, 5.0, 0.0),
     };
     let mut p = Particles::default();
+    let set = p.add_motion(motion).unwrap();
     for k in 0..12 {
         let phi = k as f64 * std::f64::consts::TAU / 12.0;
         let x = DVec3::new(5.0 + 2.0 * phi.cos(), 5.0 + 2.0 * phi.sin(), 3.0);
         p.push(x, motion.velocity_at(x, 0.0), 0.5, UNIT_DENSITY, 0);
         let i = p.len() - 1;
         p.fixed[i] = true;
-        p.motion[i] = motion;
+        p.carried[i] = set;
         p.omega[i] = motion.angular_velocity;
     }
     p.push(DVec3::new(9.0, 9.0, 9.0), DVec3::ZERO, 0.5, UNIT_DENSITY, 0);
@@ -158,7 +159,8 @@ fn a_carried_set_resumes_bit_for_bit() {
     let mut first = Simulation::new(built()).unwrap();
     first.advance_steps(1000);
     let mut resumed = Simulation::from_bytes(&first.to_bytes().unwrap()).unwrap();
-    assert_eq!(resumed.particles().motion, first.particles().motion);
+    let sets = |p: &Particles| (p.carried.clone(), p.motions.clone());
+    assert_eq!(sets(resumed.particles()), sets(first.particles()));
     resumed.advance_steps(1000);
     assert_eq!(resumed.particles(), straight.particles());
 }
@@ -217,7 +219,7 @@ fn the_annular_shear_example_builds_and_its_lid_turns() {
     assert!(lid
         .iter()
         .all(|&i| p.fixed[i] && (p.pos[i].z - 7.5).abs() < 1e-12));
-    assert!((0..150).all(|i| p.fixed[i] && p.motion[i] == Motion::default()));
+    assert!((0..150).all(|i| p.fixed[i] && p.motion(i).is_none()));
     let start = p.clone();
     let mut sim = Simulation::new(built).unwrap();
     sim.advance_steps(1000);

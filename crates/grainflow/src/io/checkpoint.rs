@@ -263,7 +263,7 @@ pub fn check_particles(
         ("inertia", p.inertia.len()),
         ("material", p.material.len()),
         ("fixed", p.fixed.len()),
-        ("motion", p.motion.len()),
+        ("carried", p.carried.len()),
         ("id", p.id.len()),
     ];
     if let Some((name, len)) = lengths.iter().find(|(_, len)| *len != n) {
@@ -272,7 +272,11 @@ pub fn check_particles(
         ));
     }
     if !p.is_consistent() {
-        return Err("inconsistent state: two spheres have the same id".into());
+        return Err(
+            "inconsistent state: two spheres have the same id, or a sphere's carried set \
+             has no motion"
+                .into(),
+        );
     }
     if let Some(want) = expected.filter(|&want| want != n) {
         return Err(format!(
@@ -289,9 +293,9 @@ pub fn check_particles(
             && p.omega[i].is_finite()
             && p.force[i].is_finite()
             && p.torque[i].is_finite()
-            && p.motion[i].velocity.is_finite()
-            && p.motion[i].angular_velocity.is_finite()
-            && p.motion[i].pivot.is_finite();
+            && p.motion(i).is_none_or(|m| {
+                m.velocity.is_finite() && m.angular_velocity.is_finite() && m.pivot.is_finite()
+            });
         let positive = [p.radius[i], p.mass[i], p.inertia[i]]
             .iter()
             .all(|v| v.is_finite() && *v > 0.0);

@@ -16,7 +16,7 @@ use crate::simulation::{EngineState, Rate, Sampling, Shape, Sizes};
 use serde_reflection::{Samples, Tracer, TracerConfig};
 
 /// The format version and the layout hash it was recorded with.
-const RECORDED: (u32, u64) = (11, 0x1349504ca51ce3ff);
+const RECORDED: (u32, u64) = (11, 0x8fe9f5810491e7c1);
 
 /// The registry of every container type reachable from `RunState`, as JSON text: a
 /// `BTreeMap` from type name to format (field names, their order and types, enum variants

@@ -93,7 +93,8 @@ impl<C: Comm> DecomposedEngine<C> {
                 "meshes are not supported by a run on several processes",
             ));
         }
-        if let Some(i) = particles.motion.iter().position(|m| !m.is_rest()) {
+        let carried = |i: &usize| particles.motion(*i).is_some_and(|m| !m.is_rest());
+        if let Some(i) = (0..particles.len()).find(carried) {
             return Err(InvalidParameter::new(
                 "particles.motion",
                 format!("sphere {} is carried", particles.id[i]),

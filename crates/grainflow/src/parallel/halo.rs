@@ -9,7 +9,6 @@
 //! of the serial list that involves a sphere the rank owns is then in its own list.
 
 use super::comm::{decode_f64, encode_f64};
-use crate::boundary::Motion;
 use crate::contact::ContactHistory;
 use crate::{Domain, Particles};
 use glam::DVec3;
@@ -102,7 +101,7 @@ impl SphereRecord {
         p.fixed.push(self.fixed);
         // Glued where frozen: carried sets are refused on several ranks
         // (`DecomposedEngine::new`).
-        p.motion.push(Motion::default());
+        p.carried.push(0);
         p.id.push(self.id);
     }
 }

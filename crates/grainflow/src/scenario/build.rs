@@ -321,7 +321,7 @@ impl Set<'_> {
         }
         t.particles.fixed[start..].fill(self.fixed);
         if let Some(m) = &self.motion {
-            carried::apply(m, t.particles, start);
+            carried::apply(&self.key, m, t.particles, start)?;
         }
         if self.streaming && t.domain.lees_edwards.is_some() && !self.fixed {
             for i in start..t.particles.len() {

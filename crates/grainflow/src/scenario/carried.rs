@@ -53,10 +53,16 @@ pub(super) fn check(
     Ok(())
 }
 
-/// Gives the spheres `start..` of `particles` (one set, just placed) the motion `spec`
-/// (pivot by default the centroid of their centres), its velocity at each centre at time
-/// 0 and its spin.
-pub(super) fn apply(spec: &SetMotion, particles: &mut Particles, start: usize) {
+/// Gives the spheres `start..` of `particles` (one set `key`, just placed) the motion
+/// `spec` (pivot by default the centroid of their centres), its velocity at each centre
+/// at time 0 and its spin; refused past the 65,535 carried sets that
+/// [`Particles::carried`] can number.
+pub(super) fn apply(
+    key: &str,
+    spec: &SetMotion,
+    particles: &mut Particles,
+    start: usize,
+) -> Result<(), InvalidParameter> {
     let centres = &particles.pos[start..];
     let centroid = centres.iter().sum::<DVec3>() / centres.len().max(1) as f64;
     let motion = Motion {
@@ -64,9 +70,18 @@ pub(super) fn apply(spec: &SetMotion, particles: &mut Particles, start: usize) {
         angular_velocity: spec.angular_velocity,
         pivot: spec.pivot.unwrap_or(centroid),
     };
+    let sets = particles.motions.len();
+    let set = particles.add_motion(motion).ok_or_else(|| {
+        InvalidParameter::new(
+            format!("{key}.motion"),
+            format!("carried set {}", sets + 1),
+            "at most 65535 sets can be carried",
+        )
+    })?;
     for i in start..particles.len() {
-        particles.motion[i] = motion;
+        particles.carried[i] = set;
         particles.vel[i] = motion.velocity_at(particles.pos[i], 0.0);
         particles.omega[i] = motion.angular_velocity;
     }
+    Ok(())
 }

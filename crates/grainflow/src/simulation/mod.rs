@@ -231,7 +231,8 @@ impl Simulation {
             && p.inertia == q.inertia
             && p.material == q.material
             && p.fixed == q.fixed
-            && p.motion == q.motion;
+            && p.carried == q.carried
+            && p.motions == q.motions;
         if !same {
             return Err(
                 "the spheres' radii, masses, materials, frozen flags or motions are not the \

@@ -11,6 +11,7 @@ use crate::contact::{ContactHistory, PairTable};
 use crate::engine::{ContactVirial, EngineReport, Work};
 use crate::error::{check_range, InvalidParameter, Range};
 use crate::measure::stress::contact_sum;
+use crate::particles::motion_of;
 use crate::scenario::PERIODIC_CELLS;
 use crate::{Domain, Engine, Particles};
 use glam::DVec3;
@@ -322,6 +323,7 @@ impl SoftEngine {
         let wrapping = self.domain.wrapping();
         let (rate, y_c) = (self.domain.shear_rate(), self.domain.centre().y);
         let p = &mut self.particles;
+        let motions = &p.motions;
         let c = PARTICLES_PER_TASK;
         (
             p.pos.par_chunks_mut(c),
@@ -333,16 +335,16 @@ impl SoftEngine {
             p.mass.par_chunks(c),
             p.inertia.par_chunks(c),
             p.fixed.par_chunks(c),
-            p.motion.par_chunks(c),
+            p.carried.par_chunks(c),
         )
             .into_par_iter()
             .map(
-                move |(pos, vel, omega, pec, force, torque, mass, inertia, fixed, motion)| {
+                move |(pos, vel, omega, pec, force, torque, mass, inertia, fixed, carried)| {
                     let n = pos.len();
                     let (vel, omega, pec) = (&mut vel[..n], &mut omega[..n], &mut pec[..n]);
                     let (force, torque) = (&force[..n], &torque[..n]);
                     let (mass, inertia, fixed) = (&mass[..n], &inertia[..n], &fixed[..n]);
-                    let motion = &motion[..n];
+                    let carried = &carried[..n];
                     let (mut most, mut most_y) = (0.0f64, 0.0f64);
                     for k in 0..n {
                         let (x, v) = (&mut pos[k], &mut vel[k]);
@@ -350,10 +352,10 @@ impl SoftEngine {
                         if FROZEN && fixed[k] {
                             // Frozen: glued where it was given, with the velocity and spin
                             // it was given, or carried by its rigid motion.
-                            let m = &motion[k];
-                            if m.is_rest() {
+                            let Some(m) = motion_of(motions, carried[k]).filter(|m| !m.is_rest())
+                            else {
                                 continue;
-                            }
+                            };
                             let to = m.carry(*x, t, dt);
                             pec[k] += to - *x - DVec3::new(rate * (x.y - y_c) * dt, 0.0, 0.0);
                             *x = to;
@@ -962,7 +964,8 @@ fn check_spheres(
         return Err(InvalidParameter::new(
             "particles",
             format!("{} positions", p.len()),
-            "every per-sphere array needs one entry per sphere, and ids must be unique",
+            "every per-sphere array needs one entry per sphere, every carried set a motion, \
+             and ids must be unique",
         ));
     }
     let bad = |i: usize, what: &str, value: String, allowed: &str| {
