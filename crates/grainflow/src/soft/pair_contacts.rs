@@ -269,3 +269,54 @@ impl<'de> Deserialize<'de> for PairContacts {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A history told apart by its first normal scalar, made through its serde form.
+    fn marked(x: f64) -> ContactHistory {
+        let fields = ([x, 0.0, 0.0], [0.0; 3], [0.0; 2], false);
+        postcard::from_bytes(&postcard::to_stdvec(&fields).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn contacts_made_and_dropped_in_any_order_stay_with_their_pairs() {
+        let pairs = BLOCK + 10;
+        let mut contacts = PairContacts::apart(pairs);
+        let touching = [3, 7, 9, 12, BLOCK + 2];
+        contacts
+            .blocks_mut()
+            .enumerate()
+            .for_each(|(b, mut block)| {
+                for &k in touching.iter().filter(|&&k| k / BLOCK == b) {
+                    block.touching(k % BLOCK).history = marked(k as f64);
+                }
+                // The first of the block's contacts separates: the last one is moved into its
+                // place, and separating twice changes nothing.
+                if b == 0 {
+                    block.apart(3);
+                    block.apart(3);
+                }
+            });
+        let left: Vec<(usize, ContactHistory)> =
+            contacts.iter().map(|(k, c)| (k, c.history)).collect();
+        let want: Vec<(usize, ContactHistory)> = [7, 9, 12, BLOCK + 2]
+            .iter()
+            .map(|&k| (k, marked(k as f64)))
+            .collect();
+        assert_eq!(left, want);
+        assert_eq!(contacts.count(), 4);
+        assert!(contacts.get(3).is_none() && contacts.history(3) == ContactHistory::default());
+        let back: PairContacts =
+            postcard::from_bytes(&postcard::to_stdvec(&contacts).unwrap()).unwrap();
+        let mut placed = back.clone();
+        placed.place_restored(pairs).unwrap();
+        let again: Vec<(usize, ContactHistory)> =
+            placed.iter().map(|(k, c)| (k, c.history)).collect();
+        assert_eq!(again, want);
+        let mut short = back;
+        let e = short.place_restored(BLOCK).unwrap_err();
+        assert!(e.contains(&format!("pair {}", BLOCK + 2)), "{e}");
+    }
+}
