@@ -79,6 +79,11 @@ pub trait Engine {
     fn time(&self) -> f64;
     /// Read-only view of the spheres.
     fn particles(&self) -> &Particles;
+    /// Number of spheres, without reading them (a decomposed run's
+    /// [`Engine::particles`] gathers them from every rank).
+    fn sphere_count(&self) -> usize {
+        self.particles().len()
+    }
     /// Read-only view of the domain (box, walls, shear offset).
     fn domain(&self) -> &Domain;
     /// Advances the state to simulated time `t` (the soft engine to the nearest whole step).

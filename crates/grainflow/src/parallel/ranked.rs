@@ -158,6 +158,10 @@ impl Engine for RankedEngine {
         self.whole.get_or_init(|| self.gather_whole())
     }
 
+    fn sphere_count(&self) -> usize {
+        self.ranks.sphere_count()
+    }
+
     fn domain(&self) -> &Domain {
         self.local().domain()
     }

@@ -1033,7 +1033,7 @@ impl Simulation {
         }
         let scan_due = self.scanned_at.is_none_or(|at| {
             let since = self.engine().work().amount - at;
-            since >= SCAN_WORK_PER_SPHERE * self.particles().len() as f64
+            since >= SCAN_WORK_PER_SPHERE * self.engine().sphere_count() as f64
         });
         if row_due || scan_due {
             self.check_failure();
