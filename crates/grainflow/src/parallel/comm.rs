@@ -19,6 +19,20 @@ pub trait Comm {
     /// rank calls it.
     fn exchange(&self, outgoing: Vec<Vec<u8>>) -> Vec<Vec<u8>>;
 
+    /// [`Comm::exchange`] where this rank knows how many bytes each rank sends it
+    /// (`incoming[r]`), which spares a transport the exchange of the sizes (the per-step
+    /// refresh and reductions, whose sizes follow from the halo plan). Collective. The
+    /// default exchanges as usual and checks the sizes.
+    fn exchange_sized(&self, outgoing: Vec<Vec<u8>>, incoming: &[usize]) -> Vec<Vec<u8>> {
+        let received = self.exchange(outgoing);
+        let sizes: Vec<usize> = received.iter().map(Vec::len).collect();
+        assert_eq!(
+            sizes, incoming,
+            "the sizes a rank expects are the sizes sent"
+        );
+        received
+    }
+
     /// The largest of each entry of `values` over all ranks (collective).
     fn max(&self, values: &[f64]) -> Vec<f64> {
         self.combine(values, f64::max)
@@ -44,7 +58,9 @@ pub trait Comm {
 
     /// Each entry of `values` combined over all ranks by `op`, in rank order.
     fn combine(&self, values: &[f64], op: fn(f64, f64) -> f64) -> Vec<f64> {
-        let received = self.exchange(vec![encode_f64(values); self.size()]);
+        let bytes = encode_f64(values);
+        let sizes = vec![bytes.len(); self.size()];
+        let received = self.exchange_sized(vec![bytes; self.size()], &sizes);
         let mut ranks = received.iter().map(|b| decode_f64(b));
         let first = ranks.next().expect("at least one rank");
         ranks.fold(first, |acc, other| {
@@ -80,6 +96,10 @@ impl<C: Comm + ?Sized> Comm for &C {
     fn exchange(&self, outgoing: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
         (**self).exchange(outgoing)
     }
+
+    fn exchange_sized(&self, outgoing: Vec<Vec<u8>>, incoming: &[usize]) -> Vec<Vec<u8>> {
+        (**self).exchange_sized(outgoing, incoming)
+    }
 }
 
 /// A boxed communicator is one too (an engine that does not name its transport).
@@ -94,6 +114,10 @@ impl<C: Comm + ?Sized> Comm for Box<C> {
 
     fn exchange(&self, outgoing: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
         (**self).exchange(outgoing)
+    }
+
+    fn exchange_sized(&self, outgoing: Vec<Vec<u8>>, incoming: &[usize]) -> Vec<Vec<u8>> {
+        (**self).exchange_sized(outgoing, incoming)
     }
 }
 
@@ -113,5 +137,11 @@ impl<C: Comm> Comm for std::sync::Mutex<C> {
         self.lock()
             .unwrap_or_else(|e| e.into_inner())
             .exchange(outgoing)
+    }
+
+    fn exchange_sized(&self, outgoing: Vec<Vec<u8>>, incoming: &[usize]) -> Vec<Vec<u8>> {
+        self.lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .exchange_sized(outgoing, incoming)
     }
 }

@@ -291,7 +291,7 @@ impl<C: Comm> DecomposedEngine<C> {
     fn refresh_ghosts(&mut self) {
         let out = self.plan.pack(self.engine.particles());
         self.bytes_sent += sent_elsewhere(&out, self.comm.rank());
-        let received = self.comm.exchange(out);
+        let received = self.comm.exchange_sized(out, &self.plan.receive_bytes());
         self.plan.unpack(self.engine.particles_mut(), &received);
     }
 

@@ -140,6 +140,14 @@ impl HaloPlan {
             .collect()
     }
 
+    /// The bytes of the refresh each rank sends here ([`HaloPlan::pack`] on that rank).
+    pub fn receive_bytes(&self) -> Vec<usize> {
+        self.receive
+            .iter()
+            .map(|list| list.len() * REFRESH_VALUES * 8)
+            .collect()
+    }
+
     /// Writes the received refresh buffers into the ghosts.
     pub fn unpack(&self, p: &mut Particles, received: &[Vec<u8>]) {
         for (slots, bytes) in self.receive.iter().zip(received) {

@@ -83,11 +83,30 @@ impl Comm for MpiComm {
     }
 
     fn exchange(&self, outgoing: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
-        let size = self.size();
-        assert_eq!(outgoing.len(), size, "one buffer per rank");
         let counts: Vec<Count> = outgoing.iter().map(|b| b.len() as Count).collect();
-        let mut incoming = vec![0 as Count; size];
+        let mut incoming = vec![0 as Count; self.size()];
         self.world.all_to_all_into(&counts[..], &mut incoming[..]);
+        self.exchange_counted(outgoing, &counts, &incoming)
+    }
+
+    /// One `MPI_Alltoallv`: the counts are known on both sides.
+    fn exchange_sized(&self, outgoing: Vec<Vec<u8>>, incoming: &[usize]) -> Vec<Vec<u8>> {
+        let counts: Vec<Count> = outgoing.iter().map(|b| b.len() as Count).collect();
+        let incoming: Vec<Count> = incoming.iter().map(|&n| n as Count).collect();
+        self.exchange_counted(outgoing, &counts, &incoming)
+    }
+}
+
+impl MpiComm {
+    /// The `MPI_Alltoallv` of `outgoing` (`counts` bytes to each rank), `incoming[r]`
+    /// bytes from rank r.
+    fn exchange_counted(
+        &self,
+        outgoing: Vec<Vec<u8>>,
+        counts: &[Count],
+        incoming: &[Count],
+    ) -> Vec<Vec<u8>> {
+        assert_eq!(outgoing.len(), self.size(), "one buffer per rank");
         let offsets = |c: &[Count]| {
             c.iter()
                 .scan(0, |at, &n| {
@@ -103,8 +122,8 @@ impl Comm for MpiComm {
         send.push(0);
         let mut receive = vec![0u8; incoming.iter().map(|&c| c as usize).sum::<usize>() + 1];
         {
-            let send = Partition::new(&send[..], &counts[..], offsets(&counts));
-            let mut recv = PartitionMut::new(&mut receive[..], &incoming[..], offsets(&incoming));
+            let send = Partition::new(&send[..], counts, offsets(counts));
+            let mut recv = PartitionMut::new(&mut receive[..], incoming, offsets(incoming));
             self.world.all_to_all_varcount_into(&send, &mut recv);
         }
         let mut at = 0;
