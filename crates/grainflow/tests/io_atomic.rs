@@ -3,14 +3,8 @@
 use grainflow::io::{write_atomic, write_atomic_with};
 use grainflow::Error;
 
-fn names_in(dir: &std::path::Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
-}
+mod common;
+use common::names_in;
 
 #[test]
 fn replaces_content_and_leaves_no_temporary() {

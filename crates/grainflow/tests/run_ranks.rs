@@ -4,6 +4,8 @@
 //! sums to round-off — and a checkpoint written on 2 ranks continues on 1 and on 4 to the
 //! uninterrupted serial state.
 
+mod common;
+
 use grainflow::parallel::{BoxedComm, LocalComm};
 use grainflow::run::{execute, RunOptions, RunReport};
 use grainflow::scenario::changes::physics_fingerprint;
@@ -89,16 +91,6 @@ fn run(text: &str, out: &Path, ranks: usize, resume: bool) -> grainflow::Result<
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
     reports.swap_remove(0)
-}
-
-/// The names of the files in `dir`, sorted.
-fn names(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
 }
 
 /// Asserts that the LAMMPS dumps (or data files) `a` and `b` agree: every number exactly,
@@ -191,7 +183,11 @@ fn files_of_two_and_three_ranks_are_the_serial_runs() {
             "steps and rebuilds, {ranks} ranks"
         );
         // The same files, the snapshots' per-sphere stress from the gathered contacts.
-        assert_eq!(names(dir.path()), names(serial.path()), "{ranks} ranks");
+        assert_eq!(
+            common::names_in(dir.path()),
+            common::names_in(serial.path()),
+            "{ranks} ranks"
+        );
         let vtu = read(dir.path(), "snapshot.000000004.vtu");
         assert!(vtu.contains("pressure_volume"), "{ranks} ranks");
     }

@@ -82,44 +82,32 @@ pub(crate) fn encode_f64(values: &[f64]) -> Vec<u8> {
     values.iter().flat_map(|v| v.to_le_bytes()).collect()
 }
 
-/// A borrowed communicator is one too: a caller keeps its world (to report an error on
-/// every rank, say) while an engine uses it.
-impl<C: Comm + ?Sized> Comm for &C {
-    fn rank(&self) -> usize {
-        (**self).rank()
-    }
+/// A communicator behind a pointer is one too: borrowed (a caller keeps its world, to
+/// report an error on every rank, say, while an engine uses it) or boxed (an engine that
+/// does not name its transport).
+macro_rules! comm_through_pointer {
+    ($($pointer:ty),*) => {$(
+        impl<C: Comm + ?Sized> Comm for $pointer {
+            fn rank(&self) -> usize {
+                (**self).rank()
+            }
 
-    fn size(&self) -> usize {
-        (**self).size()
-    }
+            fn size(&self) -> usize {
+                (**self).size()
+            }
 
-    fn exchange(&self, outgoing: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
-        (**self).exchange(outgoing)
-    }
+            fn exchange(&self, outgoing: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
+                (**self).exchange(outgoing)
+            }
 
-    fn exchange_sized(&self, outgoing: Vec<Vec<u8>>, incoming: &[usize]) -> Vec<Vec<u8>> {
-        (**self).exchange_sized(outgoing, incoming)
-    }
+            fn exchange_sized(&self, outgoing: Vec<Vec<u8>>, incoming: &[usize]) -> Vec<Vec<u8>> {
+                (**self).exchange_sized(outgoing, incoming)
+            }
+        }
+    )*};
 }
 
-/// A boxed communicator is one too (an engine that does not name its transport).
-impl<C: Comm + ?Sized> Comm for Box<C> {
-    fn rank(&self) -> usize {
-        (**self).rank()
-    }
-
-    fn size(&self) -> usize {
-        (**self).size()
-    }
-
-    fn exchange(&self, outgoing: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
-        (**self).exchange(outgoing)
-    }
-
-    fn exchange_sized(&self, outgoing: Vec<Vec<u8>>, incoming: &[usize]) -> Vec<Vec<u8>> {
-        (**self).exchange_sized(outgoing, incoming)
-    }
-}
+comm_through_pointer!(&C, Box<C>);
 
 /// A communicator behind a lock is one too: an engine that several threads may read
 /// (a `Sync` one, as Python's bindings need) over a transport that one thread at a time may

@@ -108,12 +108,13 @@ impl RankedEngine {
         }
     }
 
+    /// Steps until step `target` (collective); the gathered spheres are then stale.
     fn steps_done(&mut self, target: u64) {
         if self.local().step_count() < target {
-            while self.local().step_count() < target {
-                self.ranks.step();
-            }
             self.whole = OnceLock::new();
+        }
+        while self.local().step_count() < target {
+            self.ranks.step();
         }
     }
 

@@ -176,3 +176,13 @@ pub fn run_into_temp(text: &str) -> tempfile::TempDir {
     grainflow::run::execute(scenario.build().unwrap(), 1, options).unwrap();
     dir
 }
+
+/// The names of the files in `dir`, sorted.
+pub fn names_in(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
