@@ -11,7 +11,9 @@
 //! every strain 2.5, the correlation length ℓ (wavelengths ≥ 2π/K_CUT) measured on two
 //! grids (spacing ≈ 0.83 d and twice that, which must agree), ℓ over the box side, S of the
 //! longest waves, the variance of the solid fraction on a 4³ grid, the temperature, the
-//! collisions and the fraction the guard made elastic.
+//! collisions and the fraction the guard made elastic; and at strains 10, 30, 60, 90 and
+//! the last, `OUT/slab_STRAIN.png`: the spheres of the slab 0 ≤ z < SLAB_DEPTH seen along
+//! the vorticity axis, as in Fig. 25-10.
 //!
 //! `… --example hard_clusters -- plot FIGURE.png LABEL=DIR …` draws ℓ against strain for
 //! the runs in the DIRs, one line each.
@@ -21,7 +23,7 @@ use std::io::Write;
 use grainflow::hard::bench::simple_cubic;
 use grainflow::hard::config::{CollapseKind, HardConfig};
 use grainflow::hard::HardEngine;
-use grainflow::io::plot::{Figure, Series, SeriesStyle};
+use grainflow::io::plot::{DiskPlot, Figure, Series, SeriesStyle};
 use grainflow::measure::structure::solid_fraction_variance;
 use grainflow::measure::StructureFactor;
 use grainflow::Engine;
@@ -29,6 +31,12 @@ use grainflow::Engine;
 /// Largest wave number counted in the correlation length (in 1/d): clusters, not the
 /// contact order of neighbours.
 const K_CUT: f64 = 0.8;
+
+/// Depth of the slab drawn in the slice images (in d): about Fig. 25-10's L/5 at 4,096
+/// spheres, thin enough at 10⁶ that the disks stay apart.
+const SLAB_DEPTH: f64 = 5.0;
+/// Strains at which a slice image is drawn (besides the last).
+const SLAB_STRAINS: [f64; 4] = [10.0, 30.0, 60.0, 90.0];
 
 /// Smallest even grid size with spacing at most `spacing` over `length`.
 fn grid(length: f64, spacing: f64) -> usize {
@@ -132,6 +140,16 @@ fn main() -> std::io::Result<()> {
             c.guarded as f64 / c.collisions.max(1) as f64
         )?;
         f.flush()?;
+        if k == rows || SLAB_STRAINS.iter().any(|&s| (s - t).abs() < 1e-9) {
+            let title = format!(
+                "{} spheres, e = 0.01, ν = 0.1, strain {t}; slab 0 ≤ z < {SLAB_DEPTH} d",
+                e.particles().len()
+            );
+            let pixels = if side > 32 { 1400 } else { 900 };
+            DiskPlot::depth_slab(title, e.particles(), e.domain(), SLAB_DEPTH)
+                .save(&out.join(format!("slab_{t}.png")), pixels, pixels - 100)
+                .map_err(std::io::Error::other)?;
+        }
         eprintln!(
             "{} spheres, strain {t:.1}: ℓ = {length_fine:.3} ({length_coarse:.3} coarse), \
              L = {length:.2}, {:.0} s",

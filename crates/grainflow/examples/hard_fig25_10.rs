@@ -26,27 +26,15 @@ fn slice(
     p: &Particles,
     d: &Domain,
 ) -> std::io::Result<()> {
+    let depth = d.lengths().z / 5.0;
+    let plot = DiskPlot::depth_slab(format!("{title}; x flow, y gradient"), p, d, depth);
     let mut f = std::fs::File::create(out.join(format!("{name}.csv")))?;
     writeln!(f, "x,y,z,r")?;
-    let z_max = d.lo.z + d.lengths().z / 5.0;
-    let mut disks = Vec::new();
-    for (x, &r) in p.pos.iter().zip(&p.radius) {
-        if x.z < z_max {
-            writeln!(f, "{},{},{},{r}", x.x, x.y, x.z)?;
-            disks.push((x.x, x.y, r, x.z));
-        }
+    for &(x, y, r, z) in &plot.disks {
+        writeln!(f, "{x},{y},{z},{r}")?;
     }
-    disks.sort_by(|a, b| a.3.total_cmp(&b.3));
-    DiskPlot {
-        title: format!("{title}; x flow, y gradient"),
-        disks,
-        x_range: (d.lo.x, d.hi.x),
-        y_range: (d.lo.y, d.hi.y),
-        value_label: "depth z (diameters)".into(),
-        value_range: Some((d.lo.z, z_max)),
-    }
-    .save(&out.join(format!("{name}.png")), 900, 760)
-    .map_err(std::io::Error::other)
+    plot.save(&out.join(format!("{name}.png")), 900, 760)
+        .map_err(std::io::Error::other)
 }
 
 /// Writes g(r) out to six diameters as CSV and returns it.

@@ -11,6 +11,7 @@ use plotters::style::{Color, IntoFont, BLACK};
 use super::colour::viridis;
 use super::render::{save_png, save_svg, svg_beside, DrawResult};
 use crate::error::Result;
+use crate::{Domain, Particles};
 
 /// Sides of the polygon that stands for each disk (so radii are exact in data units).
 const DISK_SIDES: usize = 32;
@@ -46,6 +47,29 @@ pub struct DiskPlot {
 }
 
 impl DiskPlot {
+    /// The spheres whose centres lie in the slab `lo.z ≤ z < lo.z + depth` of `domain`,
+    /// seen from +z (x to the right, y up) and coloured by their depth z, the higher ones
+    /// drawn on top — the view of the chapter's Fig. 25-10.
+    pub fn depth_slab(title: String, particles: &Particles, domain: &Domain, depth: f64) -> Self {
+        let z_max = domain.lo.z + depth;
+        let mut disks: Vec<_> = particles
+            .pos
+            .iter()
+            .zip(&particles.radius)
+            .filter(|(x, _)| x.z < z_max)
+            .map(|(x, &r)| (x.x, x.y, r, x.z))
+            .collect();
+        disks.sort_by(|a, b| a.3.total_cmp(&b.3));
+        Self {
+            title,
+            disks,
+            x_range: (domain.lo.x, domain.hi.x),
+            y_range: (domain.lo.y, domain.hi.y),
+            value_label: "depth z (diameters)".into(),
+            value_range: Some((domain.lo.z, z_max)),
+        }
+    }
+
     /// Draws the plot as a `width` × `height` pixel PNG at `path` and as SVG beside it
     /// ([`super::svg_beside`]), atomically.
     pub fn save(&self, path: &Path, width: u32, height: u32) -> Result<()> {
