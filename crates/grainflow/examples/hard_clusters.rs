@@ -11,7 +11,8 @@
 //! every strain 2.5, the correlation length ℓ (wavelengths ≥ 2π/K_CUT) measured on two
 //! grids (spacing ≈ 0.83 d and twice that, which must agree), ℓ over the box side, S of the
 //! longest waves, the variance of the solid fraction on a 4³ grid, the temperature, the
-//! collisions and the fraction the guard made elastic; and at strains 10, 30, 60, 90 and
+//! collisions, all events (collisions, cell crossings, stale and horizon events) and the
+//! fraction of collisions the guard made elastic; and at strains 10, 30, 60, 90 and
 //! the last, `OUT/slab_STRAIN.png`: the spheres of the slab 0 ≤ z < SLAB_DEPTH seen along
 //! the vorticity axis, as in Fig. 25-10.
 //!
@@ -114,7 +115,7 @@ fn main() -> std::io::Result<()> {
     writeln!(
         f,
         "strain,length_fine,length_coarse,length_over_box,s_longest,solid_fraction_variance,\
-         temperature,collisions,guarded_fraction"
+         temperature,collisions,events,guarded_fraction"
     )?;
     let started = std::time::Instant::now();
     let rows = (strain / 2.5).round() as usize;
@@ -131,12 +132,13 @@ fn main() -> std::io::Result<()> {
         let c = e.counters();
         writeln!(
             f,
-            "{t},{length_fine},{length_coarse},{},{},{},{},{},{}",
+            "{t},{length_fine},{length_coarse},{},{},{},{},{},{},{}",
             length_fine / length,
             radial.s[0],
             solid_fraction_variance(e.particles(), e.domain(), 4),
             e.temperatures().0,
             c.collisions,
+            c.events(),
             c.guarded as f64 / c.collisions.max(1) as f64
         )?;
         f.flush()?;

@@ -15,9 +15,12 @@ use serde::{Deserialize, Serialize};
 use crate::domain::Domain;
 
 const NONE: u32 = u32::MAX;
+/// Cells whose list heads [`Cells::for_each_neighbour`] reads before walking their lists:
+/// the 27 of a stencil at once.
+const HEAD_BATCH: usize = 27;
 
 /// An image of a neighbour cell: which periodic copy of it is adjacent.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Image {
     /// Multiples of the box lengths to add to the neighbour's position (x, y, z); the x entry
     /// is unused when `sheared` is true.
@@ -234,32 +237,33 @@ impl Cells {
         layer: Option<(usize, i64)>,
         mut f: impl FnMut(usize, Image),
     ) {
+        // Two passes over the stencil, HEAD_BATCH cells at a time: the first reads the cells'
+        // list heads one after another, so their cache misses (a 27-cell stencil touches 9
+        // rows of the grid, far apart in memory once the grid outgrows the caches) are in
+        // flight together; the second walks the lists. One pass would wait for each head in
+        // turn before the walk that depends on it.
+        let mut batch = [(NONE, Image::default()); HEAD_BATCH];
+        let mut filled = 0;
+        let mut walk = |batch: &[(u32, Image)]| {
+            for &(head, image) in batch {
+                let mut j = head;
+                while j != NONE {
+                    f(j as usize, image);
+                    j = self.next[j as usize];
+                }
+            }
+        };
         self.for_each_neighbour_cell(c, layer, |cell, image| {
-            for j in self.members(cell) {
-                f(j, image);
+            batch[filled] = (self.head[cell], image);
+            filled += 1;
+            if filled == HEAD_BATCH {
+                walk(&batch);
+                filled = 0;
             }
         });
+        walk(&batch[..filled]);
     }
 
-    /// The spheres of the cell with index `cell` (as [`Cells::for_each_neighbour_cell`]
-    /// gives it), most recently inserted first.
-    #[inline]
-    pub fn members(&self, cell: usize) -> Members<'_> {
-        Members {
-            next: &self.next,
-            j: self.head[cell],
-        }
-    }
-
-    /// Calls `f(cell, image)` for every neighbour cell of cell `c` (its own included), by
-    /// index (for [`Cells::members`]), with the periodic image of it that is adjacent to
-    /// `c`: z outermost, then y, then x, each from −1 to +1. With `layer = Some((axis, d))`
-    /// only the cells at offset d along `axis` are visited (the layer a sphere gains by
-    /// crossing into `c`); a neighbour row across a sheared face is visited whole.
-    ///
-    /// The stencil is built per axis (at most three coordinates with their image shift), so
-    /// a cell costs one index computation: this runs once per prediction, the members'
-    /// loop of the caller once per neighbour sphere.
     #[inline(always)]
     pub fn for_each_neighbour_cell(
         &self,
@@ -331,24 +335,5 @@ impl AxisStencil {
     #[inline]
     fn as_slice(&self) -> &[(u32, i8)] {
         &self.entries[..self.len]
-    }
-}
-
-/// Iterator over the spheres of one cell (its linked list).
-pub struct Members<'a> {
-    next: &'a [u32],
-    j: u32,
-}
-
-impl Iterator for Members<'_> {
-    type Item = usize;
-
-    #[inline]
-    fn next(&mut self) -> Option<usize> {
-        (self.j != NONE).then(|| {
-            let j = self.j as usize;
-            self.j = self.next[j];
-            j
-        })
     }
 }
