@@ -161,6 +161,7 @@ pub trait Engine {
     /// Sets the gravitational acceleration from now on (a run continued under an edited
     /// scenario): the soft engine's forces of this instant and the event engine's
     /// predicted flights (parabolas) are brought up to date; positions, velocities and
-    /// contact histories stay as they are.
-    fn set_gravity(&mut self, gravity: glam::DVec3);
+    /// contact histories stay as they are. The event engine refuses gravity along the
+    /// gradient axis of a sheared box (and keeps the gravity it had).
+    fn set_gravity(&mut self, gravity: glam::DVec3) -> Result<(), InvalidParameter>;
 }

@@ -63,7 +63,8 @@ fn dense_elastic_gas_never_overlaps_and_conserves() {
 
 /// Rough inelastic spheres (Walton e = 0.8, μ = 0.5, β0 = 0.3) at ν = 0.4 in Lees–Edwards
 /// shear (γ̇ = 1): no overlaps, P_y and P_z conserved, the peculiar x momentum Σ m (v_x −
-/// γ̇ (y − y_c)) conserved (docs/conventions.md §2), and the shear stress −P_xy positive.
+/// γ̇ (y − y_c)) conserved (docs/conventions.md §2), the shear stress −P_xy positive, and
+/// the cells' tilt flipped once per unit strain.
 #[test]
 fn sheared_walton_spheres_never_overlap_and_keep_peculiar_momentum() {
     let (p, d) = simple_cubic(6, 0.4, 0.5f64.sqrt(), 1.0, 3);
@@ -91,7 +92,14 @@ fn sheared_walton_spheres_never_overlap_and_keep_peculiar_momentum() {
         "shear stress {shear} ± {}",
         a.pressure[0][1].stderr
     );
-    assert!(hard(&e).counters().horizons > 0);
+    // The tilted cells flip once per unit strain (γ̇ = 1) or a little more often (after a
+    // flip the tilt restarts up to one column over L_y inside its bound, and the grid has at
+    // least 3 rows), refiling every sphere, with no overlap above.
+    let (flips, strain) = (hard(&e).counters().flips as f64, e.time());
+    assert!(
+        strain - 1.0 <= flips && flips <= 1.5 * strain + 1.0,
+        "{flips} flips over strain {strain}"
+    );
 }
 
 /// One smooth elastic sphere dropped from rest onto a floor under gravity bounces with the

@@ -3,11 +3,28 @@
 //! recomputed from positions, so round-off cannot make a sphere skip or flicker).
 //!
 //! Two spheres can only touch if their cells are neighbours, so a sphere is predicted
-//! against the 27 cells around its own. Across a Lees–Edwards face (the y faces of a
-//! sheared box) the neighbour row is shifted by the moving offset; instead of following
-//! the shift, a sphere in the top or bottom cell row is predicted against the whole x row
-//! of the three z layers on the other side, which stays correct however far the offset
-//! moves (see [`Cells::for_each_neighbour`]).
+//! against the 27 cells around its own.
+//!
+//! **Sheared boxes: cells that deform with the flow.** In Lees–Edwards shear a sphere at
+//! height y streams at γ̇ (y − y_c): in cells fixed in the laboratory it would cross
+//! γ̇ |y − y_c| / w cells per unit time, a rate that grows with the box and, in a big box,
+//! dwarfs the collisions. So in a sheared box the cells' x faces tilt with the flow: a
+//! sphere's column is set by its flow coordinate s = x − ε(t) (y − y_c), with the tilt
+//! ε(t) = ε₀ + γ̇ (t − t₀) rising with the strain about the box's middle height y_c (where
+//! the mean flow γ̇ (y − y_c) is at rest), and a sphere crosses x faces only through its
+//! motion relative to the mean flow (s is quadratic in time: ṡ = v_x − ε v_y −
+//! γ̇ (y − y_c), s̈ = g_x − 2γ̇ v_y; gravity along y is refused). The tilt stays within
+//! ±[`TILT_MAX`]: when it reaches the bound the grid *flips* to the other end, every sphere
+//! is filed afresh and predicted again (once per unit strain). The x faces are at most
+//! √(1 + ε²) closer than their spacing, so columns are that much wider than a diameter.
+//!
+//! The tilt is chosen at each flip so that across the sheared y faces the image of a
+//! column is a whole number of columns away: the image of a sphere above the top face is
+//! shifted by the Lees–Edwards offset δ(t) in x, so by δ − ε L_y in s, and δ and ε L_y grow
+//! at the same rate γ̇ L_y. With δ − ε₀ L_y a multiple m of the column width at the flip,
+//! it stays that multiple until the next: a sphere in the top row meets the bottom row's
+//! columns shifted by m, through a 27-cell stencil like any other (see
+//! [`Cells::for_each_neighbour_cell`]).
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -15,6 +32,8 @@ use serde::{Deserialize, Serialize};
 use crate::domain::Domain;
 
 const NONE: u32 = u32::MAX;
+/// Largest |tilt| of the x faces of a sheared grid (see the module doc).
+pub const TILT_MAX: f64 = 0.5;
 /// Cells whose list heads [`Cells::for_each_neighbour`] reads before walking their lists:
 /// the 27 of a stencil at once.
 const HEAD_BATCH: usize = 27;
@@ -39,6 +58,10 @@ pub struct Cells {
     lo: DVec3,
     periodic: [bool; 3],
     sheared: bool,
+    /// How the x faces tilt with the flow (none without Lees–Edwards shear).
+    tilt: Tilt,
+    /// The height the tilt turns about: the box's middle, where the mean flow is at rest.
+    pivot: f64,
     head: Vec<u32>,
     next: Vec<u32>,
     prev: Vec<u32>,
@@ -46,11 +69,56 @@ pub struct Cells {
     pub of: Vec<[u32; 3]>,
 }
 
+/// The tilt of a sheared grid's x faces: ε(t) = `at` + `rate` (t − `time`), and the
+/// whole number of columns by which the image of a column across the top face is shifted.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+struct Tilt {
+    at: f64,
+    time: f64,
+    rate: f64,
+    face_shift: u32,
+}
+
+impl Tilt {
+    /// The tilt to start from at time `t` in `domain` (Lees–Edwards, or none), for
+    /// columns `width` wide, `columns` of them: at the end of ±[`TILT_MAX`] it moves away
+    /// from, with the image shift across the sheared face a whole number of columns.
+    fn aligned(domain: &Domain, width: f64, columns: usize, t: f64) -> Self {
+        let Some(le) = domain.lees_edwards else {
+            return Tilt::default();
+        };
+        let ly = domain.lengths().y;
+        // ε = (δ − m w) / L_y for a whole m, just inside the bound it starts from.
+        let m = if le.shear_rate >= 0.0 {
+            ((le.offset + TILT_MAX * ly) / width).floor()
+        } else {
+            ((le.offset - TILT_MAX * ly) / width).ceil()
+        };
+        let at = (le.offset - m * width) / ly;
+        Tilt {
+            at,
+            time: t,
+            rate: le.shear_rate,
+            face_shift: (m as i64).rem_euclid(columns as i64) as u32,
+        }
+    }
+
+    #[inline]
+    fn at(&self, t: f64) -> f64 {
+        self.at + self.rate * (t - self.time)
+    }
+}
+
 impl Cells {
-    /// A grid over `domain` with cells at least `min_size` wide, holding spheres at `pos`.
+    /// A grid over `domain` with cells at least `min_size` wide (x columns of a sheared
+    /// box √(1 + [`TILT_MAX`]²) times that), holding spheres at `pos` at time `t`.
     /// Errors (as a message) when a periodic axis has room for fewer than 3 cells.
-    pub fn new(domain: &Domain, min_size: f64, pos: &[DVec3]) -> Result<Self, String> {
+    ///
+    /// The spheres are filed by their flow coordinate (see the module doc): a caller that
+    /// keeps its own positions must move each to [`Cells::nearest_image`] of its cell.
+    pub fn new(domain: &Domain, min_size: f64, pos: &[DVec3], t: f64) -> Result<Self, String> {
         let l = domain.lengths();
+        let sheared = domain.lees_edwards.is_some();
         // At most about 16 cells per sphere: a dilute gas in a huge box gets wider cells.
         let cap = 16.0 * pos.len() as f64 + 1000.0;
         let volume_cells = (l.x / min_size) * (l.y / min_size) * (l.z / min_size);
@@ -64,7 +132,12 @@ impl Cells {
                 ));
             }
             let floor = if domain.periodic[a] { 3 } else { 1 };
-            n[a] = ((l[a] / (min_size * widen)).floor() as usize).max(floor);
+            let tilted = if sheared && a == 0 {
+                (1.0 + TILT_MAX * TILT_MAX).sqrt()
+            } else {
+                1.0
+            };
+            n[a] = ((l[a] / (min_size * widen * tilted)).floor() as usize).max(floor);
         }
         let size = DVec3::new(l.x / n[0] as f64, l.y / n[1] as f64, l.z / n[2] as f64);
         let mut cells = Cells {
@@ -72,39 +145,134 @@ impl Cells {
             size,
             lo: domain.lo,
             periodic: domain.periodic,
-            sheared: domain.lees_edwards.is_some(),
+            sheared,
+            tilt: Tilt::aligned(domain, size.x, n[0], t),
+            pivot: domain.centre().y,
             head: vec![NONE; n[0] * n[1] * n[2]],
             next: vec![NONE; pos.len()],
             prev: vec![NONE; pos.len()],
             of: vec![[0; 3]; pos.len()],
         };
-        for (i, x) in pos.iter().enumerate() {
-            let c = cells.locate(*x);
-            cells.insert(i, c);
-        }
+        cells.refill(pos, t);
         Ok(cells)
+    }
+
+    /// Empties the cells and files the spheres at `pos` afresh at time `t`.
+    pub fn refill(&mut self, pos: &[DVec3], t: f64) {
+        self.head.fill(NONE);
+        for (i, x) in pos.iter().enumerate() {
+            let c = self.locate(*x, t);
+            self.insert(i, c);
+        }
+    }
+
+    /// Flips a sheared grid's tilt to the end it moves away from, at time `t` in `domain`
+    /// (where the tilt reached [`Cells::next_flip`]); the caller refills the cells.
+    pub fn flip(&mut self, domain: &Domain, t: f64) {
+        self.tilt = Tilt::aligned(domain, self.size.x, self.n[0], t);
+    }
+
+    /// When the tilt reaches its bound (∞ without shear).
+    pub fn next_flip(&self) -> f64 {
+        let Tilt { at, time, rate, .. } = self.tilt;
+        if rate > 0.0 {
+            time + (TILT_MAX - at) / rate
+        } else if rate < 0.0 {
+            time + (-TILT_MAX - at) / rate
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// The flow coordinate s of position `x` at time `t`, and its first and second time
+    /// derivatives for velocity `v` under gravity `g` (no y component): what the x faces
+    /// are measured in. Without shear, x itself.
+    #[inline]
+    pub fn flow_coordinate(&self, x: DVec3, v: DVec3, g: DVec3, t: f64) -> (f64, f64, f64) {
+        if !self.sheared {
+            return (x.x, v.x, g.x);
+        }
+        let (eps, rate) = (self.tilt.at(t), self.tilt.rate);
+        let h = x.y - self.pivot;
+        (
+            x.x - eps * h,
+            v.x - eps * v.y - rate * h,
+            g.x - 2.0 * rate * v.y,
+        )
+    }
+
+    /// `x` moved by whole box lengths along x so that its flow coordinate at time `t` is
+    /// nearest the middle of column `c[0]` (unchanged without shear, where positions stay in
+    /// the box).
+    pub fn nearest_image(&self, mut x: DVec3, c: [u32; 3], t: f64) -> DVec3 {
+        if self.sheared {
+            let lx = self.size.x * self.n[0] as f64;
+            let s = self.flow_coordinate(x, DVec3::ZERO, DVec3::ZERO, t).0;
+            let middle = self.lo.x + (f64::from(c[0]) + 0.5) * self.size.x;
+            x.x += ((middle - s) / lx).round() * lx;
+        }
+        x
+    }
+
+    /// The column that a sphere in column `cx` enters when it passes through the sheared
+    /// top face (`up`) or bottom face: m columns back or forward (see the module doc).
+    pub fn column_through_sheared_face(&self, cx: u32, up: bool) -> u32 {
+        let (n, m) = (self.n[0] as i64, i64::from(self.tilt.face_shift));
+        let shift = if up { -m } else { m };
+        (i64::from(cx) + shift).rem_euclid(n) as u32
     }
 
     /// Checks cells restored from a checkpoint against `fresh`, the grid
     /// [`Cells::new`] builds for the same domain and spheres: the same geometry, every
     /// sphere `i < n` in exactly one cell list (walked at most n steps, so a corrupted
     /// link cannot hang it) with consistent back links, the cell its `of` entry names, and
-    /// its position `pos[i]` inside that cell (to 10⁻⁶ of a cell; beyond the outer faces
-    /// of a closed axis, where the outer cells reach). The message names the first
-    /// violation.
-    pub(crate) fn validate(&self, fresh: &Cells, pos: &[DVec3]) -> Result<(), String> {
+    /// its position `pos[i]` at time `t` inside that cell (to 10⁻⁶ of a cell; beyond the
+    /// outer faces of a closed axis, where the outer cells reach); in a sheared `domain`,
+    /// the tilt within ±[`TILT_MAX`] at the shear rate, set no later than `t`, with the
+    /// image across the sheared face a whole number of columns away (to 10⁻⁶ of a column).
+    /// The message names the first violation.
+    pub(crate) fn validate(
+        &self,
+        fresh: &Cells,
+        domain: &Domain,
+        pos: &[DVec3],
+        t: f64,
+    ) -> Result<(), String> {
         let n = pos.len();
         let same_grid = self.n == fresh.n
             && self.size.to_array().map(f64::to_bits) == fresh.size.to_array().map(f64::to_bits)
             && self.lo.to_array().map(f64::to_bits) == fresh.lo.to_array().map(f64::to_bits)
             && self.periodic == fresh.periodic
             && self.sheared == fresh.sheared
+            && self.pivot.to_bits() == fresh.pivot.to_bits()
             && self.head.len() == fresh.head.len();
         if !same_grid {
             return Err(format!(
                 "cells: a grid of {:?} cells of {} where the box and spheres give {:?} of {}",
                 self.n, self.size, fresh.n, fresh.size
             ));
+        }
+        if let Some(le) = domain.lees_edwards {
+            let Tilt {
+                time, face_shift, ..
+            } = self.tilt;
+            let (eps, w) = (self.tilt.at(t), self.size.x);
+            let lx = w * self.n[0] as f64;
+            let misfit =
+                (le.offset - eps * domain.lengths().y - f64::from(face_shift) * w).rem_euclid(lx);
+            let aligned = misfit.min(lx - misfit) <= 1e-6 * w;
+            if !(eps.abs() <= TILT_MAX * (1.0 + 1e-12)
+                && time <= t
+                && self.tilt.rate.to_bits() == le.shear_rate.to_bits()
+                && (face_shift as usize) < self.n[0]
+                && aligned)
+            {
+                return Err(format!(
+                    "cells: a tilt {eps} (set at t = {time}, rate {}, image shift {face_shift} \
+                     columns) that the shear and the offset {} do not give",
+                    self.tilt.rate, le.offset
+                ));
+            }
         }
         if self.next.len() != n || self.prev.len() != n || self.of.len() != n {
             return Err(format!(
@@ -132,12 +300,14 @@ impl Cells {
                         "cells: sphere {i} is listed in cell {k}, its record says {c:?}"
                     ));
                 }
+                let s = self.flow_coordinate(pos[i], DVec3::ZERO, DVec3::ZERO, t).0;
                 let inside = (0..3).all(|a| {
                     let (lo, hi) = self.faces(c[a], a);
                     let tol = 1e-6 * self.size[a];
                     let outer_lo = !self.periodic[a] && c[a] == 0;
                     let outer_hi = !self.periodic[a] && c[a] as usize + 1 == self.n[a];
-                    (outer_lo || pos[i][a] >= lo - tol) && (outer_hi || pos[i][a] <= hi + tol)
+                    let x = if a == 0 { s } else { pos[i][a] };
+                    (outer_lo || x >= lo - tol) && (outer_hi || x <= hi + tol)
                 });
                 if !inside {
                     return Err(format!(
@@ -157,18 +327,23 @@ impl Cells {
 
     /// Cell coordinate of position `x` along `axis`, clamped into the grid.
     #[inline]
-    pub fn coordinate(&self, x: f64, axis: usize) -> u32 {
+    fn coordinate(&self, x: f64, axis: usize) -> u32 {
         let k = ((x - self.lo[axis]) / self.size[axis]).floor();
         k.clamp(0.0, (self.n[axis] - 1) as f64) as u32
     }
 
-    /// Cell of position `x`, clamped into the grid.
-    pub fn locate(&self, x: DVec3) -> [u32; 3] {
-        [
-            self.coordinate(x.x, 0),
-            self.coordinate(x.y, 1),
-            self.coordinate(x.z, 2),
-        ]
+    /// Cell of position `x` at time `t`, clamped into the grid; in a sheared box the
+    /// column of its flow coordinate, taken round the periodic x axis.
+    pub fn locate(&self, x: DVec3, t: f64) -> [u32; 3] {
+        let column = if self.sheared {
+            let lx = self.size.x * self.n[0] as f64;
+            let s = self.flow_coordinate(x, DVec3::ZERO, DVec3::ZERO, t).0;
+            let k = ((s - self.lo.x).rem_euclid(lx) / self.size.x).floor();
+            k.clamp(0.0, (self.n[0] - 1) as f64) as u32
+        } else {
+            self.coordinate(x.x, 0)
+        };
+        [column, self.coordinate(x.y, 1), self.coordinate(x.z, 2)]
     }
 
     #[inline]
@@ -203,7 +378,8 @@ impl Cells {
         }
     }
 
-    /// Lower and upper face of cell coordinate `c` along `axis`.
+    /// Lower and upper face of cell coordinate `c` along `axis` (along x in the flow
+    /// coordinate, [`Cells::flow_coordinate`]).
     #[inline]
     pub fn faces(&self, c: u32, axis: usize) -> (f64, f64) {
         let lo = self.lo[axis] + c as f64 * self.size[axis];
@@ -220,12 +396,6 @@ impl Cells {
             } else {
                 c > 0
             }
-    }
-
-    /// True when sphere cell row `cy` borders a Lees–Edwards face.
-    #[inline]
-    pub fn on_sheared_face(&self, cy: u32) -> bool {
-        self.sheared && (cy == 0 || cy as usize + 1 == self.n[1])
     }
 
     /// Calls `f(j, image)` for every sphere j in the neighbour cells of cell `c` (its own
@@ -264,6 +434,16 @@ impl Cells {
         walk(&batch[..filled]);
     }
 
+    /// Calls `f(cell, image)` for every neighbour cell of cell `c` (its own included), by
+    /// index, with the periodic image of it that is adjacent to `c`: z outermost, then y,
+    /// then x, each from −1 to +1. With `layer = Some((axis, d))` only the cells at offset d
+    /// along `axis` are visited (the layer a sphere gains by crossing into `c`). A
+    /// neighbour row across a sheared face is visited in the columns its image puts beside
+    /// `c` (m columns along, see the module doc), marked `sheared`.
+    ///
+    /// The stencil is built per axis (at most three coordinates with their image shift), so
+    /// a cell costs one index computation: this runs once per prediction, the members'
+    /// loop of the caller once per neighbour sphere.
     #[inline(always)]
     pub fn for_each_neighbour_cell(
         &self,
@@ -272,19 +452,26 @@ impl Cells {
         mut f: impl FnMut(usize, Image),
     ) {
         let [xs, ys, zs] = [0, 1, 2].map(|axis| self.stencil_axis(c[axis], axis, layer));
+        // Across a sheared face the image columns are m columns along (see the module doc);
+        // their x image is chosen by the caller, so the shift entry is unused there.
+        let [xs_above, xs_below] = [true, false].map(|up| {
+            if self.sheared {
+                self.stencil_axis(self.column_through_sheared_face(c[0], up), 0, layer)
+            } else {
+                xs
+            }
+        });
         let (nx, ny) = (self.n[0], self.n[1]);
         for &(cz, wz) in zs.as_slice() {
             for &(cy, wy) in ys.as_slice() {
                 let row = (cz as usize * ny + cy as usize) * nx;
                 let sheared = self.sheared && wy != 0;
-                // One call site for `f`, so that the compiler inlines it.
-                let cells_in_row = if sheared { nx } else { xs.len };
-                for k in 0..cells_in_row {
-                    let (cx, wx) = if sheared {
-                        (k as u32, 0)
-                    } else {
-                        xs.entries[k]
-                    };
+                let columns = match (sheared, wy > 0) {
+                    (false, _) => &xs,
+                    (true, true) => &xs_above,
+                    (true, false) => &xs_below,
+                };
+                for &(cx, wx) in columns.as_slice() {
                     let image = Image {
                         shift: [wx, wy, wz],
                         sheared,

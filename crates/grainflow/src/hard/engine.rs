@@ -11,7 +11,6 @@
 //! | pair (i, j) | stale if j's collision counter changed since prediction → predict i again; else apply the operator, bump both counters, predict both |
 //! | wall | apply the operator with the wall as infinite mass, predict i |
 //! | cell crossing | move i to the neighbour cell (wrapping through periodic and Lees–Edwards faces), predict i |
-//! | horizon | predict i (spheres next to a sheared face, see below) |
 //!
 //! Predicting a sphere scans the 27 neighbour cells ([`Cells`]) once, and filing its event
 //! in the calendar queue is O(1) on average, so the work per event is O(1) and per unit
@@ -20,9 +19,9 @@
 //! **Lees–Edwards.** Across the sheared y faces the neighbour's image is shifted in x by the
 //! moving offset and moves with ±γ̇ L_y relative to the sphere. The prediction for such a
 //! pair uses the image shifted by the current offset and the nearest two x repeats beside
-//! it, and the sphere gets a horizon event a quarter of the image-sweep period
-//! L_x/(γ̇ L_y) ahead: before it, no other repeat can come into contact, so no collision is
-//! missed however long a sphere stays in its cell.
+//! it. The cells deform with the flow ([`Cells`]): a sphere crosses them only by its motion
+//! relative to the mean flow, and once per unit strain, when their tilt flips, every
+//! sphere is filed and predicted afresh (a flip, counted in [`Counters::flips`]).
 //!
 //! **Inelastic collapse** (§25.2, docs/conventions.md §6). With `collapse = "tc"` (default, Luding &
 //! McNamara's TC model) a collision in which either partner collided less than
@@ -62,8 +61,8 @@ pub struct Counters {
     pub cell_crossings: u64,
     /// Stale pair events (partner changed course since the prediction).
     pub stale: u64,
-    /// Horizon (re-prediction) events.
-    pub horizons: u64,
+    /// Flips of the sheared cells' tilt (each files and predicts every sphere afresh).
+    pub flips: u64,
     /// Collisions made elastic by the collapse guard.
     pub guarded: u64,
     /// Sample intervals whose collision rate rose above `alarm_ratio` × the mean so far.
@@ -71,9 +70,9 @@ pub struct Counters {
 }
 
 impl Counters {
-    /// All events processed: collisions, wall collisions, crossings, stale and horizon events.
+    /// All events processed: collisions, wall collisions, crossings and stale events.
     pub fn events(&self) -> u64 {
-        self.collisions + self.wall_collisions + self.cell_crossings + self.stale + self.horizons
+        self.collisions + self.wall_collisions + self.cell_crossings + self.stale
     }
 }
 
@@ -142,7 +141,6 @@ pub struct HardEngine {
     time: f64,
     start_time: f64,
     offset0: f64,
-    horizon: f64,
     flight: Vec<Flight>,
     count: Vec<u32>,
     last_collision: Vec<f64>,
@@ -255,19 +253,12 @@ impl HardEngine {
                 "Lees–Edwards shear needs periodic x and y",
             ));
         }
-        let gamma = domain.shear_rate();
-        let l = domain.lengths();
-        let horizon = if gamma != 0.0 {
-            0.25 * l.x / (gamma.abs() * l.y)
-        } else {
-            f64::INFINITY
-        };
+        refuse_gravity_along_gradient(&domain, domain.gravity)?;
         let mut engine = HardEngine {
             operators,
             time: 0.0,
             start_time: 0.0,
             offset0: domain.lees_edwards.map_or(0.0, |le| le.offset),
-            horizon,
             flight: Vec::new(),
             count: Vec::new(),
             last_collision: Vec::new(),
@@ -317,11 +308,9 @@ impl HardEngine {
                 format!("must index the {materials} materials of the operator table"),
             ));
         }
-        let diameter = 2.0 * particles.max_radius();
-        // A hair wider than a diameter, so round-off at a face never hides a contact.
-        self.cells = Cells::new(&self.domain, diameter * (1.0 + 1e-9), &particles.pos)
-            .map_err(|m| InvalidParameter::new("domain.lengths", self.domain.lengths(), m))?;
         let t = self.time;
+        self.cells = Cells::new(&self.domain, self.cell_size(), &particles.pos, t)
+            .map_err(|m| InvalidParameter::new("domain.lengths", self.domain.lengths(), m))?;
         self.flight = (0..n)
             .map(|i| Flight {
                 x: particles.pos[i],
@@ -330,10 +319,8 @@ impl HardEngine {
                 r: particles.radius[i],
             })
             .collect();
-        self.count = vec![0; n];
         self.last_collision = vec![f64::NEG_INFINITY; n];
-        self.calendar = Calendar::new(n);
-        self.best_pair = vec![Event::NEVER; n];
+        self.schedule_all();
         let overlap = self.max_overlap();
         if overlap > 1e-9 {
             return Err(InvalidParameter::new(
@@ -342,11 +329,41 @@ impl HardEngine {
                 "spheres must not overlap",
             ));
         }
+        Ok(())
+    }
+
+    /// The smallest cell width: a hair wider than the largest diameter, so round-off at a
+    /// face never hides a contact.
+    fn cell_size(&self) -> f64 {
+        2.0 * self.particles.max_radius() * (1.0 + 1e-9)
+    }
+
+    /// Files every sphere (all brought to the current time) in the cells afresh, each
+    /// flight at the x image its cell wants, and predicts every sphere from scratch: new
+    /// collision counters, stored pair events and calendar.
+    fn schedule_all(&mut self) {
+        let (t, n) = (self.time, self.flight.len());
+        let positions: Vec<DVec3> = self.flight.iter().map(|f| f.x).collect();
+        self.cells.refill(&positions, t);
+        for (i, f) in self.flight.iter_mut().enumerate() {
+            f.x = self.cells.nearest_image(f.x, self.cells.of[i], t);
+        }
+        self.count = vec![0; n];
+        self.calendar = Calendar::new(n);
+        self.best_pair = vec![Event::NEVER; n];
         for i in 0..n {
             self.predict(i);
         }
         self.calendar.retune(t);
-        Ok(())
+    }
+
+    /// Flips the sheared cells' tilt at the current time (where it reached its bound):
+    /// every sphere brought here, filed and predicted afresh.
+    fn flip_cells(&mut self) {
+        self.sync_all();
+        self.cells.flip(&self.domain, self.time);
+        self.schedule_all();
+        self.counters.flips += 1;
     }
 
     /// The settings.
@@ -428,13 +445,29 @@ impl HardEngine {
         }
     }
 
-    /// Brings every sphere to the current time and copies the state into the particles.
+    /// Brings every sphere to the current time and copies the state into the particles
+    /// (positions wrapped into the box: a sheared box's flights keep the x image their
+    /// tilted cells want).
     fn sync_all(&mut self) {
         for i in 0..self.flight.len() {
             self.sync(i);
-            self.particles.pos[i] = self.flight[i].x;
+            self.particles.pos[i] = self.in_box(self.flight[i].x);
             self.particles.vel[i] = self.flight[i].v;
         }
+    }
+
+    /// A flight's position `x` as the spheres hold it: wrapped into the box along x in a
+    /// sheared box (where flights may lie up to [`super::cells::TILT_MAX`] L_y outside),
+    /// as it is otherwise.
+    fn in_box(&self, mut x: DVec3) -> DVec3 {
+        if self.domain.lees_edwards.is_some() {
+            let (lo, l) = (self.domain.lo.x, self.domain.lengths().x);
+            x.x -= ((x.x - lo) / l).floor() * l;
+            if x.x >= self.domain.hi.x {
+                x.x -= l;
+            }
+        }
+        x
     }
 
     fn set_time(&mut self, t: f64) {
@@ -469,18 +502,25 @@ impl HardEngine {
                 }
             }
         };
+        // Along x the faces are measured in the flow coordinate (tilted cells of a sheared box).
+        let flow = self.cells.flow_coordinate(x, v, g, self.time);
         for axis in 0..3 {
             let (lo, hi) = self.cells.faces(c[axis], axis);
+            let (x, v, g) = if axis == 0 {
+                flow
+            } else {
+                (x[axis], v[axis], g[axis])
+            };
             let a = axis as u8;
             if self.cells.can_cross(c[axis], axis, true) {
                 offer(
-                    gap_closing_time(hi - x[axis], v[axis], g[axis]),
+                    gap_closing_time(hi - x, v, g),
                     EventKind::Cell { axis: a, up: true },
                 );
             }
             if self.cells.can_cross(c[axis], axis, false) {
                 offer(
-                    gap_closing_time(x[axis] - lo, -v[axis], -g[axis]),
+                    gap_closing_time(x - lo, -v, -g),
                     EventKind::Cell { axis: a, up: false },
                 );
             }
@@ -549,9 +589,6 @@ impl HardEngine {
         };
         if pair.0 < best.0 {
             best = pair;
-        }
-        if self.cells.on_sheared_face(c[1]) && self.horizon < best.0 {
-            best = (self.horizon, EventKind::Horizon);
         }
         let ev = Event {
             time: self.time + best.0,
@@ -669,14 +706,17 @@ impl HardEngine {
         } else {
             (c[axis] + n - 1) % n
         };
-        if wrapped && self.domain.wrap_through_face(&mut f.x, &mut f.v, axis, up) {
-            // Through a sheared face the sphere re-enters at another x.
-            c[0] = self.cells.coordinate(f.x.x, 0);
+        let sheared = wrapped && self.domain.wrap_through_face(&mut f.x, &mut f.v, axis, up);
+        if sheared {
+            // Through a sheared face the sphere re-enters m columns along, at the x image
+            // that column wants.
+            c[0] = self.cells.column_through_sheared_face(c[0], up);
+            f.x = self.cells.nearest_image(f.x, c, self.time);
         }
         self.cells.insert(i, c);
         self.counters.cell_crossings += 1;
-        // A sheared face row has another stencil; there (and after a sheared wrap) scan all.
-        let layer = (!self.cells.on_sheared_face(c[1])).then_some((axis, if up { 1 } else { -1 }));
+        // After a sheared wrap, scan all.
+        let layer = (!sheared).then_some((axis, if up { 1 } else { -1 }));
         self.predict_scan(i, layer);
     }
 
@@ -771,7 +811,20 @@ impl HardEngine {
                 }
                 (window_time, window_events) = (self.time, events);
             }
-            let Some((i, ev)) = self.calendar.first() else {
+            let next = self.calendar.first();
+            let flip = self.cells.next_flip();
+            // A flip is due before the next event (when nothing is pending, only before a
+            // finite end: with none, nothing will ever happen).
+            let due = match next {
+                Some((_, ev)) => ev.time > flip && flip <= t_end,
+                None => flip <= t_end && t_end.is_finite(),
+            };
+            if due {
+                self.set_time(flip);
+                self.flip_cells();
+                continue;
+            }
+            let Some((i, ev)) = next else {
                 // Nothing will ever happen: the clock jumps to a finite end, or stays.
                 if t_end.is_finite() {
                     self.set_time(t_end);
@@ -795,14 +848,26 @@ impl HardEngine {
                 }
                 EventKind::Wall { wall } => self.wall_collision(i, wall as usize),
                 EventKind::Cell { axis, up } => self.cross(i, axis as usize, up),
-                EventKind::Horizon => {
-                    self.counters.horizons += 1;
-                    self.predict(i);
-                }
+                EventKind::Horizon => self.predict(i),
             }
         }
         self.sync_all();
     }
+}
+
+/// Refuses gravity with a component along the gradient axis y of a sheared box: the tilted
+/// cells' flow coordinate would move as a cubic in time, which the face-crossing solver
+/// does not take (and a box periodic along y has no floor for such gravity to act on).
+fn refuse_gravity_along_gradient(domain: &Domain, gravity: DVec3) -> Result<(), InvalidParameter> {
+    if domain.lees_edwards.is_some() && gravity.y != 0.0 {
+        return Err(InvalidParameter::new(
+            "domain.gravity",
+            format!("[{}, {}, {}]", gravity.x, gravity.y, gravity.z),
+            "the event engine takes no gravity along the gradient axis y of a sheared box \
+             (set its y component to 0)",
+        ));
+    }
+    Ok(())
 }
 
 /// Earliest collision time of a pair across a sheared face, `wy` image rows up: the
@@ -924,12 +989,6 @@ impl Engine for HardEngine {
             ));
         }
         let l = self.domain.lengths();
-        let gamma = self.domain.shear_rate();
-        let horizon = if gamma != 0.0 {
-            0.25 * l.x / (gamma.abs() * l.y)
-        } else {
-            f64::INFINITY
-        };
         let offset = self.domain.lees_edwards.map(|le| {
             let now = if t == 0.0 {
                 self.offset0
@@ -938,13 +997,14 @@ impl Engine for HardEngine {
             };
             (le.offset.to_bits(), now.to_bits())
         });
-        if horizon.to_bits() != self.horizon.to_bits() || offset.is_some_and(|(a, b)| a != b) {
+        if offset.is_some_and(|(a, b)| a != b) {
             return Err(format!(
-                "the Lees–Edwards offset or horizon ({:?}, {}) is not the one the shear rate \
-                 and the time give",
-                self.domain.lees_edwards, self.horizon
+                "the Lees–Edwards offset ({:?}) is not the one the shear rate and the time give",
+                self.domain.lees_edwards
             ));
         }
+        refuse_gravity_along_gradient(&self.domain, self.domain.gravity)
+            .map_err(|e| e.to_string())?;
         let lengths = [
             ("flights", self.flight.len()),
             ("collision counters", self.count.len()),
@@ -959,7 +1019,7 @@ impl Engine for HardEngine {
                 a.to_array().map(f64::to_bits) == b.to_array().map(f64::to_bits)
             };
             if f.t.to_bits() != t.to_bits()
-                || !same(f.x, p.pos[i])
+                || !same(self.in_box(f.x), p.pos[i])
                 || !same(f.v, p.vel[i])
                 || f.r.to_bits() != p.radius[i].to_bits()
             {
@@ -992,9 +1052,9 @@ impl Engine for HardEngine {
                 self.best_pair[i]
             ));
         }
-        let diameter = 2.0 * p.max_radius();
-        let fresh = Cells::new(&self.domain, diameter * (1.0 + 1e-9), &p.pos)?;
-        self.cells.validate(&fresh, &p.pos)?;
+        let fresh = Cells::new(&self.domain, self.cell_size(), &p.pos, t)?;
+        let flights: Vec<DVec3> = self.flight.iter().map(|f| f.x).collect();
+        self.cells.validate(&fresh, &self.domain, &flights, t)?;
         self.calendar.validate(n, t, self.domain.walls.len())?;
         let (c, iv) = (&self.counters, &self.interval);
         if iv.collisions > c.collisions
@@ -1030,13 +1090,15 @@ impl Engine for HardEngine {
         })
     }
 
-    fn set_gravity(&mut self, gravity: DVec3) {
+    fn set_gravity(&mut self, gravity: DVec3) -> Result<(), InvalidParameter> {
+        refuse_gravity_along_gradient(&self.domain, gravity)?;
         // The flights so far are parabolas under the old gravity: ended here, new ones
         // start from this instant.
         self.sync_all();
         self.domain.gravity = gravity;
         self.start_flights()
             .expect("the state the engine is in was valid");
+        Ok(())
     }
 }
 

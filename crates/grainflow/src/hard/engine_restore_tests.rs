@@ -126,7 +126,7 @@ fn overlapping_spheres_are_refused() {
         let x = e.flight[0].x + towards_centre * e.flight[0].r;
         (e.flight[1].x, e.particles.pos[1]) = (x, x);
         e.cells.remove(1);
-        e.cells.insert(1, e.cells.locate(x));
+        e.cells.insert(1, e.cells.locate(x, e.time));
     });
     assert!(m.contains("overlap"), "{m}");
 }

@@ -33,7 +33,7 @@ pub const MAGIC: &[u8; 14] = b"GRAINFLOW-CKPT";
 /// contact histories are per-model slots; 5: the event engine's calendar is a calendar
 /// queue of bucket lists in front of a heap). The test `checkpoint_layout` fails when the
 /// traced serde format of the state changes without a bump here.
-pub const FORMAT_VERSION: u32 = 11;
+pub const FORMAT_VERSION: u32 = 12;
 
 const HEADER_LEN: usize = MAGIC.len() + 4 + 8 + 8 + 8;
 

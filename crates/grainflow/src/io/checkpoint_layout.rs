@@ -16,7 +16,7 @@ use crate::simulation::{EngineState, Rate, Sampling, Shape, Sizes};
 use serde_reflection::{Samples, Tracer, TracerConfig};
 
 /// The format version and the layout hash it was recorded with.
-const RECORDED: (u32, u64) = (11, 0x8fe9f5810491e7c1);
+const RECORDED: (u32, u64) = (12, 0x8768aab9d97c5881);
 
 /// The registry of every container type reachable from `RunState`, as JSON text: a
 /// `BTreeMap` from type name to format (field names, their order and types, enum variants

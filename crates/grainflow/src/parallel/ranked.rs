@@ -299,10 +299,11 @@ impl Engine for RankedEngine {
         ))
     }
 
-    fn set_gravity(&mut self, gravity: DVec3) {
+    fn set_gravity(&mut self, gravity: DVec3) -> Result<(), InvalidParameter> {
         // Every rank's engine, owned spheres and ghosts alike, takes the same gravity: the
         // forces of this instant are re-evaluated as a serial engine's are.
         self.ranks.set_gravity(gravity);
         self.whole = OnceLock::new();
+        Ok(())
     }
 }

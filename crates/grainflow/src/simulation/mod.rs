@@ -544,7 +544,13 @@ impl Simulation {
             return Err(refuse(key, "one set of laws".into(), "another".into()));
         }
         if self.domain().gravity != built.domain.gravity {
-            self.engine.get_mut().set_gravity(built.domain.gravity);
+            self.engine
+                .get_mut()
+                .set_gravity(built.domain.gravity)
+                .map_err(|invalid| Error::Invalid {
+                    path: built.source.clone(),
+                    invalid,
+                })?;
         }
         self.schedule.thermo = Trigger::every(built.output.thermo_every.time(built.run.timestep));
         self.schedule.until_steady = built.run.until_steady;

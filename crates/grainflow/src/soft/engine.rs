@@ -938,12 +938,13 @@ impl Engine for SoftEngine {
         Ok(())
     }
 
-    fn set_gravity(&mut self, gravity: DVec3) {
+    fn set_gravity(&mut self, gravity: DVec3) -> Result<(), InvalidParameter> {
         // The forces of this instant carry m g: re-evaluated as an edit does, histories
         // untouched.
         self.domain.gravity = gravity;
         let now = self.particles.clone();
         self.rebuild_after_edit(&now);
+        Ok(())
     }
 
     fn time_reached_by(&self, t: f64) -> f64 {
