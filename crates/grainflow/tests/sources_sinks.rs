@@ -428,3 +428,39 @@ fn the_silo_example_builds_and_its_source_and_sink_act() {
         sink.mass
     );
 }
+
+#[test]
+fn the_orifice_example_reads_its_settled_fill_above_a_plate_with_a_hole_of_six_diameters() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/engineering/orifice-discharge.toml");
+    let built = Scenario::load(&path).unwrap().build().unwrap();
+    let axis = glam::DVec3::new(10.0, 10.0, 0.0);
+    let radial = |x: glam::DVec3| (x - axis).truncate().length();
+    // The fill: 8,000 spheres on the plate z = 4 (pressed into it by up to 0.001 d) inside
+    // the cylinder of radius 10.
+    let p = &built.particles;
+    assert_eq!(p.len(), 8000);
+    for (x, r) in p.pos.iter().zip(&p.radius) {
+        assert!(x.z - r > 4.0 - 2e-3, "below the plate: {x}"); // contacts overlap ≤ 0.001
+        assert!(radial(*x) + r <= 10.0, "outside the silo: {x}");
+    }
+    // The plate (orifice-D6.stl): a unit sphere centred in its plane touches it from
+    // 2.5 d off the axis, not at 2.45 d, at every angle (the 72-gon's edge lies between
+    // 2.9989 and 3.0019 from the axis); off the hole it rests on the plate.
+    let plate = &built.domain.meshes[0];
+    let nearest = |x: glam::DVec3| {
+        (0..plate.facets.len())
+            .map(|f| plate.contact_at(f, x, 0.5, 0.0).distance)
+            .fold(f64::INFINITY, f64::min)
+    };
+    for k in 0..144 {
+        let angle = (k as f64 + 0.5) * std::f64::consts::PI / 72.0;
+        let at = |rho: f64| axis + glam::DVec3::new(rho * angle.cos(), rho * angle.sin(), 4.0);
+        assert!(nearest(at(2.45)) > 0.5, "touches at 2.45 d, angle {angle}");
+        assert!(
+            nearest(at(2.55)) < 0.5,
+            "no contact at 2.55 d, angle {angle}"
+        );
+        assert!((nearest(at(6.0) + glam::DVec3::Z * 0.45) - 0.45).abs() < 1e-9);
+    }
+}
