@@ -183,16 +183,18 @@ def analyse(outs, t0, t1):
     fig, ax = plt.subplots(figsize=(6.4, 4.8))
     y = (col["W"] / col["rho_b"]) ** 0.4
     ax.errorbar(col["D"], y, yerr=0.4 * y * col["W_error"] / col["W"], fmt="o", color="k",
-                label="measured (W / ρ_b)^{2/5}")
-    line = np.linspace(fit["k"], col["D"].max() + 0.5, 50)
-    ax.plot(line, fit["C"] ** 0.4 * (line - fit["k"]), "-", color="C0",
-            label=f"Beverloo fit: C = {fit['C']:.2f}, k = {fit['k']:.2f}")
-    for c, k, style in ((0.55, 1.2, ":"), (0.65, 2.9, "--")):
-        ax.plot(line, c**0.4 * np.clip(line - k, 0, None), style, color="0.5", lw=0.8,
-                label=f"C = {c}, k = {k} (published range)")
+                label=r"measured $(W / \rho_b)^{2/5}$")
+    top = col["D"].max() + 0.5
+    for c, k, style, label in (
+            (fit["C"], fit["k"], "-", f"Beverloo fit: C = {fit['C']:.2f}, k = {fit['k']:.2f}"),
+            (0.65, 1.2, "--", "C = 0.65, k = 1.2: the published range's upper bound"),
+            (0.55, 2.9, ":", "C = 0.55, k = 2.9: its lower bound")):
+        line = np.linspace(k, top, 50)
+        ax.plot(line, c**0.4 * (line - k), style, color="C0" if style == "-" else "0.5",
+                lw=1.5 if style == "-" else 0.8, label=label)
     ax.set_xlabel("orifice diameter D (d)")
-    ax.set_ylabel("(W / ρ_b)^{2/5}  ((d^{5/2} √g)^{2/5})")
-    ax.set_xlim(0, col["D"].max() + 0.5)
+    ax.set_ylabel(r"$(W / \rho_b)^{2/5}$  (units of $d\,g^{1/5}$)")
+    ax.set_xlim(0, top)
     ax.set_ylim(0, None)
     ax.set_title("Flat-bottomed cylindrical silo (20 d wide), circular orifice")
     ax.legend(fontsize=8)
