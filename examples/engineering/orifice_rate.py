@@ -10,7 +10,8 @@ square with a hole of diameter D about the silo's axis x = y = 10: a regular 72-
 area is π D²/4 (its vertices a factor √(2π / (72 sin(2π/72))) = 1.0006 beyond D/2), joined
 to the square's edge by 144 triangles. `pack` turns the final.data of an orifice-fill.toml
 run into the CSV (x, y, z, diameter; 5 decimals, velocities dropped: the packing is at rest)
-that orifice-discharge.toml reads. `scenario` writes that example for another D into DIR
+that orifice-discharge.toml reads, the spheres pressed into the silo's wall moved in to
+touch it. `scenario` writes that example for another D into DIR
 (absolute paths to its plate and to orifice-fill.csv). `analyse` reads the run directories
 and, for each, the orifice diameter D from its plate, W as silo_rate.py measures it (slope of
 `drain_mass` over T0 ≤ t ≤ T1, default 3 and the run's end; error from 5 blocks), the bulk
