@@ -292,6 +292,25 @@ fn collisional_pressure_is_zero_without_collisions() {
     }
 }
 
+/// A sheared box takes gravity along the flow and the vorticity axes, not along the
+/// gradient axis y (the tilted cells' flow coordinate would move as a cubic), at the start
+/// and when gravity is changed later; a refused change keeps the engine as it was.
+#[test]
+fn sheared_box_refuses_gravity_along_the_gradient() {
+    let (p, mut d) = simple_cubic(4, 0.1, 1.0, 1.0, 2);
+    d.gravity = DVec3::new(0.0, -1.0, 0.0);
+    let err = HardEngine::new(p.clone(), d.clone(), elastic()).unwrap_err();
+    assert_eq!(err.key, "domain.gravity");
+    d.gravity = DVec3::new(0.3, 0.0, -0.2);
+    let mut e = HardEngine::new(p, d, elastic()).unwrap();
+    e.advance_to(1.0);
+    let err = e.set_gravity(DVec3::new(0.0, 2.0, 0.0)).unwrap_err();
+    assert_eq!(err.key, "domain.gravity");
+    assert_eq!(e.domain().gravity, DVec3::new(0.3, 0.0, -0.2));
+    e.advance_to(2.0);
+    assert!(e.time() == 2.0 && e.counters().collisions > 0);
+}
+
 /// Constructor refusals: overlapping start, a box too small for the cell grid.
 #[test]
 fn refuses_bad_starts() {
