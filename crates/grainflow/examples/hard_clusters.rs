@@ -16,8 +16,8 @@
 //! the last, `OUT/slab_STRAIN.png`: the spheres of the slab 0 ≤ z < SLAB_DEPTH seen along
 //! the vorticity axis, as in Fig. 25-10.
 //!
-//! `… --example hard_clusters -- plot FIGURE.png LABEL=DIR …` draws ℓ against strain for
-//! the runs in the DIRs, one line each.
+//! `… --example hard_clusters -- plot FIGURE.png LABEL=RUN …` draws ℓ against strain for
+//! the RUNs (a run's OUT directory, or a `.csv` file of its rows), one line each.
 
 use std::io::Write;
 
@@ -45,9 +45,16 @@ fn grid(length: f64, spacing: f64) -> usize {
     m + m % 2
 }
 
-/// The (strain, ℓ) points of `dir/clusters.csv`, rows without a length left out.
-fn lengths(dir: &str) -> std::io::Result<Vec<(f64, f64)>> {
-    let text = std::fs::read_to_string(std::path::Path::new(dir).join("clusters.csv"))?;
+/// The (strain, ℓ) points of `run` (a `.csv` file, or a directory holding
+/// `clusters.csv`), rows without a length left out.
+fn lengths(run: &str) -> std::io::Result<Vec<(f64, f64)>> {
+    let path = std::path::Path::new(run);
+    let file = if path.extension().is_some_and(|e| e == "csv") {
+        path.to_path_buf()
+    } else {
+        path.join("clusters.csv")
+    };
+    let text = std::fs::read_to_string(file)?;
     Ok(text
         .lines()
         .skip(1)
@@ -59,7 +66,7 @@ fn lengths(dir: &str) -> std::io::Result<Vec<(f64, f64)>> {
         .collect())
 }
 
-/// Draws ℓ against strain for each `LABEL=DIR` into `figure`.
+/// Draws ℓ against strain for each `LABEL=RUN` into `figure`.
 fn plot(figure: &str, runs: &[String]) -> std::io::Result<()> {
     let mut fig = Figure::new(
         "Correlation length of the density, e = 0.01, ν = 0.1",
@@ -84,7 +91,7 @@ fn main() -> std::io::Result<()> {
         return plot(&args[1], &args[2..]);
     }
     let (Some(out), Some(side)) = (args.first(), args.get(1)) else {
-        eprintln!("usage: hard_clusters OUT SIDE [STRAIN [T_C | speed=V [SEED]]] | plot FIGURE.png LABEL=DIR …");
+        eprintln!("usage: hard_clusters OUT SIDE [STRAIN [T_C | speed=V [SEED]]] | plot FIGURE.png LABEL=RUN …");
         std::process::exit(2);
     };
     let out = std::path::PathBuf::from(out);
