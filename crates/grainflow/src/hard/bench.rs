@@ -60,7 +60,7 @@ pub struct BenchReport {
     pub spheres: usize,
     /// Pair collisions processed.
     pub collisions: u64,
-    /// All events processed (collisions, crossings, stale and horizon events).
+    /// All events processed (collisions, crossings and stale events).
     pub events: u64,
     /// Wall-clock seconds, start-up included.
     pub wall_seconds: f64,

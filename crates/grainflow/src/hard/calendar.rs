@@ -2,7 +2,7 @@
 //! lists in front of a small indexed binary heap (after Paul 2007 and Smallenburg 2022).
 //!
 //! Every sphere keeps only its earliest predicted event (a pair collision, a wall
-//! collision, a cell crossing or a re-prediction horizon). A pair event stores the
+//! collision, a cell crossing, or a time to predict again). A pair event stores the
 //! partner's collision counter at prediction time; when the event comes up and the partner
 //! has collided since, the event is stale and the sphere is simply predicted again.
 //!
@@ -48,7 +48,7 @@ pub enum EventKind {
         /// Direction of the crossing.
         up: bool,
     },
-    /// No event before this time; predict again (Lees–Edwards horizon).
+    /// No event before this time; predict again (with an infinite time: nothing pending).
     Horizon,
 }
 

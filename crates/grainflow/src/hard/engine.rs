@@ -951,7 +951,7 @@ impl Engine for HardEngine {
 
     /// The settings as [`HardEngine::new`] checks them, one flight per sphere at the
     /// current time agreeing bit for bit with the spheres (the engine keeps them in step
-    /// between calls), the Lees–Edwards offset and horizon the clock gives, per-sphere
+    /// between calls), the Lees–Edwards offset the clock gives, per-sphere
     /// counters and stored pair events in range, the cells ([`Cells::validate`]) and the
     /// calendar ([`Calendar::validate`]), the open measurement interval inside the run,
     /// and no overlap beyond what [`HardEngine::new`] accepts.
