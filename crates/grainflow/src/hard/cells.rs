@@ -110,17 +110,15 @@ impl Tilt {
 }
 
 impl Cells {
-    /// A grid over `domain` with cells at least `min_size` wide (x columns of a sheared
-    /// box √(1 + [`TILT_MAX`]²) times that), holding spheres at `pos` at time `t`.
-    /// Errors (as a message) when a periodic axis has room for fewer than 3 cells.
-    ///
-    /// The spheres are filed by their flow coordinate (see the module doc): a caller that
-    /// keeps its own positions must move each to [`Cells::nearest_image`] of its cell.
-    pub fn new(domain: &Domain, min_size: f64, pos: &[DVec3], t: f64) -> Result<Self, String> {
+    /// An empty grid over `domain` for `spheres` spheres with cells at least `min_size`
+    /// wide (x columns of a sheared box √(1 + [`TILT_MAX`]²) times that), its tilt set at
+    /// time `t`; [`Cells::refill`] files the spheres. Errors (as a message) when a periodic
+    /// axis has room for fewer than 3 cells.
+    pub fn new(domain: &Domain, min_size: f64, spheres: usize, t: f64) -> Result<Self, String> {
         let l = domain.lengths();
         let sheared = domain.lees_edwards.is_some();
         // At most about 16 cells per sphere: a dilute gas in a huge box gets wider cells.
-        let cap = 16.0 * pos.len() as f64 + 1000.0;
+        let cap = 16.0 * spheres as f64 + 1000.0;
         let volume_cells = (l.x / min_size) * (l.y / min_size) * (l.z / min_size);
         let widen = (volume_cells / cap).cbrt().max(1.0);
         let mut n = [1usize; 3];
@@ -140,7 +138,7 @@ impl Cells {
             n[a] = ((l[a] / (min_size * widen * tilted)).floor() as usize).max(floor);
         }
         let size = DVec3::new(l.x / n[0] as f64, l.y / n[1] as f64, l.z / n[2] as f64);
-        let mut cells = Cells {
+        Ok(Cells {
             n,
             size,
             lo: domain.lo,
@@ -149,21 +147,33 @@ impl Cells {
             tilt: Tilt::aligned(domain, size.x, n[0], t),
             pivot: domain.centre().y,
             head: vec![NONE; n[0] * n[1] * n[2]],
-            next: vec![NONE; pos.len()],
-            prev: vec![NONE; pos.len()],
-            of: vec![[0; 3]; pos.len()],
-        };
-        cells.refill(pos, t);
-        Ok(cells)
+            next: vec![NONE; spheres],
+            prev: vec![NONE; spheres],
+            of: vec![[0; 3]; spheres],
+        })
     }
 
-    /// Empties the cells and files the spheres at `pos` afresh at time `t`.
-    pub fn refill(&mut self, pos: &[DVec3], t: f64) {
+    /// Empties the cells and files the spheres at positions `pos` (sphere i the i-th)
+    /// afresh at time `t`, by their flow coordinate (see the module doc): a caller that
+    /// keeps its own positions moves each to [`Cells::nearest_image`] of its cell.
+    pub fn refill(&mut self, pos: impl IntoIterator<Item = DVec3>, t: f64) {
         self.head.fill(NONE);
-        for (i, x) in pos.iter().enumerate() {
-            let c = self.locate(*x, t);
+        for (i, x) in pos.into_iter().enumerate() {
+            let c = self.locate(x, t);
             self.insert(i, c);
         }
+    }
+
+    /// The period along x (the flow coordinate's too).
+    #[inline]
+    fn period_x(&self) -> f64 {
+        self.size.x * self.n[0] as f64
+    }
+
+    /// The flow coordinate s of position `x` at time `t` (x itself without shear).
+    #[inline]
+    fn flow_position(&self, x: DVec3, t: f64) -> f64 {
+        self.flow_coordinate(x, DVec3::ZERO, DVec3::ZERO, t).0
     }
 
     /// Flips a sheared grid's tilt to the end it moves away from, at time `t` in `domain`
@@ -206,8 +216,7 @@ impl Cells {
     /// the box).
     pub fn nearest_image(&self, mut x: DVec3, c: [u32; 3], t: f64) -> DVec3 {
         if self.sheared {
-            let lx = self.size.x * self.n[0] as f64;
-            let s = self.flow_coordinate(x, DVec3::ZERO, DVec3::ZERO, t).0;
+            let (lx, s) = (self.period_x(), self.flow_position(x, t));
             let middle = self.lo.x + (f64::from(c[0]) + 0.5) * self.size.x;
             x.x += ((middle - s) / lx).round() * lx;
         }
@@ -257,7 +266,7 @@ impl Cells {
                 time, face_shift, ..
             } = self.tilt;
             let (eps, w) = (self.tilt.at(t), self.size.x);
-            let lx = w * self.n[0] as f64;
+            let lx = self.period_x();
             let misfit =
                 (le.offset - eps * domain.lengths().y - f64::from(face_shift) * w).rem_euclid(lx);
             let aligned = misfit.min(lx - misfit) <= 1e-6 * w;
@@ -300,7 +309,7 @@ impl Cells {
                         "cells: sphere {i} is listed in cell {k}, its record says {c:?}"
                     ));
                 }
-                let s = self.flow_coordinate(pos[i], DVec3::ZERO, DVec3::ZERO, t).0;
+                let s = self.flow_position(pos[i], t);
                 let inside = (0..3).all(|a| {
                     let (lo, hi) = self.faces(c[a], a);
                     let tol = 1e-6 * self.size[a];
@@ -336,8 +345,7 @@ impl Cells {
     /// column of its flow coordinate, taken round the periodic x axis.
     pub fn locate(&self, x: DVec3, t: f64) -> [u32; 3] {
         let column = if self.sheared {
-            let lx = self.size.x * self.n[0] as f64;
-            let s = self.flow_coordinate(x, DVec3::ZERO, DVec3::ZERO, t).0;
+            let (lx, s) = (self.period_x(), self.flow_position(x, t));
             let k = ((s - self.lo.x).rem_euclid(lx) / self.size.x).floor();
             k.clamp(0.0, (self.n[0] - 1) as f64) as u32
         } else {

@@ -309,7 +309,7 @@ impl HardEngine {
             ));
         }
         let t = self.time;
-        self.cells = Cells::new(&self.domain, self.cell_size(), &particles.pos, t)
+        self.cells = Cells::new(&self.domain, self.cell_size(), n, t)
             .map_err(|m| InvalidParameter::new("domain.lengths", self.domain.lengths(), m))?;
         self.flight = (0..n)
             .map(|i| Flight {
@@ -343,8 +343,7 @@ impl HardEngine {
     /// collision counters, stored pair events and calendar.
     fn schedule_all(&mut self) {
         let (t, n) = (self.time, self.flight.len());
-        let positions: Vec<DVec3> = self.flight.iter().map(|f| f.x).collect();
-        self.cells.refill(&positions, t);
+        self.cells.refill(self.flight.iter().map(|f| f.x), t);
         for (i, f) in self.flight.iter_mut().enumerate() {
             f.x = self.cells.nearest_image(f.x, self.cells.of[i], t);
         }
@@ -1052,7 +1051,7 @@ impl Engine for HardEngine {
                 self.best_pair[i]
             ));
         }
-        let fresh = Cells::new(&self.domain, self.cell_size(), &p.pos, t)?;
+        let fresh = Cells::new(&self.domain, self.cell_size(), n, t)?;
         let flights: Vec<DVec3> = self.flight.iter().map(|f| f.x).collect();
         self.cells.validate(&fresh, &self.domain, &flights, t)?;
         self.calendar.validate(n, t, self.domain.walls.len())?;
