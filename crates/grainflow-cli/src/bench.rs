@@ -166,6 +166,7 @@ pub fn run(args: &BenchArgs, comm: Option<BoxedComm>) -> grainflow::Result<ExitC
                 interrupt: None,
                 on_progress: None,
                 comm: comm.take(),
+                scenario_text: Some(text),
             },
         )?;
         let wall = started.elapsed().as_secs_f64();

@@ -4,9 +4,8 @@ use crate::progress::Reporter;
 use crate::{outdir, signals};
 use clap::Args;
 use grainflow::io::checkpoint::read_fingerprint;
-use grainflow::io::write_atomic;
 use grainflow::parallel::BoxedComm;
-use grainflow::run::{execute, RunOptions, CHECKPOINT_FILE};
+use grainflow::run::{execute, RunOptions, CHECKPOINT_FILE, SCENARIO_COPY_FILE};
 use grainflow::scenario::changes::{compare, physics_fingerprint, Change};
 use grainflow::scenario::{Scenario, DEFAULT_SCENARIO, DEFAULT_SCENARIO_NAME};
 use std::path::{Path, PathBuf};
@@ -54,9 +53,6 @@ pub fn load(path: Option<&PathBuf>) -> grainflow::Result<(Scenario, String)> {
     }
 }
 
-/// Name of the copy of the scenario text kept in the output directory.
-const SCENARIO_COPY: &str = "scenario.toml";
-
 /// Whether `--resume` with `scenario` can continue the checkpoint in `out`: `Ok(false)`
 /// when its physics is the checkpoint's (bit-exact), `Ok(true)` when it changed in
 /// honoured keys only and `allow` is given, otherwise the refusal listing the changed
@@ -75,7 +71,7 @@ fn resume_check(
     if written == fingerprint {
         return Ok(false);
     }
-    let copy = out.join(SCENARIO_COPY);
+    let copy = out.join(SCENARIO_COPY_FILE);
     let old = std::fs::read_to_string(&copy)
         .ok()
         .and_then(|text| Scenario::parse(&text, &copy).ok());
@@ -85,7 +81,7 @@ fn resume_check(
             "{}: the checkpoint was written by a scenario with other physics (no readable {} \
              to list the changes)",
             checkpoint.display(),
-            SCENARIO_COPY
+            SCENARIO_COPY_FILE
         ));
     }
     let list = |c: &[&Change]| c.iter().map(|c| format!("\n  {c}")).collect::<String>();
@@ -125,7 +121,6 @@ fn take_out_dir(
     args: &RunArgs,
     scenario: &Scenario,
     fingerprint: u64,
-    text: &str,
 ) -> Result<(outdir::Lock, bool), String> {
     let lock = outdir::lock(&args.out)?;
     let mut allow_changes = false;
@@ -134,7 +129,6 @@ fn take_out_dir(
     } else {
         outdir::prepare_fresh(&args.out, fingerprint, args.force)?;
     }
-    write_atomic(&args.out.join(SCENARIO_COPY), text.as_bytes()).map_err(|e| e.to_string())?;
     Ok((lock, allow_changes))
 }
 
@@ -147,7 +141,7 @@ pub fn run(args: &RunArgs, comm: Option<BoxedComm>) -> grainflow::Result<ExitCod
     let built = scenario.build()?;
     let root = comm.as_ref().is_none_or(|c| c.rank() == 0);
     let taken = if root {
-        take_out_dir(args, &scenario, fingerprint, &text).map(|(lock, allow)| (Some(lock), allow))
+        take_out_dir(args, &scenario, fingerprint).map(|(lock, allow)| (Some(lock), allow))
     } else {
         Ok((None, false))
     };
@@ -179,6 +173,7 @@ pub fn run(args: &RunArgs, comm: Option<BoxedComm>) -> grainflow::Result<ExitCod
             interrupt: Some(&interrupt),
             on_progress: Some(&mut report),
             comm,
+            scenario_text: Some(&text),
         },
     )?;
     reporter.finish();

@@ -460,3 +460,104 @@ fn starters_run_as_written_and_help_completions_and_file_hints_exist() {
         assert!(stdout(&c).contains("sweep"), "{shell}");
     }
 }
+
+/// A box with a source pouring spheres onto a floor whose half is a sink: the sphere
+/// count changes all through the run.
+const POURING: &str = r#"
+[run]
+engine = "soft"
+timestep = 1e-4
+time = 0.6
+seed = 7
+
+[output]
+thermo_every = 100
+checkpoint_every = 1000
+
+[domain]
+lo = [0, 0, 0]
+hi = [6, 6, 12]
+periodic = [true, true, false]
+gravity = [0, 0, -1]
+wall_material = "grain"
+
+[[materials]]
+name = "grain"
+density = 1.909859317102744
+
+[[interactions]]
+normal = { model = "linear", stiffness = 2e5, restitution = 0.5 }
+
+[[particles]]
+kind = "list"
+material = "grain"
+spheres = [ { pos = [1, 1, 0.5], diameter = 1.0 }, { pos = [4.5, 4.5, 0.5], diameter = 1.0 } ]
+
+[[sources]]
+name = "fill"
+region = { lo = [0, 0, 8], hi = [6, 6, 12] }
+rate = 200
+diameter = 1.0
+material = "grain"
+velocity = [0, 0, -20]
+interval = 0.01
+
+[[sinks]]
+name = "drain"
+region = { lo = [0, 0, 0], hi = [3, 6, 3] }
+interval = 0.005
+"#;
+
+#[test]
+fn a_run_whose_sources_and_sinks_change_the_sphere_count_resumes_through_the_cli() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("pour.toml"), POURING).unwrap();
+    let straight = grainflow(&["run", "pour.toml", "-o", "straight", "-q"], dir.path());
+    assert!(straight.status.success(), "{}", stderr(&straight));
+    let half = POURING.replace("time = 0.6", "time = 0.35");
+    std::fs::write(dir.path().join("pour.toml"), &half).unwrap();
+    let first = grainflow(&["run", "pour.toml", "-o", "halves", "-q"], dir.path());
+    assert!(first.status.success(), "{}", stderr(&first));
+    let at_half = json(&dir.path().join("halves/summary.json"));
+    let whole = json(&dir.path().join("straight/summary.json"));
+    assert!(
+        at_half["particles"] != whole["particles"] && at_half["particles"].as_u64() > Some(2),
+        "the source has added spheres by the checkpoint, and more after it: {} then {}",
+        at_half["particles"],
+        whole["particles"]
+    );
+    std::fs::write(dir.path().join("pour.toml"), POURING).unwrap();
+    let resumed = grainflow(
+        &["run", "pour.toml", "-o", "halves", "--resume", "-q"],
+        dir.path(),
+    );
+    assert!(resumed.status.success(), "{}", stderr(&resumed));
+    let thermo = |name: &str| std::fs::read_to_string(dir.path().join(name)).unwrap();
+    assert_eq!(thermo("straight/thermo.csv"), thermo("halves/thermo.csv"));
+    let resumed = json(&dir.path().join("halves/summary.json"));
+    assert_eq!(whole["particles"], resumed["particles"]);
+    assert_eq!(whole["kinetic_energy"], resumed["kinetic_energy"]);
+}
+
+#[test]
+fn a_resume_refused_at_the_checkpoint_keeps_the_runs_scenario_copy() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(example("head-on.toml")).unwrap();
+    std::fs::write(dir.path().join("a.toml"), &text).unwrap();
+    assert!(grainflow(&["run", "a.toml", "-o", "r", "-q"], dir.path())
+        .status
+        .success());
+    // A damaged checkpoint: resume_check cannot read its fingerprint, the load refuses it.
+    let checkpoint = dir.path().join("r/checkpoint.bin");
+    let bytes = std::fs::read(&checkpoint).unwrap();
+    std::fs::write(&checkpoint, &bytes[..bytes.len() / 2]).unwrap();
+    let edited = format!("# edited\n{text}");
+    std::fs::write(dir.path().join("a.toml"), &edited).unwrap();
+    let refused = grainflow(&["run", "a.toml", "-o", "r", "--resume", "-q"], dir.path());
+    assert_says(&refused, 2, "checkpoint.bin");
+    let copy = std::fs::read_to_string(dir.path().join("r/scenario.toml")).unwrap();
+    assert_eq!(
+        copy, text,
+        "the copy is still the scenario of the run that wrote it"
+    );
+}

@@ -92,6 +92,10 @@ pub struct RunOptions<'a> {
     pub interrupt: Option<&'a AtomicBool>,
     /// Called after every chunk of work.
     pub on_progress: Option<&'a mut dyn FnMut(&Progress)>,
+    /// The scenario's text, kept as `out_dir/scenario.toml` ([`SCENARIO_COPY_FILE`]) once
+    /// the run's state is ready — after a resumed checkpoint has been accepted, so that a
+    /// refused `--resume` leaves the copy of the run the checkpoint belongs to.
+    pub scenario_text: Option<&'a str>,
     /// The processes of a run on several (under `mpirun`, docs/mpi.md): the soft engine is
     /// decomposed over them ([`Simulation::decompose`], the process grid `[run] ranks` or
     /// one chosen from the box), every process reads the scenario and the checkpoint, and
@@ -113,6 +117,10 @@ pub const CHECKPOINT_FILE: &str = "checkpoint.bin";
 
 /// Name of the thermo table in the output directory.
 pub const THERMO_FILE: &str = "thermo.csv";
+
+/// The copy of the scenario a run keeps in its output directory
+/// ([`RunOptions::scenario_text`]).
+pub const SCENARIO_COPY_FILE: &str = "scenario.toml";
 
 /// Name of the sidecar naming each thermo column's dimension and meaning.
 pub const THERMO_COLUMNS_FILE: &str = "thermo.columns.csv";
@@ -317,7 +325,9 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
             .then(|| checkpoint::read_fingerprint(&path))
             .flatten()
             .unwrap_or(fingerprint);
-        let mut state = RunState::load(&path, written, Some(built.particles.len()))?;
+        // Sources and sinks change the sphere count; the spheres are matched by id below.
+        let count = built.flows.is_empty().then_some(built.particles.len());
+        let mut state = RunState::load(&path, written, count)?;
         // Under the same physics the state must be the scenario's; under allowed changes
         // `apply_changes` below checks that it is the same system.
         if written == fingerprint {
@@ -349,6 +359,10 @@ pub fn execute(built: Built, fingerprint: u64, options: RunOptions) -> Result<Ru
                 path: source.clone(),
                 invalid,
             })?;
+    }
+    if let (Some(text), true) = (options.scenario_text, writes) {
+        let path = out.join(SCENARIO_COPY_FILE);
+        write_atomic(&path, text.as_bytes())?;
     }
     outputs.profiles = settings
         .profile

@@ -25,6 +25,7 @@ fn run(text: &str, dir: &Path, resume: bool, fingerprint: u64) -> grainflow::Res
         interrupt: None,
         on_progress: None,
         comm: None,
+        scenario_text: None,
     };
     execute(built, fingerprint, options).map(|_| ())
 }

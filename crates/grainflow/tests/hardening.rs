@@ -216,6 +216,7 @@ fn run_dir(text: &str, dir: &Path, resume: bool, fingerprint: u64) -> grainflow:
             interrupt: None,
             on_progress: None,
             comm: None,
+            scenario_text: None,
         },
     )
     .map(|_| ())

@@ -75,6 +75,7 @@ fn options(dir: &Path) -> RunOptions<'static> {
         interrupt: None,
         on_progress: None,
         comm: None,
+        scenario_text: None,
     }
 }
 
@@ -191,6 +192,7 @@ fn every_checkpoint_writes_final_data_of_its_state() {
     let options = RunOptions {
         on_progress: Some(&mut look),
         comm: None,
+        scenario_text: None,
         ..options(&out)
     };
     execute(built, 9, options).unwrap();

@@ -35,6 +35,7 @@ fn sheared_run(out: &Path) {
         interrupt: None,
         on_progress: None,
         comm: None,
+        scenario_text: None,
     };
     execute(
         scenario.build().unwrap(),

@@ -63,6 +63,7 @@ fn run(text: &str, dir: &Path, resume: bool, allow_changes: bool) -> grainflow::
             interrupt: None,
             on_progress: None,
             comm: None,
+            scenario_text: None,
         },
     )
     .map(|_| ())

@@ -75,6 +75,7 @@ fn run(text: &str, out: &Path, ranks: usize, resume: bool) -> grainflow::Result<
         interrupt: None,
         on_progress: None,
         comm,
+        scenario_text: None,
     };
     if ranks == 1 {
         return execute(scenario.build().unwrap(), fingerprint, options(None));

@@ -24,6 +24,7 @@ fn plain(dir: &Path, resume: bool) -> RunOptions<'static> {
         interrupt: None,
         on_progress: None,
         comm: None,
+        scenario_text: None,
     }
 }
 
@@ -54,6 +55,7 @@ fn interrupted_and_resumed_run_matches_a_straight_run_bit_for_bit() {
             interrupt: Some(&flag),
             on_progress: Some(&mut stop_early),
             comm: None,
+            scenario_text: None,
             ..plain(split.path(), false)
         },
     )
@@ -142,6 +144,7 @@ fn interrupted_hard_sphere_run_resumes_bit_for_bit() {
             interrupt: Some(&flag),
             on_progress: Some(&mut stop_early),
             comm: None,
+            scenario_text: None,
             ..plain(split.path(), false)
         },
     )

@@ -99,6 +99,7 @@ fn hard_scenario_without_interactions_runs() {
         interrupt: None,
         on_progress: None,
         comm: None,
+        scenario_text: None,
     };
     execute(built, 1, options).unwrap();
     let summary: serde_json::Value =

@@ -48,6 +48,7 @@ fn run_into(text: &str, dir: &Path, resume: bool, stop_after: Option<usize>) -> 
             interrupt: Some(&flag),
             on_progress: Some(&mut on_progress),
             comm: None,
+            scenario_text: None,
         },
     )
     .unwrap()
@@ -77,6 +78,7 @@ fn sheared_run_reports_averaged_stress_with_errors() {
             interrupt: None,
             on_progress: None,
             comm: None,
+            scenario_text: None,
         },
     )
     .unwrap();

@@ -36,6 +36,7 @@ fn a_simulation_driven_in_memory_equals_the_file_driven_run() {
         interrupt: None,
         on_progress: None,
         comm: None,
+        scenario_text: None,
     };
     execute(scenario.build().unwrap(), fingerprint(&text), options).unwrap();
     let on_disk =

@@ -242,8 +242,9 @@ impl Simulation {
 
     /// Checks that this simulation (restored from a checkpoint) is a run of the scenario
     /// `built`: the same box and walls (the Lees–Edwards offset moves), the same spheres
-    /// by index (radius, mass, inertia, material, frozen), the same engine with the same
-    /// settings and laws, the same thermo and sampling schedule (the end time may change).
+    /// matched by id (radius, mass, inertia, material, frozen; sinks and sources may have
+    /// removed or added some), the same engine with the same settings and laws, the same
+    /// thermo and sampling schedule (the end time may change).
     /// A checkpoint edited into another run's physics would otherwise continue silently.
     pub(crate) fn check_scenario(&self, built: &Built) -> std::result::Result<(), String> {
         let mut domain = built.domain.clone();
@@ -253,21 +254,7 @@ impl Simulation {
         if domain != *self.domain() {
             return Err("the box, walls or gravity are not the scenario's".into());
         }
-        let (p, q) = (self.particles(), &built.particles);
-        let same = p.radius == q.radius
-            && p.mass == q.mass
-            && p.inertia == q.inertia
-            && p.material == q.material
-            && p.fixed == q.fixed
-            && p.carried == q.carried
-            && p.motions == q.motions;
-        if !same {
-            return Err(
-                "the spheres' radii, masses, materials, frozen flags or motions are not the \
-                 scenario's"
-                    .into(),
-            );
-        }
+        self.same_spheres(built)?;
         let engine = match (&self.engine, &built.engine) {
             (EngineState::Soft(e), EngineSetup::Soft { laws, settings }) => {
                 e.laws() == laws && e.settings() == settings
@@ -289,6 +276,62 @@ impl Simulation {
             return Err(format!(
                 "the thermo and sampling schedule {:?} is not the scenario's {schedule:?}",
                 self.schedule
+            ));
+        }
+        Ok(())
+    }
+
+    /// Checks that this simulation's spheres are those of the scenario `built`, matched by
+    /// id: each sphere the scenario places has its radius, mass, inertia, material,
+    /// frozen flag and carried set, and the motions are the scenario's. Where the scenario
+    /// has sinks, some of its spheres may be gone; where it has sources, spheres with ids
+    /// past the scenario's may be there, free, uncarried and of a source's material.
+    fn same_spheres(&self, built: &Built) -> std::result::Result<(), String> {
+        let (p, q) = (self.particles(), &built.particles);
+        if p.motions != q.motions {
+            return Err("the prescribed motions are not the scenario's".into());
+        }
+        let index: std::collections::HashMap<u64, usize> =
+            q.id.iter().enumerate().map(|(k, &id)| (id, k)).collect();
+        let sources: Vec<u16> = self.flows.sources.iter().map(|s| s.material).collect();
+        let mut found = 0;
+        for i in 0..p.len() {
+            let id = p.id[i];
+            let differs = match index.get(&id) {
+                Some(&k) => {
+                    found += 1;
+                    [
+                        (p.radius[i] != q.radius[k], "radius"),
+                        (p.mass[i] != q.mass[k], "mass"),
+                        (p.inertia[i] != q.inertia[k], "inertia"),
+                        (p.material[i] != q.material[k], "material"),
+                        (p.fixed[i] != q.fixed[k], "frozen flag"),
+                        (p.carried[i] != q.carried[k], "carried set"),
+                    ]
+                    .into_iter()
+                    .find(|d| d.0)
+                    .map(|(_, what)| format!("its {what} is not the scenario's"))
+                }
+                None if id < q.next_id => {
+                    Some("the scenario has no sphere of that id (sources add higher ones)".into())
+                }
+                None => (p.fixed[i] || p.carried[i] != 0 || !sources.contains(&p.material[i]))
+                    .then(|| {
+                        "added after the start, it is not free and of a source's material".into()
+                    }),
+            };
+            if let Some(what) = differs {
+                return Err(format!(
+                    "the spheres (radii, masses, materials, frozen flags) are not the \
+                     scenario's: sphere {id}: {what}"
+                ));
+            }
+        }
+        if found < q.len() && self.flows.sinks.is_empty() {
+            return Err(format!(
+                "{} of the scenario's {} spheres are missing, and it has no sink",
+                q.len() - found,
+                q.len()
             ));
         }
         Ok(())
@@ -460,8 +503,8 @@ impl Simulation {
     /// running state can honour (the keys [`crate::scenario::changes`] lists as
     /// honoured): gravity ([`Engine::set_gravity`]), the thermo grid, the steady-state
     /// stop and the end time. The spheres, their contact histories, the samples and
-    /// thermo rows so far are kept. A scenario that describes another system — sphere
-    /// count, box, periodicity, shear rate, walls, meshes, engine, contact laws or
+    /// thermo rows so far are kept. A scenario that describes another system — other
+    /// spheres (matched by id, as [`Simulation::check_scenario`] does), box, periodicity, shear rate, walls, meshes, engine, contact laws or
     /// operators, time step or skin — is refused with an [`Error::Invalid`] naming the
     /// first difference, and nothing is changed.
     pub fn apply_changes(&mut self, built: &Built) -> Result<()> {
@@ -475,7 +518,7 @@ impl Simulation {
         };
         let (d, n) = (self.domain(), &built.domain);
         let count = (self.particles().len(), built.particles.len());
-        if count.0 != count.1 {
+        if count.0 != count.1 && self.flows.is_empty() {
             return Err(refuse(
                 "particles",
                 count.0.to_string(),
@@ -506,6 +549,17 @@ impl Simulation {
         if d.walls != n.walls || d.meshes.len() != n.meshes.len() {
             let walls = |d: &Domain| format!("{} walls, {} meshes", d.walls.len(), d.meshes.len());
             return Err(refuse("walls", walls(d), walls(n)));
+        }
+        if let Err(message) = self.same_spheres(built) {
+            return Err(Error::Invalid {
+                path: built.source.clone(),
+                invalid: InvalidParameter::new(
+                    "particles",
+                    message,
+                    "the checkpoint's spheres: they cannot change in a continued run (start a \
+                     new run)",
+                ),
+            });
         }
         let same_engine = match (&self.engine, &built.engine) {
             (EngineState::Soft(e), EngineSetup::Soft { laws, settings }) => {

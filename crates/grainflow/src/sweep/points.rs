@@ -128,6 +128,7 @@ impl Study {
                 interrupt,
                 on_progress: None,
                 comm: None,
+                scenario_text: Some(&self.texts[point]),
             },
         )?;
         let summary = report.summary.to_json();

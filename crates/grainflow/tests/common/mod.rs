@@ -172,6 +172,7 @@ pub fn run_into_temp(text: &str) -> tempfile::TempDir {
         interrupt: None,
         on_progress: None,
         comm: None,
+        scenario_text: None,
     };
     grainflow::run::execute(scenario.build().unwrap(), 1, options).unwrap();
     dir
