@@ -1,7 +1,7 @@
 """The inclined chute (examples/engineering/chute.toml): settled pile, runs, analysis.
 
-    python3 examples/engineering/chute_profile.py pile OUT                # the two CSV files
-    python3 examples/engineering/chute_profile.py run THETA OUT [T1 T2]   # one angle
+    python3 examples/engineering/chute_profile.py pile OUT [--height H]                # the two CSV files
+    python3 examples/engineering/chute_profile.py run THETA OUT [T1 T2] [--height H] [--kick U]
     python3 examples/engineering/chute_profile.py analyse OUT...          # table, CSV, figures
 
 `pile` fills a 10 d × 10 d periodic box with 2,900 spheres under vertical gravity (run in
@@ -17,6 +17,13 @@ OUT/profile.csv, and OUT/window.txt keeps T1 and T2. GRAINFLOW names the
 binary (default target/release/grainflow). `analyse` reads the runs (numpy; matplotlib
 for the figures) and writes docs/img/chute.csv and docs/img/chute.{png,svg}
 (docs/chute.md explains every number).
+
+`--height H` (default 20) makes the layer H d deep, N = 100 H grains on the same base:
+`pile` then fills a 3H d tall box with 900 + 100 H spheres and writes
+chute-base-HH.csv and chute-pile-HH.csv (surface speed 2 (H/20)^{3/2}), and `run` uses
+them in a box H + 30 d tall. `--kick U` starts a run's grains on the Bagnold profile of
+surface speed U instead (a copy of the pile, OUT.pile.csv), to start near the angle's own
+flow.
 """
 
 import math
@@ -31,37 +38,55 @@ ROOT = HERE.parents[1]
 SCENARIO = HERE / "chute.toml"
 
 # The cut of the settled packing (pile): base slab [BASE_LO, BASE_LO + BASE_THICKNESS),
-# everything moved down by SHIFT, GRAINS spheres kept above the slab.
-BASE_LO, BASE_THICKNESS, SHIFT, GRAINS = 5.0, 1.2, 4.5, 2000
-KICK = 2.0    # the grains' starting surface speed (√(g d)), a Bagnold profile below it
+# everything moved down by SHIFT, the layer's grains kept above the slab.
+BASE_LO, BASE_THICKNESS, SHIFT = 5.0, 1.2, 4.5
+KICK = 2.0    # the H = 20 grains' starting surface speed (√(g d)), a Bagnold profile below it
 BASE_TOP = BASE_THICKNESS + 0.5   # the base's highest centres once moved: z = 1.7
 # The default times of a run: each angle flows from the pile to FLOW_START, then the
 # profile and the steadiness check are taken over FLOW_START < t ≤ FLOW_END.
 FLOW_START, FLOW_END = 150.0, 350.0
 
 
+class Layer:
+    """A layer of nominal depth H (N d²/(L_x L_y), the paper's H) on the 10 d × 10 d base:
+    its grain count, pile files and box. H = 20 is the shipped example (chute.toml's own
+    files and box)."""
+
+    def __init__(self, height=20):
+        self.height = int(height)
+        self.grains = 100 * self.height
+        suffix = "" if self.height == 20 else f"-H{self.height}"
+        self.base_file = HERE / f"chute-base{suffix}.csv"
+        self.pile_file = HERE / f"chute-pile{suffix}.csv"
+        self.box_top = self.height + 20.0 if self.height == 20 else self.height + 30.0
+        self.kick = KICK * (self.height / 20) ** 1.5
+
+
 def binary():
     return os.environ.get("GRAINFLOW", str(ROOT / "target/release/grainflow"))
 
 
-def fill_scenario():
-    """The fill: the scenario's box made 60 d tall, its contact law, 2,900 spheres dropped
-    at 3 √(gd) from random places under vertical gravity; 25 time units settle them."""
+def fill_scenario(layer):
+    """The fill: the scenario's box made 3H d tall, its contact law, 900 + 100 H spheres
+    (2,900 at H = 20) dropped at 3 √(gd) from random places under vertical gravity; 25 time
+    units × H/20 settle them."""
     text = SCENARIO.read_text()
     head = text[: text.index("[[particles]]")]
-    for pattern, value in ((r"(?m)^time = .*", "time = 25.0"),
+    tall = 3 * layer.height
+    settle = 25.0 * layer.height / 20
+    for pattern, value in ((r"(?m)^time = .*", f"time = {settle}"),
                            (r"(?m)^profile = .*\n", ""),
-                           (r"(?m)^hi = .*", "hi = [10.0, 10.0, 60.0]"),
+                           (r"(?m)^hi = .*", f"hi = [10.0, 10.0, {tall:.1f}]"),
                            (r"(?m)^gravity = .*", "gravity = [0.0, 0.0, -1.0]")):
         head, count = re.subn(pattern, value, head)
         assert count == 1, f"{SCENARIO.name}: no single match for {pattern}"
-    return head + """[[particles]]
+    return head + f"""[[particles]]
 kind = "random"
-count = 2900
-region = { lo = [0.0, 0.0, 0.5], hi = [10.0, 10.0, 59.5] }
+count = {900 + layer.grains}
+region = {{ lo = [0.0, 0.0, 0.5], hi = [10.0, 10.0, {tall - 0.5:.1f}] }}
 diameter = 1.0
 material = "grain"
-velocity = { distribution = "constant", value = [0.0, 0.0, -3.0] }
+velocity = {{ distribution = "constant", value = [0.0, 0.0, -3.0] }}
 """
 
 
@@ -91,9 +116,9 @@ def write_spheres(path, points, kick=None):
             f.write(f"{x:.12g},{y:.12g},{z:.12g},1,{u:.6g}\n")
 
 
-def pile(out):
+def pile(out, layer):
     scenario = HERE / ".chute-fill.toml"
-    scenario.write_text(fill_scenario())
+    scenario.write_text(fill_scenario(layer))
     try:
         subprocess.run([binary(), "run", str(scenario), "-o", out, "--threads", "1",
                         "--quiet"], check=True)
@@ -103,35 +128,57 @@ def pile(out):
     top = BASE_LO + BASE_THICKNESS
     base = [a for a in atoms if BASE_LO <= a[2] < top]
     above = sorted((a for a in atoms if a[2] >= top), key=lambda a: a[2])
-    assert len(above) >= GRAINS, f"only {len(above)} spheres above the base slab"
-    write_spheres(HERE / "chute-base.csv", base)
-    grains = above[:GRAINS]
-    write_spheres(HERE / "chute-pile.csv", grains,
-                  kick=(top - SHIFT, grains[-1][2] - SHIFT, KICK))
-    print(f"base {len(base)} spheres, grains {GRAINS} (top centre "
-          f"{above[GRAINS - 1][2] - SHIFT:.2f})")
+    assert len(above) >= layer.grains, f"only {len(above)} spheres above the base slab"
+    write_spheres(layer.base_file, base)
+    grains = above[:layer.grains]
+    write_spheres(layer.pile_file, grains,
+                  kick=(top - SHIFT, grains[-1][2] - SHIFT, layer.kick))
+    print(f"base {len(base)} spheres, grains {layer.grains} (top centre "
+          f"{above[layer.grains - 1][2] - SHIFT:.2f})")
 
 
-def tilted(theta, time):
-    """The scenario with gravity at THETA degrees about y and the end time TIME."""
+def tilted(theta, time, layer, pile_file):
+    """The scenario with gravity at THETA degrees about y, the end time TIME, the layer's
+    box (profile bins of d/2) and base, and the grains from `pile_file`."""
     t = math.radians(float(theta))
     text = SCENARIO.read_text()
+    bins = int(round(2 * layer.box_top))
     for pattern, value in ((r"(?m)^gravity = .*",
                             f"gravity = [{math.sin(t):.15g}, 0.0, {-math.cos(t):.15g}]"),
-                           (r"(?m)^time = .*", f"time = {time}")):
+                           (r"(?m)^time = .*", f"time = {time}"),
+                           (r"(?m)^hi = .*", f"hi = [10.0, 10.0, {layer.box_top:.1f}]"),
+                           (r"bins = 80,", f"bins = {bins},"),
+                           (r'(?m)^file = "chute-base.csv"', f'file = "{layer.base_file}"'),
+                           (r'(?m)^file = "chute-pile.csv"', f'file = "{pile_file}"')):
         text, count = re.subn(pattern, value, text)
         assert count == 1, f"{SCENARIO.name}: no single match for {pattern}"
     return text
 
 
-def run(theta, out, start=FLOW_START, end=FLOW_END):
+def kicked_pile(layer, kick, out):
+    """The layer's pile with its velocities scaled to the surface speed `kick`, beside OUT
+    (OUT.pile.csv: a run's folder holds only its own outputs)."""
+    path = Path(out).resolve().with_name(Path(out).name + ".pile.csv")
+    lines = layer.pile_file.read_text().splitlines()
+    with open(path, "w") as f:
+        f.write(lines[0] + "\n")
+        for line in lines[1:]:
+            *head, vx = line.split(",")
+            f.write(",".join(head + [f"{float(vx) * kick / layer.kick:.6g}"]) + "\n")
+    return path
+
+
+def run(theta, out, start=FLOW_START, end=FLOW_END, layer=None, kick=None):
     """One angle: the flow to `start`, then its continuation to `end`, whose profile is the
     averaging window; OUT/window.txt keeps the window for `analyse`."""
-    scenario = HERE / f".chute-{theta}.toml"
+    layer = layer or Layer()
+    scenario = HERE / f".chute-{theta}-H{layer.height}.toml"
+    Path(out).mkdir(parents=True, exist_ok=True)
     Path(out, "window.txt").unlink(missing_ok=True)
+    pile_file = layer.pile_file if kick is None else kicked_pile(layer, float(kick), out)
     try:
         for time, extra in ((start, []), (end, ["--resume"])):
-            scenario.write_text(tilted(theta, time))
+            scenario.write_text(tilted(theta, time, layer, pile_file))
             subprocess.run([binary(), "run", str(scenario), "-o", out, "--threads", "1",
                             "--quiet"] + extra, check=True)
     finally:
@@ -152,6 +199,16 @@ def angle(out):
     text = (Path(out) / "scenario.toml").read_text()
     g = [float(v) for v in re.search(r"(?m)^gravity = \[(.*)\]", text).group(1).split(",")]
     return math.degrees(math.atan2(g[0], -g[2]))
+
+
+def grains(out):
+    """The number of moving grains of a run: its summary's spheres less the base's (the
+    first `file` of its kept scenario copy, relative to this folder unless absolute)."""
+    import json
+    summary = json.loads((Path(out) / "summary.json").read_text())
+    text = (Path(out) / "scenario.toml").read_text()
+    base = HERE / re.search(r'(?m)^file = "(.*)"', text).group(1)
+    return summary["particles"] - (len(base.read_text().splitlines()) - 1)
 
 
 def bagnold(z, u, z_surface):
@@ -268,12 +325,12 @@ def analyse(outs):
                                      - 0.5 * prof["solid_fraction"]) * width
         p_ax.plot(weight, z, "-", lw=0.8, color=colour)
         thermo = read_csv(Path(out) / "thermo.csv")
-        ke_ax.plot(thermo["time"], thermo["kinetic_energy"] / GRAINS, "-", lw=0.8,
+        ke_ax.plot(thermo["time"], thermo["kinetic_energy"] / grains(out), "-", lw=0.8,
                    color=colour, label=label)
         ke_ax.axvline(r["window_from"], ls=":", color=colour)
     for k, out in enumerate(partial):
         thermo = read_csv(Path(out) / "thermo.csv")
-        ke_ax.plot(thermo["time"], thermo["kinetic_energy"] / GRAINS, "--", lw=0.8,
+        ke_ax.plot(thermo["time"], thermo["kinetic_energy"] / grains(out), "--", lw=0.8,
                    color=f"C{len(outs) + k}", label=f"θ = {angle(out):.0f}° (no window)")
     phi_ax.set_xlabel("solid fraction φ (bins of d/2)")
     phi_ax.set_ylabel("height z (d); base centres 0.5 … 1.7")
@@ -310,10 +367,17 @@ def analyse(outs):
 
 if __name__ == "__main__":
     command, args = (sys.argv[1], sys.argv[2:]) if len(sys.argv) > 1 else ("", [])
+    options = {}
+    for name in ("--height", "--kick"):
+        if name in args:
+            k = args.index(name)
+            options[name] = args[k + 1]
+            del args[k:k + 2]
+    layer = Layer(options.get("--height", 20))
     if command == "pile" and len(args) == 1:
-        pile(args[0])
+        pile(args[0], layer)
     elif command == "run" and len(args) in (2, 4):
-        run(*args)
+        run(*args, layer=layer, kick=options.get("--kick"))
     elif command == "analyse" and args:
         analyse(args)
     else:
