@@ -82,9 +82,9 @@ def orifice_diameter(stl):
 
 def pack(data, csv):
     """The spheres of a final.data (`Atoms # sphere`: id type diameter density x y z ...),
-    those the fill pressed into the silo's wall moved in along the radius to touch it:
-    a scenario's particle file may overlap its spheres (`allow_overlaps`) but not its
-    walls. Prints how many moved and the largest move."""
+    those the fill pressed into the silo's wall moved in along the radius to touch it, so
+    that the discharge starts free of wall overlaps (its `allow_overlaps` is for the
+    spheres' contacts with each other). Prints how many moved and the largest move."""
     lines = Path(data).read_text().splitlines()
     start = next(i for i, l in enumerate(lines) if l.startswith("Atoms")) + 2
     rows, moved, largest = ["x,y,z,diameter"], 0, 0.0

@@ -684,3 +684,46 @@ restitution = 0.9
     run(dir.path(), hard);
     assert_units_complete(&dir.path().join("out"));
 }
+
+/// A sphere resting on the floor presses into it (overlap m g / k): its `final.data` reads
+/// back with `allow_overlaps`, not without; a centre past the wall is refused either way.
+#[test]
+fn a_state_pressed_into_a_wall_reads_back_with_allow_overlaps_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let resting = r#"
+[[particles]]
+kind = "list"
+material = "grain"
+spheres = [ { pos = [3.0, 3.0, 0.5], diameter = 1.0 } ]
+"#;
+    let state = run(dir.path(), &gas(resting));
+    let z = state.simulation.engine().particles().pos[0].z;
+    assert!(z < 0.5 - 1e-6, "the sphere presses into the floor: z = {z}");
+    let back = |extra: &str| {
+        gas(&format!(
+            "[[particles]]\nkind = \"lammps_data\"\nfile = \"out/final.data\"\ntypes = [\"grain\"]\n{extra}"
+        ))
+    };
+    let refused = build_in(dir.path(), "back.toml", &back("")).unwrap_err();
+    assert!(
+        refused.to_string().contains("crosses the wall"),
+        "{refused}"
+    );
+    let p = build_in(dir.path(), "back.toml", &back("allow_overlaps = true"))
+        .unwrap()
+        .particles;
+    assert_eq!(p.pos[0].z, z);
+    // A centre on the floor is no soft run's state.
+    let data = std::fs::read_to_string(dir.path().join("out").join(FINAL_DATA_FILE)).unwrap();
+    let z_text = format!("{z}");
+    assert!(data.contains(&z_text), "the data file holds z = {z_text}");
+    let below = data.replace(&z_text, "0.0");
+    std::fs::write(dir.path().join("out").join(FINAL_DATA_FILE), below).unwrap();
+    let refused = build_in(dir.path(), "back.toml", &back("allow_overlaps = true")).unwrap_err();
+    assert!(
+        refused
+            .to_string()
+            .contains("its centre lies on or past the wall"),
+        "{refused}"
+    );
+}

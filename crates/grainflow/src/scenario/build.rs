@@ -339,7 +339,7 @@ impl Set<'_> {
         t: &mut Target,
     ) -> Result<(), InvalidParameter> {
         for x in lattice.points() {
-            validate::inside_walls(&format!("{}.region", self.key), t.domain, x, r)?;
+            validate::inside_walls(&format!("{}.region", self.key), t.domain, x, r, false)?;
             if t.grid.overlaps(t.domain, x, r) {
                 return Err(overlap(&self.key, x));
             }
@@ -433,7 +433,8 @@ impl Set<'_> {
             let mut x = s.pos;
             let mut v = s.vel;
             domain.wrap(&mut x, &mut v);
-            validate::inside_walls("", domain, x, s.radius)
+            // A file's spheres that may overlap each other may press into a wall too.
+            validate::inside_walls("", domain, x, s.radius, !self.refuse_overlaps)
                 .map_err(|e| fail(e.value, e.allowed))?;
             if self.refuse_overlaps && t.grid.overlaps(domain, x, s.radius) {
                 let e = overlap("", s.pos);

@@ -172,20 +172,33 @@ pub fn region(
     Ok(r)
 }
 
-/// Refuses a sphere that crosses a wall; `key` names the sphere or its set.
+/// Refuses a sphere that crosses a wall; `key` names the sphere or its set. With
+/// `pressed` a sphere may overlap a wall as long as its centre lies on the spheres' side
+/// (a soft run's state, whose spheres press into the walls they rest on).
 pub fn inside_walls(
     key: &str,
     domain: &Domain,
     x: DVec3,
     radius: f64,
+    pressed: bool,
 ) -> Result<(), InvalidParameter> {
+    let least = if pressed {
+        0.0
+    } else {
+        radius * (1.0 - REGION_TOLERANCE)
+    };
     for wall in &domain.walls {
-        if wall.gap(x) < radius * (1.0 - REGION_TOLERANCE) {
+        if wall.gap(x) < least || (pressed && wall.gap(x) <= 0.0) {
+            let (what, rule) = if pressed {
+                ("its centre lies on or past", "the centres")
+            } else {
+                ("crosses", "spheres")
+            };
             return Err(InvalidParameter::new(
                 key,
                 format!("sphere at {} of diameter {}", vector(x), 2.0 * radius),
                 format!(
-                    "crosses the wall at {wall}; spheres must lie inside the box, on the \
+                    "{what} the wall at {wall}; {rule} must lie inside the box, on the \
                      spheres' side of every wall"
                 ),
             ));
