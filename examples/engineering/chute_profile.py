@@ -3,6 +3,7 @@
     python3 examples/engineering/chute_profile.py pile OUT [--height H]                # the two CSV files
     python3 examples/engineering/chute_profile.py run THETA OUT [T1 T2] [--height H] [--kick U]
     python3 examples/engineering/chute_profile.py analyse OUT...          # table, CSV, figures
+    python3 examples/engineering/chute_profile.py lammps THETA OUT [T1 T2] [--height H]
 
 `pile` fills a 10 d × 10 d periodic box with 2,900 spheres under vertical gravity (run in
 OUT), then cuts the settled packing: the spheres centred in the slab 5 ≤ z < 6.2 become
@@ -17,6 +18,11 @@ OUT/profile.csv, and OUT/window.txt keeps T1 and T2. GRAINFLOW names the
 binary (default target/release/grainflow). `analyse` reads the runs (numpy; matplotlib
 for the figures) and writes docs/img/chute.csv and docs/img/chute.{png,svg}
 (docs/chute.md explains every number).
+
+`lammps` runs the same pile and law in LAMMPS (`lmp`, its granular chute benchmark's
+`gran/hooke/history` with the tangential dashpot off, the base frozen with `fix freeze`),
+to T1 and on to T2 with a profile every 0.5 time units, and prints its Bagnold fit beside
+the grainflow run's: the engines side by side on one model (docs/chute.md).
 
 `--height H` (default 20) makes the layer H d deep, N = 100 H grains on the same base:
 `pile` then fills a 3H d tall box with 900 + 100 H spheres and writes
@@ -184,6 +190,110 @@ def run(theta, out, start=FLOW_START, end=FLOW_END, layer=None, kick=None):
     finally:
         scenario.unlink()
     Path(out, "window.txt").write_text(f"{start} {end}\n")
+
+
+LAMMPS_DECK = """# Silbert's chute (model L3) on grainflow's pile: written by chute_profile.py lammps
+units           lj
+atom_style      sphere
+boundary        p p f
+newton          off
+comm_modify     vel yes
+read_data       chute.data
+group           grains type 1
+group           base type 2
+pair_style      gran/hooke/history 200000.0 NULL 50.0 NULL 0.5 0
+pair_coeff      * *
+neighbor        0.2 bin
+neigh_modify    delay 0 every 1 check yes exclude type 2 2
+timestep        2.5e-4
+fix             move grains nve/sphere
+fix             freeze base freeze
+fix             walls grains wall/gran hooke/history 200000.0 NULL 50.0 NULL 0.5 0 zplane 0.0 {top}
+fix             gravity grains gravity 1.0 vector {gx} 0.0 {gz}
+compute         ke grains ke
+thermo_style    custom step time c_ke
+thermo_modify   norm no
+thermo          2000
+run             {steps1}
+compute         slabs all chunk/atom bin/1d z 0.0 0.5 units box
+fix             profile all ave/chunk 100 20 2000 slabs vx density/number file profile.txt
+run             {steps2}
+"""
+
+
+def lammps(theta, out, start=FLOW_START, end=FLOW_END, layer=None):
+    """The same pile, law and angle in LAMMPS: to `start`, then on to `end` with a slab
+    profile (d/2) every 0.5 time units; prints the Bagnold fit of the window's mean
+    velocity profile and the bulk solid fraction, and writes them to OUT/lammps.txt."""
+    import numpy as np
+    layer = layer or Layer()
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    base = np.loadtxt(layer.base_file, delimiter=",", skiprows=1, ndmin=2)
+    pile = np.loadtxt(layer.pile_file, delimiter=",", skiprows=1, ndmin=2)
+    atoms = [(1, row) for row in pile] + [(2, row) for row in base]
+    with open(out / "chute.data", "w") as f:
+        f.write(f"grainflow chute pile, H = {layer.height}\n\n{len(atoms)} atoms\n2 atom types\n\n"
+                f"0 10 xlo xhi\n0 10 ylo yhi\n0 {layer.box_top} zlo zhi\n\nAtoms # sphere\n\n")
+        for k, (kind, r) in enumerate(atoms, 1):
+            f.write(f"{k} {kind} {r[3]} {6 / math.pi:.15g} {r[0]:.12g} {r[1]:.12g} {r[2]:.12g}\n")
+        f.write("\nVelocities\n\n")
+        for k, (kind, r) in enumerate(atoms, 1):
+            vx = r[4] if kind == 1 else 0.0
+            f.write(f"{k} {vx:.8g} 0 0 0 0 0\n")
+    t = math.radians(float(theta))
+    dt = 2.5e-4
+    steps1 = int(round(float(start) / dt))
+    steps2 = int(round((float(end) - float(start)) / dt))
+    (out / "in.chute").write_text(LAMMPS_DECK.format(
+        top=layer.box_top, gx=f"{math.sin(t):.15g}", gz=f"{-math.cos(t):.15g}",
+        steps1=steps1, steps2=steps2))
+    with open(out / "log.txt", "w") as log:
+        subprocess.run(["lmp", "-in", "in.chute", "-log", "none"], cwd=out, check=True,
+                       stdout=log)
+    z, n, vx = read_ave_chunk(out / "profile.txt")
+    phi = n * math.pi / 6
+    width = z[1] - z[0]
+    grains = z > BASE_TOP
+    content = float(np.sum(phi[grains]) * width)
+    phi_b = float(np.median(phi[grains & (phi > 0.3)]))
+    for _ in range(5):
+        z_s = BASE_TOP + content / phi_b
+        mid = (z > BASE_TOP + 0.25 * (z_s - BASE_TOP)) & (z < BASE_TOP + 0.75 * (z_s - BASE_TOP))
+        phi_b = float(np.mean(phi[mid]))
+    fit = grains & (z < z_s - 2.0)
+    a, z0, rms = bagnold(z[fit], vx[fit], z_s)
+    h = z_s - z0
+    a_bag = 3 * a / (2 * math.sqrt(6 / math.pi * phi_b * math.sin(t)))
+    text = (f"theta={float(theta):g} window={start}-{end} phi_bulk={phi_b:.4f} surface={z_s:.2f} "
+            f"base_level={z0:.2f} height={h:.2f} bagnold_a={a:.5f} u_surface={a * h**1.5:.3f} "
+            f"fit_rms_over_u_surface={rms / (a * h**1.5):.4f} a_bag={a_bag:.4f}\n")
+    (out / "lammps.txt").write_text(text)
+    print(text, end="")
+
+
+def read_ave_chunk(path):
+    """The time mean of a LAMMPS `fix ave/chunk` file of bin/1d chunks with the values
+    density/number and vx, over every frame in it, weighting vx by the count: (z, n, vx)."""
+    import numpy as np
+    frames, rows = [], []
+    for line in Path(path).read_text().splitlines():
+        if line.startswith("#"):
+            continue
+        f = line.split()
+        if len(f) == 3:          # a frame's header: timestep, chunks, total count
+            if rows:
+                frames.append(np.array(rows))
+            rows = []
+        else:                    # chunk, coordinate, count, vx, density/number
+            rows.append([float(v) for v in f[1:5]])
+    frames.append(np.array(rows))
+    stack = np.array(frames)
+    z = stack[0, :, 0]
+    count = stack[:, :, 1].sum(axis=0)
+    vx = np.where(count > 0, (stack[:, :, 1] * stack[:, :, 2]).sum(axis=0) / np.maximum(count, 1e-300), 0.0)
+    n = stack[:, :, 3].mean(axis=0)
+    return z, n, vx
 
 
 def read_csv(path):
@@ -378,6 +488,8 @@ if __name__ == "__main__":
         pile(args[0], layer)
     elif command == "run" and len(args) in (2, 4):
         run(*args, layer=layer, kick=options.get("--kick"))
+    elif command == "lammps" and len(args) in (2, 4):
+        lammps(*args, layer=layer)
     elif command == "analyse" and args:
         analyse(args)
     else:
