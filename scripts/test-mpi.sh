@@ -4,17 +4,21 @@
 # `mpi` feature and runs them under mpirun. Same physics: the dense sheared gas on 2 and 4 ranks (and a given
 # grid) must give the serial engine's state bit for bit (the example exits 1 otherwise).
 # Bad configurations: one error line on rank 0 and a non-zero exit of every rank, no hang.
+# Another MPI than the default (docs/mpi.md): MPICC names its compiler wrapper for the
+# build, MPIRUN its launcher, and CARGO_TARGET_DIR keeps its build apart, e.g.
+#   MPICC=mpicc.mpich MPIRUN=mpirun.mpich CARGO_TARGET_DIR=target/mpich scripts/test-mpi.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
+target="${CARGO_TARGET_DIR:-target}"
 cargo build --quiet -p grainflow --features mpi --release --example mpi_ranks
-bin=target/release/examples/mpi_ranks
+bin=$target/release/examples/mpi_ranks
 if [ "$(id -u)" -eq 0 ]; then
     export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 fi
 # One thread per rank: the ranks share the machine's cores.
 export RAYON_NUM_THREADS=1
-mpirun=(mpirun)
-if mpirun --version 2>&1 | grep -q "Open MPI"; then
+mpirun=("${MPIRUN:-mpirun}")
+if "${mpirun[0]}" --version 2>&1 | grep -q "Open MPI"; then
     mpirun+=(--oversubscribe)   # MPICH oversubscribes without being asked
 fi
 work="$(mktemp -d)"
@@ -33,7 +37,7 @@ done
 # written on 2 ranks continues on 4 to the same state.
 cargo build --quiet -p grainflow-cli --features mpi --release
 cargo build --quiet -p grainflow-cli
-gf=target/release/grainflow
+gf=$target/release/grainflow
 echo "== grainflow run: 1 process, 2 ranks, 2 then 4 ranks"
 "$gf" run "$shear" -o "$work/serial" --quiet --threads 1
 timeout 300 "${mpirun[@]}" -np 2 "$gf" run "$shear" -o "$work/two" --quiet
@@ -47,7 +51,7 @@ echo "final.data of 2 ranks, and of 2 then 4 ranks, equal to the serial run's"
 
 echo "== refused: a build without MPI under mpirun"
 set +e
-timeout 60 "${mpirun[@]}" -np 2 target/debug/grainflow run "$shear" -o "$work/nompi" >"$work/out" 2>"$work/err"
+timeout 60 "${mpirun[@]}" -np 2 "$target/debug/grainflow" run "$shear" -o "$work/nompi" >"$work/out" 2>"$work/err"
 status=$?
 set -e
 if [ "$status" -eq 0 ] || [ "$(grep -c 'built without MPI' "$work/err")" -ne 1 ]; then
