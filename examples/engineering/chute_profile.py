@@ -1,8 +1,8 @@
 """The inclined chute (examples/engineering/chute.toml): settled pile, runs, analysis.
 
     python3 examples/engineering/chute_profile.py pile OUT [--height H]                # the two CSV files
-    python3 examples/engineering/chute_profile.py run THETA OUT [T1 T2] [--height H] [--kick U]
-    python3 examples/engineering/chute_profile.py analyse OUT...          # table, CSV, figures
+    python3 examples/engineering/chute_profile.py run THETA OUT [T1 T2] [--height H] [--kick U] [--continue]
+    python3 examples/engineering/chute_profile.py analyse OUT... [--name NAME]   # table, CSV, figures
     python3 examples/engineering/chute_profile.py lammps THETA OUT [T1 T2] [--height H]
 
 `pile` fills a 10 d × 10 d periodic box with 2,900 spheres under vertical gravity (run in
@@ -16,7 +16,7 @@ t = T1 (default 150: the start of the flow) and continues it with `--resume` to 
 (default 350): the profile of the continued part (the averaging window T1 < t ≤ T2) is
 OUT/profile.csv, and OUT/window.txt keeps T1 and T2. GRAINFLOW names the
 binary (default target/release/grainflow). `analyse` reads the runs (numpy; matplotlib
-for the figures) and writes docs/img/chute.csv and docs/img/chute.{png,svg}
+for the figures) and writes docs/img/NAME.csv and docs/img/NAME.{png,svg} (NAME: chute)
 (docs/chute.md explains every number).
 
 `lammps` runs the same pile and law in LAMMPS (`lmp`, its granular chute benchmark's
@@ -29,7 +29,7 @@ the grainflow run's: the engines side by side on one model (docs/chute.md).
 chute-base-HH.csv and chute-pile-HH.csv (surface speed 2 (H/20)^{3/2}), and `run` uses
 them in a box H + 30 d tall. `--kick U` starts a run's grains on the Bagnold profile of
 surface speed U instead (a copy of the pile, OUT.pile.csv), to start near the angle's own
-flow.
+flow. `--continue` continues the run in OUT, checkpointed at T1, to T2: a later window.
 """
 
 import math
@@ -174,16 +174,18 @@ def kicked_pile(layer, kick, out):
     return path
 
 
-def run(theta, out, start=FLOW_START, end=FLOW_END, layer=None, kick=None):
+def run(theta, out, start=FLOW_START, end=FLOW_END, layer=None, kick=None, again=False):
     """One angle: the flow to `start`, then its continuation to `end`, whose profile is the
-    averaging window; OUT/window.txt keeps the window for `analyse`."""
+    averaging window; OUT/window.txt keeps the window for `analyse`. With `again` the run
+    in OUT (checkpointed at `start`) is only continued to `end`: a later window."""
     layer = layer or Layer()
     scenario = HERE / f".chute-{theta}-H{layer.height}.toml"
     Path(out).mkdir(parents=True, exist_ok=True)
     Path(out, "window.txt").unlink(missing_ok=True)
     pile_file = layer.pile_file if kick is None else kicked_pile(layer, float(kick), out)
+    segments = [(end, ["--resume"])] if again else [(start, []), (end, ["--resume"])]
     try:
-        for time, extra in ((start, []), (end, ["--resume"])):
+        for time, extra in segments:
             scenario.write_text(tilted(theta, time, layer, pile_file))
             subprocess.run([binary(), "run", str(scenario), "-o", out, "--threads", "1",
                             "--quiet"] + extra, check=True)
@@ -311,7 +313,7 @@ def angle(out):
     return math.degrees(math.atan2(g[0], -g[2]))
 
 
-def grains(out):
+def grain_count(out):
     """The number of moving grains of a run: its summary's spheres less the base's (the
     first `file` of its kept scenario copy, relative to this folder unless absolute)."""
     import json
@@ -356,7 +358,7 @@ def measure(out):
         z_s = BASE_TOP + content / phi_b
         mid = (z > BASE_TOP + 0.25 * (z_s - BASE_TOP)) & (z < BASE_TOP + 0.75 * (z_s - BASE_TOP))
         phi_b = float(np.mean(phi[mid]))
-    row = {"theta": theta, "phi_bulk": phi_b,
+    row = {"theta": theta, "nominal_height": grain_count(out) / 100, "phi_bulk": phi_b,
            "phi_bulk_error": float(np.mean(prof["solid_fraction_error"][mid])),
            "phi_bulk_spread": float(np.std(phi[mid], ddof=1)), "surface": z_s}
     # The Bagnold fit over the flowing layer less its top 2 d (the dilute surface).
@@ -400,7 +402,7 @@ def measure(out):
     return row, prof
 
 
-def analyse(outs):
+def analyse(outs, name="chute"):
     import numpy as np
     import matplotlib
     matplotlib.use("Agg")
@@ -413,7 +415,7 @@ def analyse(outs):
     measured = [measure(o) for o in outs]
     rows = [m[0] for m in measured]
     img = ROOT / "docs/img"
-    write_table(img / "chute.csv", rows)
+    write_table(img / f"{name}.csv", rows)
     for r in rows:
         print(" ".join(f"{k}={v:.4g}" for k, v in r.items()))
     fig, axes = plt.subplots(2, 3, figsize=(15, 9))
@@ -435,12 +437,12 @@ def analyse(outs):
                                      - 0.5 * prof["solid_fraction"]) * width
         p_ax.plot(weight, z, "-", lw=0.8, color=colour)
         thermo = read_csv(Path(out) / "thermo.csv")
-        ke_ax.plot(thermo["time"], thermo["kinetic_energy"] / grains(out), "-", lw=0.8,
+        ke_ax.plot(thermo["time"], thermo["kinetic_energy"] / grain_count(out), "-", lw=0.8,
                    color=colour, label=label)
         ke_ax.axvline(r["window_from"], ls=":", color=colour)
     for k, out in enumerate(partial):
         thermo = read_csv(Path(out) / "thermo.csv")
-        ke_ax.plot(thermo["time"], thermo["kinetic_energy"] / grains(out), "--", lw=0.8,
+        ke_ax.plot(thermo["time"], thermo["kinetic_energy"] / grain_count(out), "--", lw=0.8,
                    color=f"C{len(outs) + k}", label=f"θ = {angle(out):.0f}° (no window)")
     phi_ax.set_xlabel("solid fraction φ (bins of d/2)")
     phi_ax.set_ylabel("height z (d); base centres 0.5 … 1.7")
@@ -472,25 +474,28 @@ def analyse(outs):
         ax.legend(fontsize=8)
     fig.tight_layout()
     for ext in ("png", "svg"):
-        fig.savefig(img / f"chute.{ext}", dpi=100)
+        fig.savefig(img / f"{name}.{ext}", dpi=100)
 
 
 if __name__ == "__main__":
     command, args = (sys.argv[1], sys.argv[2:]) if len(sys.argv) > 1 else ("", [])
     options = {}
-    for name in ("--height", "--kick"):
+    for name in ("--height", "--kick", "--name"):
         if name in args:
             k = args.index(name)
             options[name] = args[k + 1]
             del args[k:k + 2]
+    again = "--continue" in args
+    if again:
+        args.remove("--continue")
     layer = Layer(options.get("--height", 20))
     if command == "pile" and len(args) == 1:
         pile(args[0], layer)
     elif command == "run" and len(args) in (2, 4):
-        run(*args, layer=layer, kick=options.get("--kick"))
+        run(*args, layer=layer, kick=options.get("--kick"), again=again)
     elif command == "lammps" and len(args) in (2, 4):
         lammps(*args, layer=layer)
     elif command == "analyse" and args:
-        analyse(args)
+        analyse(args, options.get("--name", "chute"))
     else:
         sys.exit(__doc__)
