@@ -254,16 +254,8 @@ def lammps(theta, out, start=FLOW_START, end=FLOW_END, layer=None):
         subprocess.run(["lmp", "-in", "in.chute", "-log", "none"], cwd=out, check=True,
                        stdout=log)
     z, n, vx = read_ave_chunk(out / "profile.txt")
-    phi = n * math.pi / 6
-    width = z[1] - z[0]
-    grains = z > BASE_TOP
-    content = float(np.sum(phi[grains]) * width)
-    phi_b = float(np.median(phi[grains & (phi > 0.3)]))
-    for _ in range(5):
-        z_s = BASE_TOP + content / phi_b
-        mid = (z > BASE_TOP + 0.25 * (z_s - BASE_TOP)) & (z < BASE_TOP + 0.75 * (z_s - BASE_TOP))
-        phi_b = float(np.mean(phi[mid]))
-    fit = grains & (z < z_s - 2.0)
+    phi_b, z_s, _ = free_surface(z, n * math.pi / 6)
+    fit = (z > BASE_TOP) & (z < z_s - 2.0)
     a, z0, rms = bagnold(z[fit], vx[fit], z_s)
     h = z_s - z0
     a_bag = 3 * a / (2 * math.sqrt(6 / math.pi * phi_b * math.sin(t)))
@@ -323,6 +315,23 @@ def grain_count(out):
     return summary["particles"] - (len(base.read_text().splitlines()) - 1)
 
 
+def free_surface(z, phi):
+    """The bulk solid fraction φ_b, the free surface z_s and the bulk slabs of a solid
+    fraction profile over slab centres z: z_s = z_b + ∫φ dz / φ_b (z_b = BASE_TOP, the
+    base's highest centres) is the top of a step profile of the same content, iterated
+    with φ_b the mean over the middle half of the layer (the `mid` mask)."""
+    import numpy as np
+    width = z[1] - z[0]
+    grains = z > BASE_TOP
+    content = float(np.sum(phi[grains]) * width)
+    phi_b = float(np.median(phi[grains & (phi > 0.3)]))
+    for _ in range(5):
+        z_s = BASE_TOP + content / phi_b
+        mid = (z > BASE_TOP + 0.25 * (z_s - BASE_TOP)) & (z < BASE_TOP + 0.75 * (z_s - BASE_TOP))
+        phi_b = float(np.mean(phi[mid]))
+    return phi_b, z_s, mid
+
+
 def bagnold(z, u, z_surface):
     """The least-squares Bagnold profile u = A (h^{3/2} − (h − (z − z0))^{3/2}) above z0
     and u = 0 below, h = z_surface − z0, over the given points: A and the level z0 where
@@ -349,15 +358,7 @@ def measure(out):
     thermo = read_csv(Path(out) / "thermo.csv")
     z, phi, u = prof["position"], prof["solid_fraction"], prof["u_x"]
     width = z[1] - z[0]
-    # The free surface: the top of the solid fraction's integral, z_s = z_b + ∫φ dz / φ_b,
-    # iterated from the mid-layer mean φ_b (a step profile of the same content).
-    grains = z > BASE_TOP
-    content = float(np.sum(phi[grains]) * width)
-    phi_b = float(np.median(phi[grains & (phi > 0.3)]))
-    for _ in range(5):
-        z_s = BASE_TOP + content / phi_b
-        mid = (z > BASE_TOP + 0.25 * (z_s - BASE_TOP)) & (z < BASE_TOP + 0.75 * (z_s - BASE_TOP))
-        phi_b = float(np.mean(phi[mid]))
+    phi_b, z_s, mid = free_surface(z, phi)
     row = {"theta": theta, "nominal_height": grain_count(out) / 100, "phi_bulk": phi_b,
            "phi_bulk_error": float(np.mean(prof["solid_fraction_error"][mid])),
            "phi_bulk_spread": float(np.std(phi[mid], ddof=1)), "surface": z_s}
