@@ -319,14 +319,21 @@ fn wall_clock_checkpoints_survive_kill_9_and_resume_bit_exactly() {
     assert_eq!(a["steps"], b["steps"]);
 }
 
-#[test]
-fn resume_accepts_comment_output_and_end_time_changes_and_lists_physical_ones() {
+/// A temporary folder with the head-on example as `a.toml`, run to its end into `r`; the
+/// folder and the scenario's text.
+fn head_on_run_in_r() -> (tempfile::TempDir, String) {
     let dir = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string(example("head-on.toml")).unwrap();
     std::fs::write(dir.path().join("a.toml"), &text).unwrap();
     assert!(grainflow(&["run", "a.toml", "-o", "r", "-q"], dir.path())
         .status
         .success());
+    (dir, text)
+}
+
+#[test]
+fn resume_accepts_comment_output_and_end_time_changes_and_lists_physical_ones() {
+    let (dir, text) = head_on_run_in_r();
     let longer = text
         .replace("time = 4e-3 ", "time = 6e-3 ")
         .replace("snapshot_every = 1000", "snapshot_every = 2000")
@@ -541,12 +548,7 @@ fn a_run_whose_sources_and_sinks_change_the_sphere_count_resumes_through_the_cli
 
 #[test]
 fn a_resume_refused_at_the_checkpoint_keeps_the_runs_scenario_copy() {
-    let dir = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string(example("head-on.toml")).unwrap();
-    std::fs::write(dir.path().join("a.toml"), &text).unwrap();
-    assert!(grainflow(&["run", "a.toml", "-o", "r", "-q"], dir.path())
-        .status
-        .success());
+    let (dir, text) = head_on_run_in_r();
     // A damaged checkpoint: resume_check cannot read its fingerprint, the load refuses it.
     let checkpoint = dir.path().join("r/checkpoint.bin");
     let bytes = std::fs::read(&checkpoint).unwrap();
