@@ -3,6 +3,7 @@
     python3 examples/engineering/annular_shear.py rings              # the three CSV files
     python3 examples/engineering/annular_shear.py run OMEGA TIME OUT # one rate (needs grainflow)
     python3 examples/engineering/annular_shear.py analyse OUT...     # table, CSV and figure
+    python3 examples/engineering/annular_shear.py compare OUT --layers N --reference CSV
 
 `rings` writes the spheres of the scenario (pure Python): the rough floor and the rough lid,
 each one layer of touching spheres on concentric rings, and the grains, five layers of rings
@@ -11,6 +12,12 @@ time TIME and runs `grainflow run` on it (GRAINFLOW names the binary, default
 target/release/grainflow). `analyse` reads the LAMMPS dumps of the runs (numpy,
 matplotlib) and writes docs/img/annular-shear.csv and docs/img/annular-shear.{png,svg}
 (docs/annular-shear.md explains every number).
+
+`--layers N` (rings, run, compare; default 5) makes the gap taller: N layers of grains
+1.2 d apart, the lid 1.15 d above the last (annular-grains-LN.csv, annular-lid-LN.csv, the
+box's top 0.5 d above the lid). `compare` measures one such run and sets its mid-height
+slab against simple shear at the slab's solid fraction (the reference sweep's
+results.csv, docs/img/annular-reference.csv), writing docs/img/annular-shear-LN.csv.
 """
 
 import math
@@ -32,6 +39,25 @@ Z_FLOOR, Z_LID = 0.5, 7.5
 ROUGH_RINGS = [4.55, 5.551, 6.552, 7.553]    # (nearly) touching rings of the floor and the lid
 GRAIN_RINGS = ROUGH_RINGS                      # the grains, 1.05 d apart round each ring
 GRAIN_LAYERS = [1.55, 2.75, 3.95, 5.15, 6.35]
+SUFFIX = ""              # of the grains' and the lid's files: "" for the five-layer cell
+
+
+def configure(layers):
+    """The cell with `layers` layers of grains (5: the example as committed): the layers,
+    the lid, the mid-height slab and the profile's layers, and the files' suffix."""
+    global GRAIN_LAYERS, Z_LID, MID_Z, PROFILE_BINS, SUFFIX, STEADY_STRAIN
+    layers = int(layers)
+    if layers == 5:
+        return
+    GRAIN_LAYERS = [1.55 + 1.2 * k for k in range(layers)]
+    Z_LID = GRAIN_LAYERS[-1] + 1.15
+    centre = 0.5 * (Z_FLOOR + Z_LID)
+    MID_Z = (centre - 1.0, centre + 1.0)
+    PROFILE_BINS = [(1.0 + k, 2.0 + k) for k in range(int(Z_LID - Z_FLOOR) - 1)]
+    SUFFIX = f"-L{layers}"
+    # Momentum crosses the gap G in a time ∝ G²: the nominal strain ω r t / G to a steady
+    # state grows as G.
+    STEADY_STRAIN *= (Z_LID - Z_FLOOR) / 7.0
 
 
 def ring_points(radii, z, spacing, twist=0.0):
@@ -56,10 +82,11 @@ def write_csv(path, points, speed=0.0):
 
 def rings():
     write_csv(HERE / "annular-floor.csv", ring_points(ROUGH_RINGS, Z_FLOOR, 1.0))
-    write_csv(HERE / "annular-lid.csv", ring_points(ROUGH_RINGS, Z_LID, 1.0, twist=0.05))
+    write_csv(HERE / f"annular-lid{SUFFIX}.csv",
+              ring_points(ROUGH_RINGS, Z_LID, 1.0, twist=0.05))
     grains = [p for i, z in enumerate(GRAIN_LAYERS)
               for p in ring_points(GRAIN_RINGS, z, 1.05, twist=0.3 * i)]
-    write_csv(HERE / "annular-grains.csv", grains, speed=0.5)
+    write_csv(HERE / f"annular-grains{SUFFIX}.csv", grains, speed=0.5)
 
 
 def run(omega, time, out):
@@ -69,7 +96,11 @@ def run(omega, time, out):
                             f"angular_velocity = [0.0, 0.0, {omega}]"),
                            (r"(?m)^time = [0-9.]+", f"time = {time}"),
                            (r"(?m)^snapshot_interval = [0-9.]+",
-                            f"snapshot_interval = {0.5 / float(omega):.6g}")):
+                            f"snapshot_interval = {0.5 / float(omega):.6g}"),
+                           (r"(?m)^hi = \[8\.5, 8\.5, 8\.0\]",
+                            f"hi = [8.5, 8.5, {Z_LID + 0.5:.6g}]"),
+                           (r'file = "annular-grains.csv"', f'file = "annular-grains{SUFFIX}.csv"'),
+                           (r'file = "annular-lid.csv"', f'file = "annular-lid{SUFFIX}.csv"')):
         text, count = re.subn(pattern, value, text)
         assert count == 1, f"{SCENARIO.name}: no single match for {pattern}"
     scenario = HERE / f".annular-shear-{omega}.toml"
@@ -354,6 +385,26 @@ def label_axes(ax, x, y, title):
     ax.legend(fontsize=7)
 
 
+def compare(out, reference):
+    """One run's mid-height slab against simple shear at the slab's solid fraction: the
+    reference interpolated log-linearly in ν between its two nearest points; printed and
+    written, with the ratios, to docs/img/annular-shear{SUFFIX}.csv."""
+    import numpy as np
+    row, _ = measure(out)
+    ref = read_reference(reference)
+    nu = np.array(ref["nu"])
+    k = int(np.clip(np.searchsorted(nu, row["phi"]), 1, len(nu) - 1))
+    w = (row["phi"] - nu[k - 1]) / (nu[k] - nu[k - 1])
+    for name, key in (("shear", "shear_star"), ("normal", "normal_star"),
+                      ("temperature", "temperature_star")):
+        y = np.array(ref[name])
+        simple = float(np.exp((1 - w) * np.log(y[k - 1]) + w * np.log(y[k])))
+        row[f"simple_shear_{name}"] = simple
+        row[f"{key}_over_simple_shear"] = row[key] / simple
+    write_table(ROOT / "docs/img" / f"annular-shear{SUFFIX}.csv", [row])
+    print(" ".join(f"{k}={v:.4g}" for k, v in row.items()))
+
+
 def read_reference(path):
     """The simple-shear study's results.csv: ν and the two stresses with errors."""
     import csv
@@ -370,15 +421,21 @@ def read_reference(path):
 
 
 if __name__ == "__main__":
-    command = sys.argv[1] if len(sys.argv) > 1 else ""
+    args = sys.argv[1:]
+    if "--layers" in args:
+        k = args.index("--layers")
+        configure(args[k + 1])
+        del args[k:k + 2]
+    reference = args.pop(args.index("--reference") + 1) if "--reference" in args else None
+    args = [a for a in args if a != "--reference"]
+    command, args = (args[0], args[1:]) if args else ("", [])
     if command == "rings":
         rings()
-    elif command == "run" and len(sys.argv) == 5:
-        run(*sys.argv[2:])
-    elif command == "analyse" and len(sys.argv) > 2:
-        args = sys.argv[2:]
-        reference = args.pop(args.index("--reference") + 1) if "--reference" in args else None
-        args = [a for a in args if a != "--reference"]
+    elif command == "run" and len(args) == 3:
+        run(*args)
+    elif command == "analyse" and args:
         analyse(args, reference)
+    elif command == "compare" and len(args) == 1 and reference:
+        compare(args[0], reference)
     else:
         sys.exit(__doc__)
