@@ -290,8 +290,12 @@ def test_ctrl_c_stops_a_run_cleanly(tmp_path):
     script = tmp_path / "interrupt.py"
     script.write_text(
         """
+import signal
 import grainflow
 from conftest import SOFT
+# Python leaves SIGINT ignored when it starts with it ignored (a background job of a
+# script, nohup): this test is of grainflow's handling, so give Ctrl-C its usual meaning.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 sim = grainflow.Simulation.from_toml(SOFT.replace("steps = 400 ", "steps = 100000000 "))
 print("running", flush=True)
 try:
