@@ -549,7 +549,8 @@ fn a_run_whose_sources_and_sinks_change_the_sphere_count_resumes_through_the_cli
 #[test]
 fn a_resume_refused_at_the_checkpoint_keeps_the_runs_scenario_copy() {
     let (dir, text) = head_on_run_in_r();
-    // A damaged checkpoint: resume_check cannot read its fingerprint, the load refuses it.
+    // A damaged checkpoint: its header (and so its fingerprint) is intact, so the resume
+    // check lets it through and the load refuses it.
     let checkpoint = dir.path().join("r/checkpoint.bin");
     let bytes = std::fs::read(&checkpoint).unwrap();
     std::fs::write(&checkpoint, &bytes[..bytes.len() / 2]).unwrap();

@@ -337,7 +337,14 @@ impl Cells {
     /// Cell coordinate of position `x` along `axis`, clamped into the grid.
     #[inline]
     fn coordinate(&self, x: f64, axis: usize) -> u32 {
-        let k = ((x - self.lo[axis]) / self.size[axis]).floor();
+        self.coordinate_from_lo(x - self.lo[axis], axis)
+    }
+
+    /// Cell coordinate at distance `from_lo` above the grid's lower face along `axis`,
+    /// clamped into the grid.
+    #[inline]
+    fn coordinate_from_lo(&self, from_lo: f64, axis: usize) -> u32 {
+        let k = (from_lo / self.size[axis]).floor();
         k.clamp(0.0, (self.n[axis] - 1) as f64) as u32
     }
 
@@ -346,8 +353,7 @@ impl Cells {
     pub fn locate(&self, x: DVec3, t: f64) -> [u32; 3] {
         let column = if self.sheared {
             let (lx, s) = (self.period_x(), self.flow_position(x, t));
-            let k = ((s - self.lo.x).rem_euclid(lx) / self.size.x).floor();
-            k.clamp(0.0, (self.n[0] - 1) as f64) as u32
+            self.coordinate_from_lo((s - self.lo.x).rem_euclid(lx), 0)
         } else {
             self.coordinate(x.x, 0)
         };

@@ -185,8 +185,9 @@ impl<C: Comm> DecomposedEngine<C> {
     /// Sets the gravitational acceleration from now on, as [`Engine::set_gravity`] does
     /// for a serial engine (collective: the ghosts are refreshed).
     pub fn set_gravity(&mut self, gravity: glam::DVec3) {
-        // The soft engine takes any gravity.
-        let _ = self.engine.set_gravity(gravity);
+        self.engine
+            .set_gravity(gravity)
+            .expect("the soft engine takes any gravity");
         self.engine.widen_listing_range(self.ghost_width);
         self.refresh_ghosts();
     }

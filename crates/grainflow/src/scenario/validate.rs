@@ -182,18 +182,19 @@ pub fn inside_walls(
     radius: f64,
     pressed: bool,
 ) -> Result<(), InvalidParameter> {
-    let least = if pressed {
-        0.0
+    let (what, rule) = if pressed {
+        ("its centre lies on or past", "the centres")
     } else {
-        radius * (1.0 - REGION_TOLERANCE)
+        ("crosses", "spheres")
     };
     for wall in &domain.walls {
-        if wall.gap(x) < least || (pressed && wall.gap(x) <= 0.0) {
-            let (what, rule) = if pressed {
-                ("its centre lies on or past", "the centres")
-            } else {
-                ("crosses", "spheres")
-            };
+        let gap = wall.gap(x);
+        let refused = if pressed {
+            gap <= 0.0
+        } else {
+            gap < radius * (1.0 - REGION_TOLERANCE)
+        };
+        if refused {
             return Err(InvalidParameter::new(
                 key,
                 format!("sphere at {} of diameter {}", vector(x), 2.0 * radius),

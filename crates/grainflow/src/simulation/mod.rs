@@ -504,9 +504,10 @@ impl Simulation {
     /// honoured): gravity ([`Engine::set_gravity`]), the thermo grid, the steady-state
     /// stop and the end time. The spheres, their contact histories, the samples and
     /// thermo rows so far are kept. A scenario that describes another system — other
-    /// spheres (matched by id, as [`Simulation::check_scenario`] does), box, periodicity, shear rate, walls, meshes, engine, contact laws or
-    /// operators, time step or skin — is refused with an [`Error::Invalid`] naming the
-    /// first difference, and nothing is changed.
+    /// spheres (matched by id, as [`Simulation::check_scenario`] does), box, periodicity,
+    /// shear rate, walls, meshes, engine, contact laws or operators, time step or skin — is
+    /// refused with an [`Error::Invalid`] naming the first difference, and nothing is
+    /// changed.
     pub fn apply_changes(&mut self, built: &Built) -> Result<()> {
         let refuse = |key: &str, old: String, new: String| Error::Invalid {
             path: built.source.clone(),
