@@ -71,17 +71,29 @@ fn resume_check(
     if written == fingerprint {
         return Ok(false);
     }
+    // The copy is read as if it stood where the scenario does, so that the files both
+    // name are the same files.
     let copy = out.join(SCENARIO_COPY_FILE);
     let old = std::fs::read_to_string(&copy)
         .ok()
-        .and_then(|text| Scenario::parse(&text, &copy).ok());
-    let changed = old.map(|old| compare(&old, scenario)).unwrap_or_default();
-    if changed.is_empty() {
+        .and_then(|text| Scenario::parse(&text, &scenario.path).ok());
+    let Some(old) = old else {
         return Err(format!(
             "{}: the checkpoint was written by a scenario with other physics (no readable {} \
              to list the changes)",
             checkpoint.display(),
             SCENARIO_COPY_FILE
+        ));
+    };
+    let changed = compare(&old, scenario);
+    if changed.is_empty() {
+        return Err(format!(
+            "{}: the checkpoint was written by a scenario with other physics; its keys are \
+             those of {}, so a file it reads (a particle set's or a mesh wall's `file`) \
+             has other contents now than when the run began: restore the file, or start a \
+             new run",
+            checkpoint.display(),
+            copy.display()
         ));
     }
     let list = |c: &[&Change]| c.iter().map(|c| format!("\n  {c}")).collect::<String>();

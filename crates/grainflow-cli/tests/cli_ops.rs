@@ -431,6 +431,51 @@ fn resume_accepts_comment_output_and_end_time_changes_and_lists_physical_ones() 
     assert!(again.status.success(), "{}", stderr(&again));
 }
 
+/// The head-on scenario with its two spheres read from `spheres.csv`.
+fn head_on_from_csv(dir: &Path) -> String {
+    let text = std::fs::read_to_string(example("head-on.toml")).unwrap();
+    let start = text.find("[[particles]]").unwrap();
+    let csv_set = "[[particles]]\nkind = \"csv\"\nfile = \"spheres.csv\"\nmaterial = \"glass\"\n";
+    std::fs::write(
+        dir.join("spheres.csv"),
+        "x,y,z,vx,vy,vz,diameter\n0.003,0.005,0.005,0.5,0,0,2e-3\n0.007,0.005,0.005,-0.5,0,0,2e-3\n",
+    )
+    .unwrap();
+    format!("{}{csv_set}", &text[..start])
+}
+
+#[test]
+fn a_resume_after_the_particle_file_was_edited_is_refused_and_names_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = head_on_from_csv(dir.path()).replace("time = 4e-3 ", "time = 1e-3 ");
+    std::fs::write(dir.path().join("a.toml"), &text).unwrap();
+    let run = grainflow(&["run", "a.toml", "-o", "r", "-q"], dir.path());
+    assert!(run.status.success(), "{}", stderr(&run));
+    // The same file: the run continues to a later end.
+    let longer = text.replace("time = 1e-3 ", "time = 2e-3 ");
+    std::fs::write(dir.path().join("a.toml"), &longer).unwrap();
+    let resumed = grainflow(&["run", "a.toml", "-o", "r", "--resume", "-q"], dir.path());
+    assert!(resumed.status.success(), "{}", stderr(&resumed));
+    // From another directory, the scenario named by another relative path: the same run.
+    let sub = grainflow(&["run", "../a.toml", "-o", "../r", "--resume", "-q"], &{
+        let sub = dir.path().join("sub");
+        std::fs::create_dir(&sub).unwrap();
+        sub
+    });
+    assert!(sub.status.success(), "{}", stderr(&sub));
+    // One sphere's speed edited in the file, the scenario's text untouched: refused.
+    let csv = dir.path().join("spheres.csv");
+    let edited = std::fs::read_to_string(&csv)
+        .unwrap()
+        .replace("0.5,0,0", "0.6,0,0");
+    std::fs::write(&csv, edited).unwrap();
+    let longer = longer.replace("time = 2e-3 ", "time = 3e-3 ");
+    std::fs::write(dir.path().join("a.toml"), &longer).unwrap();
+    let refused = grainflow(&["run", "a.toml", "-o", "r", "--resume", "-q"], dir.path());
+    assert_says(&refused, 2, "has other contents now");
+    assert_says(&refused, 2, "scenario.toml");
+}
+
 #[test]
 fn starters_run_as_written_and_help_completions_and_file_hints_exist() {
     let dir = tempfile::tempdir().unwrap();

@@ -37,13 +37,13 @@ pub const FORMAT_VERSION: u32 = 12;
 
 const HEADER_LEN: usize = MAGIC.len() + 4 + 8 + 8 + 8;
 
-/// A stable 64-bit hash of the scenario text (FNV-1a 64).
+/// A stable 64-bit hash of a text or a file's bytes (FNV-1a 64).
 ///
 /// Stable across Rust versions, platforms and runs, unlike `std`'s `DefaultHasher`, whose
 /// algorithm may change, so a checkpoint written today still matches its scenario after an
 /// upgrade.
-pub fn fingerprint(text: &str) -> u64 {
-    fnv1a(text.as_bytes())
+pub fn fingerprint(data: impl AsRef<[u8]>) -> u64 {
+    fnv1a(data.as_ref())
 }
 
 const FNV_OFFSET_BASIS: u64 = 0xcbf2_9ce4_8422_2325;

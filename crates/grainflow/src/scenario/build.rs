@@ -468,7 +468,7 @@ pub fn build(spec: &ScenarioSpec, base: &Path) -> Result<Built, InvalidParameter
         EngineKind::Hard => None,
     };
     let mut domain = validate::domain(&spec.domain, &materials)?;
-    walls::add(&spec.walls, &materials, &mut domain, spec.run.engine)?;
+    walls::add(&spec.walls, base, &materials, &mut domain, spec.run.engine)?;
     if spec.particles.is_empty() {
         return Err(InvalidParameter::new(
             "particles",

@@ -6,7 +6,10 @@
 //! `run.steps`: a continued run may go further) and the file outputs (`output.snapshot_*`,
 //! `output.checkpoint_*`, `output.formats`, `output.profile`). Its hash,
 //! [`physics_fingerprint`], is what a checkpoint carries, so a scenario that differs from
-//! the checkpointed one in those only continues bit for bit.
+//! the checkpointed one in those only continues bit for bit. The files a scenario reads
+//! (a particle set's or a mesh wall's `file`) are part of its physics by their contents:
+//! [`physics`] gives each such entry a `file_contents` key, the fingerprint of the file's
+//! bytes, so an edited particle file counts as a change like an edited key.
 //!
 //! The other keys are compared one by one ([`compare`]). A few can be honoured by a run
 //! that continues under the edited scenario (`grainflow run --resume --allow-changes`,
@@ -19,6 +22,7 @@
 use super::Scenario;
 use crate::io::checkpoint::fingerprint;
 use serde_json::Value;
+use std::path::Path;
 
 /// Keys of `[output]` that only say which files are written and when.
 const OUTPUT_ONLY: &[&str] = &[
@@ -39,9 +43,27 @@ const HONOURED: &[&str] = &[
     "run.until_steady",
 ];
 
-/// The physical part of `scenario`, as canonical JSON.
+/// The physical part of `scenario`, as canonical JSON, with the contents of the files it
+/// reads (see the module's text).
 pub fn physics(scenario: &Scenario) -> Value {
     let mut v = serde_json::to_value(&scenario.spec).expect("a scenario is plain data");
+    let base = scenario.path.parent().unwrap_or(Path::new(""));
+    for table in ["particles", "walls"] {
+        let entries = v.get_mut(table).and_then(Value::as_array_mut);
+        for entry in entries
+            .into_iter()
+            .flatten()
+            .filter_map(Value::as_object_mut)
+        {
+            if let Some(file) = entry.get("file").and_then(Value::as_str) {
+                let contents = std::fs::read(base.join(file)).map_or_else(
+                    |_| "unreadable".to_string(),
+                    |bytes| format!("{:016x}", fingerprint(bytes)),
+                );
+                entry.insert("file_contents".into(), contents.into());
+            }
+        }
+    }
     if let Some(run) = v.get_mut("run").and_then(Value::as_object_mut) {
         run.remove("time");
         run.remove("steps");

@@ -103,8 +103,7 @@ impl Scenario {
     /// [`Error::Parse`] with the line, column and key path, e.g.
     /// "line 12, column 54, in `interactions[0].tangential`: unknown field `frction`, …".
     pub fn parse(text: &str, path: &Path) -> Result<Scenario> {
-        let mut spec: ScenarioSpec = toml_file::parse(text, path)?;
-        walls::resolve_files(&mut spec.walls, path);
+        let spec: ScenarioSpec = toml_file::parse(text, path)?;
         Ok(Scenario {
             path: path.to_path_buf(),
             spec,

@@ -14,21 +14,14 @@ use std::path::Path;
 /// Walls may reach this fraction of the box's edge outside it (round-off in the file).
 const BOX_TOLERANCE: f64 = 1e-9;
 
-/// Makes every mesh `file` of `walls` relative to the directory of the scenario file at
-/// `scenario` (an absolute path stays as it is).
-pub(crate) fn resolve_files(walls: &mut [WallSpec], scenario: &Path) {
-    let dir = scenario.parent().unwrap_or(Path::new(""));
-    for file in walls.iter_mut().filter_map(|w| w.file.as_mut()) {
-        *file = dir.join(&*file);
-    }
-}
-
 /// Builds every `[[walls]]` entry, appends it to `domain.walls` (a mesh to
 /// `domain.meshes`) and reports its loads under its name (`Domain::reported_walls`, whose
 /// loads list the walls and then the meshes). The event-driven engine takes only planes
-/// whose geometry and surface velocity are fixed in time.
+/// whose geometry and surface velocity are fixed in time. Mesh files are read relative to
+/// `base`, the scenario file's directory (an absolute path stays as it is).
 pub fn add(
     specs: &[WallSpec],
+    base: &Path,
     materials: &[Material],
     domain: &mut Domain,
     engine: EngineKind,
@@ -49,7 +42,7 @@ pub fn add(
             None => format!("wall{i}"),
         };
         if spec.kind == WallKind::Mesh {
-            let mesh = build_mesh(&key, spec, materials, domain)?;
+            let mesh = build_mesh(&key, spec, base, materials, domain)?;
             if engine == EngineKind::Hard {
                 return Err(refused_by_hard_engine(&key, spec.kind));
             }
@@ -134,6 +127,7 @@ fn only_own_keys(key: &str, spec: &WallSpec) -> Result<(), InvalidParameter> {
 fn build_mesh(
     key: &str,
     spec: &WallSpec,
+    base: &Path,
     materials: &[Material],
     domain: &Domain,
 ) -> Result<Mesh, InvalidParameter> {
@@ -145,7 +139,7 @@ fn build_mesh(
     })?;
     let scale = check_range(&sub("scale"), spec.scale.unwrap_or(1.0), Range::Positive)?;
     let translate = finite(&sub("translate"), spec.translate.unwrap_or(DVec3::ZERO))?;
-    let facets = stl::read(file).map_err(|e| {
+    let facets = stl::read(&base.join(file)).map_err(|e| {
         InvalidParameter::new(
             sub("file"),
             format!("\"{}\"", file.display()),
