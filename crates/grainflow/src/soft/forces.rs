@@ -122,39 +122,36 @@ fn pair_forces_with<const FROZEN: bool>(
     dt: f64,
     contacts: &mut PairContacts,
 ) {
-    contacts
-        .blocks_mut()
-        .enumerate()
-        .for_each(|(block, mut contacts)| {
-            // Per task, so that the box periods stay in registers through the loop.
-            let images = domain.images();
-            let base = block * BLOCK;
-            let end = (base + BLOCK).min(list.len());
-            let pairs = list.first[base..end].iter().zip(&list.second[base..end]);
-            for (pair, (&a, &b)) in pairs.enumerate() {
-                let (a, b) = (a as usize, b as usize);
-                match pair_kinematics::<FROZEN>(p, &images, a, b, dt) {
-                    None => contacts.apart(pair),
-                    Some((kin, la, lb)) => {
-                        let law = laws.get(p.material[a], p.material[b]);
-                        let contact = contacts.touching(pair);
-                        let f = law.force(&kin, &mut contact.history);
-                        let total = f.total(kin.normal);
-                        let c = kin.normal.cross(total);
-                        let slot = &mut contact.slot;
-                        *slot = ContactSlot {
-                            force: total,
-                            torque_a: -la * c,
-                            torque_b: -lb * c,
-                        };
-                        if let Some(couple) = f.torque {
-                            slot.torque_a -= couple;
-                            slot.torque_b += couple;
-                        }
+    contacts.for_each_block(|block, mut contacts| {
+        // Per task, so that the box periods stay in registers through the loop.
+        let images = domain.images();
+        let base = block * BLOCK;
+        let end = (base + BLOCK).min(list.len());
+        let pairs = list.first[base..end].iter().zip(&list.second[base..end]);
+        for (pair, (&a, &b)) in pairs.enumerate() {
+            let (a, b) = (a as usize, b as usize);
+            match pair_kinematics::<FROZEN>(p, &images, a, b, dt) {
+                None => contacts.apart(pair),
+                Some((kin, la, lb)) => {
+                    let law = laws.get(p.material[a], p.material[b]);
+                    let contact = contacts.touching(pair);
+                    let f = law.force(&kin, &mut contact.history);
+                    let total = f.total(kin.normal);
+                    let c = kin.normal.cross(total);
+                    let slot = &mut contact.slot;
+                    *slot = ContactSlot {
+                        force: total,
+                        torque_a: -la * c,
+                        torque_b: -lb * c,
+                    };
+                    if let Some(couple) = f.torque {
+                        slot.torque_a -= couple;
+                        slot.torque_b += couple;
                     }
                 }
             }
-        });
+        }
+    });
 }
 
 /// Kinematics of sphere `a` against wall `w` at time `t` (the wall is partner b: infinite

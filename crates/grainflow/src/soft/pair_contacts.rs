@@ -5,10 +5,15 @@
 //! touching one): a listed pair that does not touch costs only its entry in
 //! [`PairContacts::index`]. The listed pairs are cut into blocks of [`BLOCK`] in list
 //! order, and each block keeps its touching pairs in a table of its own, which only the
-//! task running that block's pairs edits: a pair that comes into contact is appended, one
-//! that separates is swapped out for the table's last entry. The tables' order therefore
-//! depends on the history of the run, never on the thread count, and nothing reads it:
-//! every sum and every report goes through the pairs in list order.
+//! task running that block's pairs edits. The pair pass visits a block's pairs in list
+//! order and writes the block's table anew as it goes ([`BlockContacts`]): a touching
+//! pair's contact is copied from the last table (or made, for a pair coming into contact)
+//! to the end of the new one, a separating pair is left out. Every table is therefore in
+//! list order at all times, so that the passes over the contacts (the pair pass, the force
+//! gather) read them front to back: with the contacts out of order, a state far larger
+//! than the caches (10⁶ spheres and more) spent half of each step waiting for memory. The
+//! new table is written into a buffer of the task, which then changes places with the
+//! block's table: one spare table per task, not per block.
 //!
 //! A checkpoint keeps the (pair, history, force) of each touching pair in list order (the
 //! torques are not kept: the next step recomputes every touching pair before reading
@@ -45,50 +50,80 @@ pub(crate) struct TouchingPair {
 pub(crate) struct PairContacts {
     /// For each listed pair, the place of its contact in its block's table, or [`APART`].
     index: Vec<u32>,
-    /// The touching pairs of each block of [`BLOCK`] listed pairs.
+    /// The touching pairs of each block of [`BLOCK`] listed pairs, in list order.
     blocks: Vec<Vec<TouchingPair>>,
     /// The contacts of a decoded checkpoint by list number, not yet placed (see
     /// [`PairContacts::place_restored`]); [`PairContacts::iter`] reads them meanwhile.
     restored: Vec<(usize, TouchingPair)>,
 }
 
-/// One block's share of [`PairContacts`], for the task that runs its pairs.
+/// One block's share of [`PairContacts`] for one pass of the task that runs its pairs.
+/// The pass must say of every pair of the block, in list order, whether it touches
+/// ([`BlockContacts::touching`]) or not ([`BlockContacts::apart`]); the block's table is
+/// written anew in that order.
 pub(crate) struct BlockContacts<'a> {
     /// The block's entries of [`PairContacts::index`].
     index: &'a mut [u32],
-    /// The block's table.
+    /// The block's table, written by this pass.
     table: &'a mut Vec<TouchingPair>,
+    /// The block's table as the last pass left it.
+    last: &'a [TouchingPair],
+    /// The pair the pass must visit next.
+    next: usize,
 }
 
-impl BlockContacts<'_> {
-    /// The contact of the block's pair `pair`, made (with an empty history) if the pair was
-    /// apart.
-    #[inline]
-    pub(crate) fn touching(&mut self, pair: usize) -> &mut TouchingPair {
-        let mut at = self.index[pair];
-        if at == APART {
-            at = self.table.len() as u32;
-            self.index[pair] = at;
-            self.table.push(TouchingPair {
-                pair: pair as u32,
-                ..Default::default()
-            });
+impl<'a> BlockContacts<'a> {
+    /// The pass over a block whose contacts are `table`, with the task's buffer `spare`.
+    fn new(
+        index: &'a mut [u32],
+        table: &'a mut Vec<TouchingPair>,
+        spare: &'a mut Vec<TouchingPair>,
+    ) -> Self {
+        std::mem::swap(table, spare);
+        table.clear();
+        BlockContacts {
+            index,
+            table,
+            last: spare,
+            next: 0,
         }
-        &mut self.table[at as usize]
     }
 
-    /// Forgets the contact of the block's pair `pair`, if it had one.
+    /// Moves the pass on to `pair`, which must be the next one.
+    #[inline]
+    fn visit(&mut self, pair: usize) {
+        debug_assert_eq!(
+            pair, self.next,
+            "a block's pairs are visited in order, once"
+        );
+        self.next = pair + 1;
+    }
+
+    /// The contact of the block's pair `pair`, carried from the last pass or made (with an
+    /// empty history) if the pair was apart.
+    #[inline]
+    pub(crate) fn touching(&mut self, pair: usize) -> &mut TouchingPair {
+        self.visit(pair);
+        let at = self.index[pair];
+        let contact = if at == APART {
+            TouchingPair {
+                pair: pair as u32,
+                ..Default::default()
+            }
+        } else {
+            self.last[at as usize]
+        };
+        self.index[pair] = self.table.len() as u32;
+        self.table.push(contact);
+        self.table.last_mut().expect("just pushed")
+    }
+
+    /// Leaves the block's pair `pair` without a contact (it forgets its history, if it had
+    /// one).
     #[inline]
     pub(crate) fn apart(&mut self, pair: usize) {
-        let at = self.index[pair];
-        if at == APART {
-            return;
-        }
+        self.visit(pair);
         self.index[pair] = APART;
-        self.table.swap_remove(at as usize);
-        if let Some(moved) = self.table.get(at as usize) {
-            self.index[moved.pair as usize] = at;
-        }
     }
 }
 
@@ -189,12 +224,16 @@ impl PairContacts {
         self.blocks.iter().map(Vec::len).sum::<usize>() + self.restored.len()
     }
 
-    /// Each block's share, in block order, for the pair pass.
-    pub(crate) fn blocks_mut(&mut self) -> impl IndexedParallelIterator<Item = BlockContacts<'_>> {
+    /// Runs `pass(block, contacts)` on each block's share, the blocks as tasks of the
+    /// thread pool: the pair pass.
+    pub(crate) fn for_each_block(&mut self, pass: impl Fn(usize, BlockContacts) + Sync + Send) {
         self.index
             .par_chunks_mut(BLOCK)
             .zip(self.blocks.par_iter_mut())
-            .map(|(index, table)| BlockContacts { index, table })
+            .enumerate()
+            .for_each_init(Vec::new, |spare, (block, (index, table))| {
+                pass(block, BlockContacts::new(index, table, spare))
+            });
     }
 
     /// Sets the history of every touching pair to its history in `before` (empty for a
@@ -280,33 +319,46 @@ mod tests {
         postcard::from_bytes(&postcard::to_stdvec(&fields).unwrap()).unwrap()
     }
 
+    /// One pass over every block of `contacts`: the pairs in `touching` touch, with the
+    /// history `marked(k + mark)` where they came into contact in this pass.
+    fn pass(contacts: &mut PairContacts, touching: &[usize], mark: usize) {
+        let pairs = contacts.index.len();
+        contacts.for_each_block(|b, mut block| {
+            for pair in 0..BLOCK.min(pairs - b * BLOCK) {
+                let k = b * BLOCK + pair;
+                if touching.contains(&k) {
+                    let c = block.touching(pair);
+                    if c.history == ContactHistory::default() {
+                        c.history = marked((k + mark) as f64);
+                    }
+                } else {
+                    block.apart(pair);
+                }
+            }
+        });
+    }
+
     #[test]
-    fn contacts_made_and_dropped_in_any_order_stay_with_their_pairs() {
+    fn contacts_made_and_dropped_stay_with_their_pairs_in_list_order() {
         let pairs = BLOCK + 10;
         let mut contacts = PairContacts::apart(pairs);
-        let touching = [3, 7, 9, 12, BLOCK + 2];
-        contacts
-            .blocks_mut()
-            .enumerate()
-            .for_each(|(b, mut block)| {
-                for &k in touching.iter().filter(|&&k| k / BLOCK == b) {
-                    block.touching(k % BLOCK).history = marked(k as f64);
-                }
-                // The first of the block's contacts separates: the last one is moved into its
-                // place, and separating twice changes nothing.
-                if b == 0 {
-                    block.apart(3);
-                    block.apart(3);
-                }
-            });
+        pass(&mut contacts, &[3, 7, 9, 12, BLOCK + 2], 0);
+        // The first of block 0's contacts separates and another pair comes into contact
+        // before the others: each keeps its own history, the tables stay in list order.
+        pass(&mut contacts, &[5, 7, 9, 12, BLOCK + 2], 100);
+        let tables_in_order = contacts
+            .blocks
+            .iter()
+            .all(|t| t.windows(2).all(|w| w[0].pair < w[1].pair));
+        assert!(tables_in_order);
         let left: Vec<(usize, ContactHistory)> =
             contacts.iter().map(|(k, c)| (k, c.history)).collect();
-        let want: Vec<(usize, ContactHistory)> = [7, 9, 12, BLOCK + 2]
+        let want: Vec<(usize, ContactHistory)> = [5, 7, 9, 12, BLOCK + 2]
             .iter()
-            .map(|&k| (k, marked(k as f64)))
+            .map(|&k| (k, marked((k + if k == 5 { 100 } else { 0 }) as f64)))
             .collect();
         assert_eq!(left, want);
-        assert_eq!(contacts.count(), 4);
+        assert_eq!(contacts.count(), 5);
         assert!(contacts.get(3).is_none() && contacts.history(3) == ContactHistory::default());
         let back: PairContacts =
             postcard::from_bytes(&postcard::to_stdvec(&contacts).unwrap()).unwrap();
