@@ -122,7 +122,7 @@ fn pair_forces_with<const FROZEN: bool>(
     dt: f64,
     contacts: &mut PairContacts,
 ) {
-    contacts.for_each_block(|block, mut contacts| {
+    contacts.for_each_block(|block, contacts| {
         // Per task, so that the box periods stay in registers through the loop.
         let images = domain.images();
         let base = block * BLOCK;

@@ -6,14 +6,14 @@
 //! [`PairContacts::index`]. The listed pairs are cut into blocks of [`BLOCK`] in list
 //! order, and each block keeps its touching pairs in a table of its own, which only the
 //! task running that block's pairs edits. The pair pass visits a block's pairs in list
-//! order and writes the block's table anew as it goes ([`BlockContacts`]): a touching
-//! pair's contact is copied from the last table (or made, for a pair coming into contact)
-//! to the end of the new one, a separating pair is left out. Every table is therefore in
+//! order ([`BlockContacts`]): a pair coming into contact is inserted at its place, a
+//! separating pair is taken out, and the others keep their order. Every table is therefore in
 //! list order at all times, so that the passes over the contacts (the pair pass, the force
 //! gather) read them front to back: with the contacts out of order, a state far larger
 //! than the caches (10⁶ spheres and more) spent half of each step waiting for memory. The
-//! new table is written into a buffer of the task, which then changes places with the
-//! block's table: one spare table per task, not per block.
+//! contacts that go on are updated where they stand, and only a block whose contacts
+//! changed is copied, run by run, into a buffer of the task, which then changes places
+//! with the block's table: one spare table per task, not per block.
 //!
 //! A checkpoint keeps the (pair, history, force) of each touching pair in list order (the
 //! torques are not kept: the next step recomputes every touching pair before reading
@@ -59,15 +59,23 @@ pub(crate) struct PairContacts {
 
 /// One block's share of [`PairContacts`] for one pass of the task that runs its pairs.
 /// The pass must say of every pair of the block, in list order, whether it touches
-/// ([`BlockContacts::touching`]) or not ([`BlockContacts::apart`]); the block's table is
-/// written anew in that order.
+/// ([`BlockContacts::touching`]) or not ([`BlockContacts::apart`]). A contact that goes on is updated where it stands; the
+/// first contact made or lost in the block starts a new table in the task's buffer, into
+/// which the runs of contacts between such changes are copied whole, so the table stays in
+/// list order without copying a block whose contacts did not change.
 pub(crate) struct BlockContacts<'a> {
     /// The block's entries of [`PairContacts::index`].
     index: &'a mut [u32],
-    /// The block's table, written by this pass.
+    /// The block's table as the last pass left it; contacts that go on are updated in it.
     table: &'a mut Vec<TouchingPair>,
-    /// The block's table as the last pass left it.
-    last: &'a [TouchingPair],
+    /// The new table once a contact was made or lost (the task's buffer, empty before).
+    new: &'a mut Vec<TouchingPair>,
+    /// Whether a contact was made or lost: the new table is `new`.
+    changed: bool,
+    /// The first entry of `table` not yet passed.
+    cursor: usize,
+    /// The first entry of `table` not yet copied into `new`.
+    copied: usize,
     /// The pair the pass must visit next.
     next: usize,
 }
@@ -79,12 +87,14 @@ impl<'a> BlockContacts<'a> {
         table: &'a mut Vec<TouchingPair>,
         spare: &'a mut Vec<TouchingPair>,
     ) -> Self {
-        std::mem::swap(table, spare);
-        table.clear();
+        spare.clear();
         BlockContacts {
             index,
             table,
-            last: spare,
+            new: spare,
+            changed: false,
+            cursor: 0,
+            copied: 0,
             next: 0,
         }
     }
@@ -99,23 +109,36 @@ impl<'a> BlockContacts<'a> {
         self.next = pair + 1;
     }
 
+    /// Copies the contacts passed since the last change into the new table.
+    #[inline]
+    fn copy_run(&mut self) {
+        self.changed = true;
+        self.new
+            .extend_from_slice(&self.table[self.copied..self.cursor]);
+    }
+
     /// The contact of the block's pair `pair`, carried from the last pass or made (with an
     /// empty history) if the pair was apart.
     #[inline]
     pub(crate) fn touching(&mut self, pair: usize) -> &mut TouchingPair {
         self.visit(pair);
-        let at = self.index[pair];
-        let contact = if at == APART {
-            TouchingPair {
-                pair: pair as u32,
-                ..Default::default()
+        if self.index[pair] != APART {
+            // The table is in list order: the pair's contact is the next entry.
+            let at = self.cursor;
+            self.cursor += 1;
+            if self.changed {
+                self.index[pair] = (self.new.len() + at - self.copied) as u32;
             }
-        } else {
-            self.last[at as usize]
-        };
-        self.index[pair] = self.table.len() as u32;
-        self.table.push(contact);
-        self.table.last_mut().expect("just pushed")
+            return &mut self.table[at];
+        }
+        self.copy_run();
+        self.copied = self.cursor;
+        self.index[pair] = self.new.len() as u32;
+        self.new.push(TouchingPair {
+            pair: pair as u32,
+            ..Default::default()
+        });
+        self.new.last_mut().expect("just pushed")
     }
 
     /// Leaves the block's pair `pair` without a contact (it forgets its history, if it had
@@ -123,7 +146,21 @@ impl<'a> BlockContacts<'a> {
     #[inline]
     pub(crate) fn apart(&mut self, pair: usize) {
         self.visit(pair);
-        self.index[pair] = APART;
+        if self.index[pair] != APART {
+            self.copy_run();
+            self.cursor += 1;
+            self.copied = self.cursor;
+            self.index[pair] = APART;
+        }
+    }
+
+    /// Ends the pass: the block's table becomes the new one if a contact was made or lost.
+    fn finish(mut self) {
+        debug_assert_eq!(self.cursor, self.table.len(), "every pair was visited");
+        if self.changed {
+            self.copy_run();
+            std::mem::swap(self.table, self.new);
+        }
     }
 }
 
@@ -226,13 +263,18 @@ impl PairContacts {
 
     /// Runs `pass(block, contacts)` on each block's share, the blocks as tasks of the
     /// thread pool: the pair pass.
-    pub(crate) fn for_each_block(&mut self, pass: impl Fn(usize, BlockContacts) + Sync + Send) {
+    pub(crate) fn for_each_block(
+        &mut self,
+        pass: impl Fn(usize, &mut BlockContacts) + Sync + Send,
+    ) {
         self.index
             .par_chunks_mut(BLOCK)
             .zip(self.blocks.par_iter_mut())
             .enumerate()
             .for_each_init(Vec::new, |spare, (block, (index, table))| {
-                pass(block, BlockContacts::new(index, table, spare))
+                let mut contacts = BlockContacts::new(index, table, spare);
+                pass(block, &mut contacts);
+                contacts.finish();
             });
     }
 
@@ -320,10 +362,11 @@ mod tests {
     }
 
     /// One pass over every block of `contacts`: the pairs in `touching` touch, with the
-    /// history `marked(k + mark)` where they came into contact in this pass.
+    /// history `marked(k + mark)` where they came into contact in this pass; each touching
+    /// pair's force counts the passes it touched in (in x).
     fn pass(contacts: &mut PairContacts, touching: &[usize], mark: usize) {
         let pairs = contacts.index.len();
-        contacts.for_each_block(|b, mut block| {
+        contacts.for_each_block(|b, block| {
             for pair in 0..BLOCK.min(pairs - b * BLOCK) {
                 let k = b * BLOCK + pair;
                 if touching.contains(&k) {
@@ -331,6 +374,7 @@ mod tests {
                     if c.history == ContactHistory::default() {
                         c.history = marked((k + mark) as f64);
                     }
+                    c.slot.force.x += 1.0;
                 } else {
                     block.apart(pair);
                 }
@@ -346,6 +390,11 @@ mod tests {
         // The first of block 0's contacts separates and another pair comes into contact
         // before the others: each keeps its own history, the tables stay in list order.
         pass(&mut contacts, &[5, 7, 9, 12, BLOCK + 2], 100);
+        // Nothing changes, then a contact is lost after the others were updated.
+        pass(&mut contacts, &[5, 7, 9, 12, BLOCK + 2], 200);
+        pass(&mut contacts, &[5, 7, 9, BLOCK + 2], 300);
+        let passes: Vec<(usize, f64)> = contacts.iter().map(|(k, c)| (k, c.slot.force.x)).collect();
+        assert_eq!(passes, [(5, 3.0), (7, 4.0), (9, 4.0), (BLOCK + 2, 4.0)]);
         let tables_in_order = contacts
             .blocks
             .iter()
@@ -353,12 +402,12 @@ mod tests {
         assert!(tables_in_order);
         let left: Vec<(usize, ContactHistory)> =
             contacts.iter().map(|(k, c)| (k, c.history)).collect();
-        let want: Vec<(usize, ContactHistory)> = [5, 7, 9, 12, BLOCK + 2]
+        let want: Vec<(usize, ContactHistory)> = [5, 7, 9, BLOCK + 2]
             .iter()
             .map(|&k| (k, marked((k + if k == 5 { 100 } else { 0 }) as f64)))
             .collect();
         assert_eq!(left, want);
-        assert_eq!(contacts.count(), 5);
+        assert_eq!(contacts.count(), 4);
         assert!(contacts.get(3).is_none() && contacts.history(3) == ContactHistory::default());
         let back: PairContacts =
             postcard::from_bytes(&postcard::to_stdvec(&contacts).unwrap()).unwrap();
