@@ -79,7 +79,7 @@ pub fn physics(scenario: &Scenario) -> Value {
 /// The fingerprint a checkpoint of `scenario` carries: the same for two scenarios that
 /// differ in comments, outputs and end time only.
 pub fn physics_fingerprint(scenario: &Scenario) -> u64 {
-    fingerprint(&physics(scenario).to_string())
+    fingerprint(physics(scenario).to_string())
 }
 
 /// One physical key whose value differs between two scenarios.
