@@ -113,6 +113,28 @@ fn a_changed_point_runs_again() {
 }
 
 #[test]
+fn a_point_runs_again_when_a_file_its_scenario_reads_changed() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let start = BASE.find("[[particles]]").unwrap();
+    let from_csv = format!(
+        "{}[[particles]]\nkind = \"csv\"\nfile = \"spheres.csv\"\nmaterial = \"grain\"\n",
+        &BASE[..start]
+    );
+    let csv = |v: f64| format!("x,y,z,vx,diameter\n4.45,5,5,{v},1\n5.55,5,5,-{v},1\n");
+    std::fs::write(dir.path().join("spheres.csv"), csv(0.5)).unwrap();
+    let study = write_study(dir.path(), STUDY);
+    std::fs::write(dir.path().join("head-on-linear.toml"), &from_csv).unwrap();
+    let first = Study::load(&study).unwrap().run(&out).unwrap();
+    assert_eq!((first.ran, first.skipped), (3, 0));
+    let again = Study::load(&study).unwrap().run(&out).unwrap();
+    assert_eq!((again.ran, again.skipped), (0, 3), "nothing changed");
+    std::fs::write(dir.path().join("spheres.csv"), csv(0.6)).unwrap();
+    let edited = Study::load(&study).unwrap().run(&out).unwrap();
+    assert_eq!((edited.ran, edited.skipped), (3, 0), "the file changed");
+}
+
+#[test]
 fn a_key_missing_from_the_base_is_invalid_and_named() {
     let dir = tempfile::tempdir().unwrap();
     let text = STUDY.replace("normal.restitution", "normal.restitutoin");

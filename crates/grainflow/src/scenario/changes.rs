@@ -9,7 +9,7 @@
 //! the checkpointed one in those only continues bit for bit. The files a scenario reads
 //! (a particle set's or a mesh wall's `file`) are part of its physics by their contents:
 //! [`physics`] gives each such entry a `file_contents` key, the fingerprint of the file's
-//! bytes, so an edited particle file counts as a change like an edited key.
+//! bytes ([`inputs`]), so an edited particle file counts as a change like an edited key.
 //!
 //! The other keys are compared one by one ([`compare`]). A few can be honoured by a run
 //! that continues under the edited scenario (`grainflow run --resume --allow-changes`,
@@ -43,9 +43,11 @@ const HONOURED: &[&str] = &[
     "run.until_steady",
 ];
 
-/// The physical part of `scenario`, as canonical JSON, with the contents of the files it
-/// reads (see the module's text).
-pub fn physics(scenario: &Scenario) -> Value {
+/// Everything a run of `scenario` reads, as canonical JSON: every table, and each entry
+/// that reads a file (a particle set's or a mesh wall's `file`, relative to the scenario's
+/// directory) with the fingerprint of the file's bytes as `file_contents` ("unreadable"
+/// when it cannot be read).
+pub fn inputs(scenario: &Scenario) -> Value {
     let mut v = serde_json::to_value(&scenario.spec).expect("a scenario is plain data");
     let base = scenario.path.parent().unwrap_or(Path::new(""));
     for table in ["particles", "walls"] {
@@ -64,6 +66,12 @@ pub fn physics(scenario: &Scenario) -> Value {
             }
         }
     }
+    v
+}
+
+/// The physical part of `scenario`: its [`inputs`] less the run's end and the file outputs.
+pub fn physics(scenario: &Scenario) -> Value {
+    let mut v = inputs(scenario);
     if let Some(run) = v.get_mut("run").and_then(Value::as_object_mut) {
         run.remove("time");
         run.remove("steps");

@@ -36,7 +36,8 @@
 //! combination of the tables other than x's; `series` (a table's key or a linked table's
 //! name, or a list of them) puts those first in the legend, which shows a row's label or
 //! `key = value` for each of its keys, the parts joined with ", ". A point whose
-//! `point.json` holds the fingerprint of its scenario text and whose `summary.json` says
+//! `point.json` holds the fingerprint of its scenario (its tables and the contents of the
+//! files it reads, [`crate::scenario::changes::inputs`]) and whose `summary.json` says
 //! `"interrupted": false` is finished and is not run again.
 //!
 //! The module, one concern per file:

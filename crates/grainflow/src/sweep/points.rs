@@ -1,5 +1,5 @@
 //! Running the grid points into `OUT/points/NNN/`, in parallel; a point already finished
-//! with the same scenario text is skipped.
+//! with the same scenario (its tables and the files it reads) is skipped.
 
 use super::figure::file_safe;
 use super::grid::Study;
@@ -8,6 +8,7 @@ use crate::error::{Error, Result};
 use crate::io::checkpoint::fingerprint;
 use crate::io::write_atomic;
 use crate::run::{execute, RunOptions};
+use crate::scenario::changes::inputs;
 use crate::scenario::Scenario;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -51,7 +52,7 @@ impl Study {
             .into_par_iter()
             .map(|point| -> Result<usize> {
                 let dir = out.join("points").join(format!("{point:03}"));
-                let fp = fingerprint(&self.texts[point]);
+                let fp = self.point_fingerprint(point)?;
                 let (summary, ran) = match finished(&dir, fp) {
                     Some(summary) => (summary, 0),
                     None if stopped() => return Ok(0),
@@ -98,6 +99,13 @@ impl Study {
             written,
             interrupted: false,
         })
+    }
+
+    /// The fingerprint of grid point `point`: of its scenario's [`inputs`] (its tables and
+    /// the contents of the files it reads), so a point reruns when either changed.
+    fn point_fingerprint(&self, point: usize) -> Result<u64> {
+        let scenario = Scenario::parse(&self.texts[point], &self.point_label(point))?;
+        Ok(fingerprint(inputs(&scenario).to_string()))
     }
 
     /// Builds and runs grid point `point` into `dir`, then records its fingerprint. The
