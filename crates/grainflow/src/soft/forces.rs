@@ -262,8 +262,9 @@ pub(crate) struct SurfaceSlots<'a> {
 /// Pass 2: total force (contacts plus gravity) and torque on every sphere, gathered from
 /// the slots in a fixed order (pairs, walls, meshes), followed by the half kick
 /// v += F h/m, ω += τ h/I (h = Δt/2, 0 when the forces are only being evaluated) in the
-/// same pass. Only the touching pairs' contacts are read: most listed pairs are apart. Runs over chunks of [`PARTICLES_PER_TASK`] spheres with a plain loop
-/// inside. Frozen spheres get their force and torque but no kick.
+/// same pass. Only the touching pairs' contacts are read: most listed pairs are apart.
+/// Runs over chunks of [`PARTICLES_PER_TASK`] spheres with a plain loop inside. Frozen
+/// spheres get their force and torque but no kick.
 pub fn gather_and_kick(
     p: &mut Particles,
     domain: &Domain,

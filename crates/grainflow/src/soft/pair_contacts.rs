@@ -7,13 +7,13 @@
 //! order, and each block keeps its touching pairs in a table of its own, which only the
 //! task running that block's pairs edits. The pair pass visits a block's pairs in list
 //! order ([`BlockContacts`]): a pair coming into contact is inserted at its place, a
-//! separating pair is taken out, and the others keep their order. Every table is therefore in
-//! list order at all times, so that the passes over the contacts (the pair pass, the force
-//! gather) read them front to back: with the contacts out of order, a state far larger
-//! than the caches (10⁶ spheres and more) spent half of each step waiting for memory. The
-//! contacts that go on are updated where they stand, and only a block whose contacts
-//! changed is copied, run by run, into a buffer of the task, which then changes places
-//! with the block's table: one spare table per task, not per block.
+//! separating pair is taken out, and the others keep their order. Every table is
+//! therefore in list order at all times, so that the passes over the contacts (the pair
+//! pass, the force gather) read them front to back: with the contacts out of order, a
+//! state far larger than the caches (10⁶ spheres and more) spent half of each step
+//! waiting for memory. The contacts that go on are updated where they stand, and only a
+//! block whose contacts changed is copied, run by run, into a buffer of the task, which
+//! then changes places with the block's table: one spare table per task, not per block.
 //!
 //! A checkpoint keeps the (pair, history, force) of each touching pair in list order (the
 //! torques are not kept: the next step recomputes every touching pair before reading
@@ -59,10 +59,11 @@ pub(crate) struct PairContacts {
 
 /// One block's share of [`PairContacts`] for one pass of the task that runs its pairs.
 /// The pass must say of every pair of the block, in list order, whether it touches
-/// ([`BlockContacts::touching`]) or not ([`BlockContacts::apart`]). A contact that goes on is updated where it stands; the
-/// first contact made or lost in the block starts a new table in the task's buffer, into
-/// which the runs of contacts between such changes are copied whole, so the table stays in
-/// list order without copying a block whose contacts did not change.
+/// ([`BlockContacts::touching`]) or not ([`BlockContacts::apart`]). A contact that goes
+/// on is updated where it stands; the first contact made or lost in the block starts a new
+/// table in the task's buffer, into which the runs of contacts between such changes are
+/// copied whole, so the table stays in list order without copying a block whose contacts
+/// did not change.
 pub(crate) struct BlockContacts<'a> {
     /// The block's entries of [`PairContacts::index`].
     index: &'a mut [u32],
@@ -125,6 +126,7 @@ impl<'a> BlockContacts<'a> {
         if self.index[pair] != APART {
             // The table is in list order: the pair's contact is the next entry.
             let at = self.cursor;
+            debug_assert_eq!(self.table[at].pair as usize, pair, "tables in list order");
             self.cursor += 1;
             if self.changed {
                 self.index[pair] = (self.new.len() + at - self.copied) as u32;
