@@ -8,8 +8,8 @@
 //! [`physics_fingerprint`], is what a checkpoint carries, so a scenario that differs from
 //! the checkpointed one in those only continues bit for bit. The files a scenario reads
 //! (a particle set's or a mesh wall's `file`) are part of its physics by their contents:
-//! [`physics`] gives each such entry a `file_contents` key, the fingerprint of the file's
-//! bytes ([`inputs`]), so an edited particle file counts as a change like an edited key.
+//! [`inputs`] gives each such entry a `file_contents` key, the fingerprint of the file's
+//! bytes, so an edited particle file counts as a change like an edited key.
 //!
 //! The other keys are compared one by one ([`compare`]). A few can be honoured by a run
 //! that continues under the edited scenario (`grainflow run --resume --allow-changes`,

@@ -77,8 +77,6 @@ pub(crate) struct BlockContacts<'a> {
     cursor: usize,
     /// The first entry of `table` not yet copied into `new`.
     copied: usize,
-    /// The pair the pass must visit next.
-    next: usize,
 }
 
 impl<'a> BlockContacts<'a> {
@@ -96,18 +94,17 @@ impl<'a> BlockContacts<'a> {
             changed: false,
             cursor: 0,
             copied: 0,
-            next: 0,
         }
     }
 
-    /// Moves the pass on to `pair`, which must be the next one.
+    /// Checks (in debug builds) that the contact the pass reaches is `pair`'s: the table is
+    /// in list order and the pass visits the pairs in it.
     #[inline]
-    fn visit(&mut self, pair: usize) {
+    fn at_cursor_is(&self, pair: usize) {
         debug_assert_eq!(
-            pair, self.next,
-            "a block's pairs are visited in order, once"
+            self.table[self.cursor].pair as usize, pair,
+            "the pairs of a block are visited in list order"
         );
-        self.next = pair + 1;
     }
 
     /// Copies the contacts passed since the last change into the new table.
@@ -122,11 +119,10 @@ impl<'a> BlockContacts<'a> {
     /// empty history) if the pair was apart.
     #[inline]
     pub(crate) fn touching(&mut self, pair: usize) -> &mut TouchingPair {
-        self.visit(pair);
         if self.index[pair] != APART {
             // The table is in list order: the pair's contact is the next entry.
+            self.at_cursor_is(pair);
             let at = self.cursor;
-            debug_assert_eq!(self.table[at].pair as usize, pair, "tables in list order");
             self.cursor += 1;
             if self.changed {
                 self.index[pair] = (self.new.len() + at - self.copied) as u32;
@@ -147,8 +143,8 @@ impl<'a> BlockContacts<'a> {
     /// one).
     #[inline]
     pub(crate) fn apart(&mut self, pair: usize) {
-        self.visit(pair);
         if self.index[pair] != APART {
+            self.at_cursor_is(pair);
             self.copy_run();
             self.cursor += 1;
             self.copied = self.cursor;

@@ -52,11 +52,14 @@ impl Study {
             .into_par_iter()
             .map(|point| -> Result<usize> {
                 let dir = out.join("points").join(format!("{point:03}"));
-                let fp = self.point_fingerprint(point)?;
+                let scenario = Scenario::parse(&self.texts[point], &self.point_label(point))?;
+                // Of the scenario's inputs (its tables and the contents of the files it
+                // reads), so a point reruns when either changed.
+                let fp = fingerprint(inputs(&scenario).to_string());
                 let (summary, ran) = match finished(&dir, fp) {
                     Some(summary) => (summary, 0),
                     None if stopped() => return Ok(0),
-                    None => match self.run_point(point, &dir, fp, interrupt)? {
+                    None => match self.run_point(point, &scenario, &dir, fp, interrupt)? {
                         Some(summary) => (summary, 1),
                         None => return Ok(0),
                     },
@@ -101,14 +104,8 @@ impl Study {
         })
     }
 
-    /// The fingerprint of grid point `point`: of its scenario's [`inputs`] (its tables and
-    /// the contents of the files it reads), so a point reruns when either changed.
-    fn point_fingerprint(&self, point: usize) -> Result<u64> {
-        let scenario = Scenario::parse(&self.texts[point], &self.point_label(point))?;
-        Ok(fingerprint(inputs(&scenario).to_string()))
-    }
-
-    /// Builds and runs grid point `point` into `dir`, then records its fingerprint. The
+    /// Builds and runs grid point `point` (its parsed `scenario`) into `dir`, then records
+    /// its fingerprint `fp`. The
     /// summary is read back from `summary.json`, so a later run that skips the point puts
     /// the same numbers in the table.
     /// Returns `None` when the interrupt stopped it (its checkpoint and marker are kept, so
@@ -116,6 +113,7 @@ impl Study {
     fn run_point(
         &self,
         point: usize,
+        scenario: &Scenario,
         dir: &Path,
         fp: u64,
         interrupt: Option<&AtomicBool>,
@@ -125,7 +123,7 @@ impl Study {
         if marker.exists() {
             std::fs::remove_file(&marker).map_err(|e| Error::io(&marker, e))?;
         }
-        let built = Scenario::parse(&self.texts[point], &self.point_label(point))?.build()?;
+        let built = scenario.build()?;
         let report = execute(
             built,
             fp,
