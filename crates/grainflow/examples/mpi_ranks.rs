@@ -8,7 +8,8 @@
 //! `[run] ranks` or chosen from the box), gathers the state at
 //! rank 0 and, unless `--time-only`, runs the serial engine there and compares: exit 0 when
 //! the states are bit-identical, 1 when they differ. Rank 0 prints the wall time of the
-//! decomposed steps, the machine's load and the bytes each rank sent per step. A bad
+//! decomposed steps, the machine's load, the bytes each rank sent per step and where its steps
+//! spent their time (`StepTimes`: its own work, and the exchanges, waiting included). A bad
 //! configuration prints one line on rank 0 and every rank exits with status 2.
 
 use grainflow::parallel::{Comm, DecomposedEngine, GatheredState, MpiComm, MpiSession};
@@ -102,8 +103,12 @@ fn main() -> ExitCode {
     let ghosts = engine.local().particles().len() - owned;
     let migrations = engine.migrations();
     let gathered = engine.gather();
+    let t = engine.step_times();
+    let ms = |d: std::time::Duration| d.as_secs_f64() * 1e3 / steps.max(1) as f64;
     println!(
-        "rank {rank}: {owned} owned, {ghosts} ghosts, {migrations} migrated out, {bytes:.0} bytes sent per step"
+        "rank {rank}: {owned} owned, {ghosts} ghosts, {migrations} migrated out, {bytes:.0} bytes sent per step; \
+         ms per step: drift {:.3}, agree {:.3}, rebuild {:.3}, forces {:.3}, pack {:.3}, exchange {:.3}, unpack {:.3}, total {:.3}",
+        ms(t.drift), ms(t.agree), ms(t.rebuild), ms(t.forces), ms(t.pack), ms(t.exchange), ms(t.unpack), ms(t.total())
     );
     let Some(state) = gathered else {
         return ExitCode::SUCCESS;

@@ -33,6 +33,33 @@ pub trait Comm {
         received
     }
 
+    /// [`Comm::exchange_sized`] between flat buffers that the caller keeps from call to
+    /// call (the per-step refresh): `send` holds the bytes for rank 0, then rank 1, …
+    /// (`send_counts[r]` of them for rank r), and `receive`, of `Σ receive_counts` bytes,
+    /// is overwritten with what each rank sends here, by sender. Collective. The default
+    /// goes through [`Comm::exchange_sized`]; a transport that can read and write the
+    /// callers' buffers in place (MPI) overrides it.
+    fn exchange_flat(
+        &self,
+        send: &[u8],
+        send_counts: &[usize],
+        receive: &mut [u8],
+        receive_counts: &[usize],
+    ) {
+        let outgoing = split(send, send_counts).map(<[u8]>::to_vec).collect();
+        let received = self.exchange_sized(outgoing, receive_counts);
+        assert_eq!(
+            receive.len(),
+            receive_counts.iter().sum::<usize>(),
+            "the receive buffer holds what is expected"
+        );
+        let mut at = 0;
+        for from in &received {
+            receive[at..at + from.len()].copy_from_slice(from);
+            at += from.len();
+        }
+    }
+
     /// The largest of each entry of `values` over all ranks (collective).
     fn max(&self, values: &[f64]) -> Vec<f64> {
         self.combine(values, f64::max)
@@ -77,6 +104,15 @@ pub(crate) fn decode_f64(bytes: &[u8]) -> Vec<f64> {
         .collect()
 }
 
+/// The consecutive parts of `bytes` of the given lengths.
+fn split<'a>(bytes: &'a [u8], counts: &'a [usize]) -> impl Iterator<Item = &'a [u8]> + 'a {
+    counts.iter().scan(0, move |at, &n| {
+        let part = &bytes[*at..*at + n];
+        *at += n;
+        Some(part)
+    })
+}
+
 /// `values` as little-endian bytes.
 pub(crate) fn encode_f64(values: &[f64]) -> Vec<u8> {
     values.iter().flat_map(|v| v.to_le_bytes()).collect()
@@ -102,6 +138,16 @@ macro_rules! comm_through_pointer {
 
             fn exchange_sized(&self, outgoing: Vec<Vec<u8>>, incoming: &[usize]) -> Vec<Vec<u8>> {
                 (**self).exchange_sized(outgoing, incoming)
+            }
+
+            fn exchange_flat(
+                &self,
+                send: &[u8],
+                send_counts: &[usize],
+                receive: &mut [u8],
+                receive_counts: &[usize],
+            ) {
+                (**self).exchange_flat(send, send_counts, receive, receive_counts)
             }
         }
     )*};

@@ -25,6 +25,7 @@ use crate::soft::SoftEngine;
 use crate::{Domain, Engine, Particles};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
+use std::time::{Duration, Instant};
 
 /// A pair's history by the ids of its spheres.
 pub type PairHistory = ((u64, u64), ContactHistory);
@@ -37,6 +38,10 @@ pub struct DecomposedEngine<C: Comm> {
     /// Whether each local sphere is owned here (the others are ghosts).
     owned: Vec<bool>,
     plan: HaloPlan,
+    /// The per-step refresh's buffers, kept from step to step: what this rank sends, by
+    /// receiver, and what it receives, by sender.
+    refresh_out: Vec<u8>,
+    refresh_in: Vec<u8>,
     ghost_width: f64,
     /// The id the next sphere of the whole system would get.
     next_id: u64,
@@ -45,6 +50,41 @@ pub struct DecomposedEngine<C: Comm> {
     particle_steps: u64,
     bytes_sent: u64,
     migrations: u64,
+    times: StepTimes,
+}
+
+/// Where a rank's steps spent their wall time since the engine was made (what
+/// `examples/mpi_ranks.rs` reports, rank by rank): its own work, and the two exchanges,
+/// in which a rank also waits for the slowest one.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepTimes {
+    /// First half kick and drift of the owned spheres and the ghosts.
+    pub drift: Duration,
+    /// The maximum of the displacements over the ranks (collective).
+    pub agree: Duration,
+    /// Migrations, new ghosts and list rebuilds.
+    pub rebuild: Duration,
+    /// Forces and the second half kick.
+    pub forces: Duration,
+    /// Writing the refresh of the ghosts this rank owns.
+    pub pack: Duration,
+    /// The refresh's exchange (collective).
+    pub exchange: Duration,
+    /// Writing the received refresh into the ghosts.
+    pub unpack: Duration,
+}
+
+impl StepTimes {
+    /// The whole of the steps.
+    pub fn total(&self) -> Duration {
+        self.drift
+            + self.agree
+            + self.rebuild
+            + self.forces
+            + self.pack
+            + self.exchange
+            + self.unpack
+    }
 }
 
 /// The state of the whole system in id order, as rank 0 gathers it (or as a serial engine
@@ -132,12 +172,15 @@ impl<C: Comm> DecomposedEngine<C> {
             decomposition,
             owned: flags,
             plan,
+            refresh_out: Vec::new(),
+            refresh_in: Vec::new(),
             ghost_width,
             next_id: particles.next_id,
             spheres: particles.len() as u64,
             particle_steps,
             bytes_sent,
             migrations: 0,
+            times: StepTimes::default(),
         };
         this.refresh_ghosts();
         Ok(this)
@@ -145,9 +188,12 @@ impl<C: Comm> DecomposedEngine<C> {
 
     /// Advances one time step (collective).
     pub fn step(&mut self) {
+        let start = Instant::now();
         let drift = self.engine.drift();
+        let drifted = Instant::now();
         let most = self.comm.max(&[drift.max_peculiar2, drift.max_peculiar_y]);
         self.bytes_sent += 16 * (self.comm.size() as u64 - 1);
+        let agreed = Instant::now();
         // Every rank has the system's maxima and listing distance: all decide alike.
         let expired = self.engine.list_expired(Drift {
             max_peculiar2: most[0],
@@ -156,9 +202,20 @@ impl<C: Comm> DecomposedEngine<C> {
         if expired {
             self.redistribute();
         }
+        let rebuilt = Instant::now();
         self.engine.finish_step();
         self.particle_steps += self.spheres;
+        let t = &mut self.times;
+        t.drift += drifted - start;
+        t.agree += agreed - drifted;
+        t.rebuild += rebuilt - agreed;
+        t.forces += rebuilt.elapsed();
         self.refresh_ghosts();
+    }
+
+    /// Where this rank's steps spent their time so far.
+    pub fn step_times(&self) -> StepTimes {
+        self.times
     }
 
     /// The communicator.
@@ -291,10 +348,23 @@ impl<C: Comm> DecomposedEngine<C> {
 
     /// Sends every ghost its owner's state at the end of the step.
     fn refresh_ghosts(&mut self) {
-        let out = self.plan.pack(self.engine.particles());
-        self.bytes_sent += sent_elsewhere(&out, self.comm.rank());
-        let received = self.comm.exchange_sized(out, &self.plan.receive_bytes());
-        self.plan.unpack(self.engine.particles_mut(), &received);
+        let start = Instant::now();
+        self.plan
+            .pack(self.engine.particles(), &mut self.refresh_out);
+        let packed = Instant::now();
+        let (send, receive) = (self.plan.send_counts(), self.plan.receive_counts());
+        self.refresh_in.resize(receive.iter().sum(), 0);
+        let out = &self.refresh_out;
+        self.comm
+            .exchange_flat(out, &send, &mut self.refresh_in, &receive);
+        self.bytes_sent += (out.len() - send[self.comm.rank()]) as u64;
+        let exchanged = Instant::now();
+        self.plan
+            .unpack(self.engine.particles_mut(), &self.refresh_in);
+        let t = &mut self.times;
+        t.pack += packed - start;
+        t.exchange += exchanged - packed;
+        t.unpack += exchanged.elapsed();
     }
 
     /// The rebuild of a decomposed run: spheres that left the sub-box go to their new

@@ -8,7 +8,6 @@
 //! Lees–Edwards shifted images across the sheared face included; at a rebuild every pair
 //! of the serial list that involves a sphere the rank owns is then in its own list.
 
-use super::comm::{decode_f64, encode_f64};
 use crate::contact::ContactHistory;
 use crate::{Domain, Particles};
 use glam::DVec3;
@@ -119,46 +118,59 @@ pub struct HaloPlan {
     pub receive: Vec<Vec<usize>>,
 }
 
+/// Bytes of one ghost's refresh.
+const REFRESH_BYTES: usize = REFRESH_VALUES * 8;
+
 impl HaloPlan {
-    /// The refresh buffers, one per rank: each ghost's velocity, spin, force and torque at
-    /// the end of a step. The positions need no refresh: a ghost's drift, from its owner's
-    /// velocity and force, is its owner's, bit for bit.
-    pub fn pack(&self, p: &Particles) -> Vec<Vec<u8>> {
-        self.send
-            .iter()
-            .map(|list| {
-                let values: Vec<f64> = list
-                    .iter()
-                    .flat_map(|&i| {
-                        [p.vel[i], p.omega[i], p.force[i], p.torque[i]]
-                            .into_iter()
-                            .flat_map(|v| v.to_array())
-                    })
-                    .collect();
-                encode_f64(&values)
-            })
-            .collect()
+    /// Bytes of the refresh this rank sends to each rank.
+    pub fn send_counts(&self) -> Vec<usize> {
+        self.send.iter().map(|l| l.len() * REFRESH_BYTES).collect()
     }
 
-    /// The bytes of the refresh each rank sends here ([`HaloPlan::pack`] on that rank).
-    pub fn receive_bytes(&self) -> Vec<usize> {
+    /// Bytes of the refresh each rank sends here ([`HaloPlan::pack`] on that rank).
+    pub fn receive_counts(&self) -> Vec<usize> {
         self.receive
             .iter()
-            .map(|list| list.len() * REFRESH_VALUES * 8)
+            .map(|l| l.len() * REFRESH_BYTES)
             .collect()
     }
 
-    /// Writes the received refresh buffers into the ghosts.
-    pub fn unpack(&self, p: &mut Particles, received: &[Vec<u8>]) {
-        for (slots, bytes) in self.receive.iter().zip(received) {
-            let values = decode_f64(bytes);
-            assert_eq!(values.len(), slots.len() * REFRESH_VALUES, "refresh size");
-            for (&i, v) in slots.iter().zip(values.chunks_exact(REFRESH_VALUES)) {
-                p.vel[i] = DVec3::new(v[0], v[1], v[2]);
-                p.omega[i] = DVec3::new(v[3], v[4], v[5]);
-                p.force[i] = DVec3::new(v[6], v[7], v[8]);
-                p.torque[i] = DVec3::new(v[9], v[10], v[11]);
+    /// Writes the refresh into `buffer` (resized to fit), rank after rank in the order of
+    /// [`HaloPlan::send`]: each ghost's velocity, spin, force and torque at the end of a
+    /// step, as little-endian doubles. The positions need no refresh: a ghost's drift, from
+    /// its owner's velocity and force, is its owner's, bit for bit.
+    pub fn pack(&self, p: &Particles, buffer: &mut Vec<u8>) {
+        buffer.resize(
+            self.send.iter().map(Vec::len).sum::<usize>() * REFRESH_BYTES,
+            0,
+        );
+        let records = buffer.chunks_exact_mut(REFRESH_BYTES);
+        for (record, &i) in records.zip(self.send.iter().flatten()) {
+            let vectors = [p.vel[i], p.omega[i], p.force[i], p.torque[i]];
+            let values = vectors.iter().flat_map(|v| v.to_array());
+            for (bytes, value) in record.chunks_exact_mut(8).zip(values) {
+                bytes.copy_from_slice(&value.to_le_bytes());
             }
+        }
+    }
+
+    /// Writes a received refresh (what every rank's [`HaloPlan::pack`] sent here, by
+    /// sender, [`HaloPlan::receive_counts`] bytes each) into the ghosts.
+    pub fn unpack(&self, p: &mut Particles, received: &[u8]) {
+        let records = received.chunks_exact(REFRESH_BYTES);
+        assert_eq!(
+            records.len(),
+            self.receive.iter().map(Vec::len).sum::<usize>(),
+            "refresh size"
+        );
+        for (record, &i) in records.zip(self.receive.iter().flatten()) {
+            let mut values = [0.0; REFRESH_VALUES];
+            for (value, bytes) in values.iter_mut().zip(record.chunks_exact(8)) {
+                *value = f64::from_le_bytes(bytes.try_into().expect("eight bytes"));
+            }
+            let vector = |k: usize| DVec3::from_slice(&values[3 * k..3 * k + 3]);
+            (p.vel[i], p.omega[i]) = (vector(0), vector(1));
+            (p.force[i], p.torque[i]) = (vector(2), vector(3));
         }
     }
 }
@@ -215,9 +227,11 @@ mod tests {
             send: vec![vec![], vec![]],
             receive: vec![vec![1, 2], vec![]],
         };
-        let buffers = plan_owner.pack(&owner);
-        assert_eq!(buffers[1].len(), 2 * REFRESH_VALUES * 8);
-        plan_ghost.unpack(&mut ghost, &[buffers[1].clone(), Vec::new()]);
+        let mut buffer = Vec::new();
+        plan_owner.pack(&owner, &mut buffer);
+        assert_eq!(plan_owner.send_counts(), [0, 2 * REFRESH_VALUES * 8]);
+        assert_eq!(plan_ghost.receive_counts(), [2 * REFRESH_VALUES * 8, 0]);
+        plan_ghost.unpack(&mut ghost, &buffer);
         assert_eq!(ghost.vel[1], owner.vel[2]);
         assert_eq!(ghost.omega[1], owner.omega[2]);
         assert_eq!(ghost.force[1], owner.force[2]);

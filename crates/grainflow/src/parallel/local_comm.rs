@@ -72,13 +72,22 @@ mod tests {
                         let sum = c.sum(&[1.5]);
                         let any = c.any(r == 2);
                         let gathered = c.gather(vec![10 + r as u8]);
-                        (got, max, sum, any, gathered)
+                        // Flat: rank r sends r + d bytes of value 10 r + d to rank d
+                        // (none from rank 0 to itself).
+                        let send_counts: Vec<usize> = (0..3).map(|d| r + d).collect();
+                        let send: Vec<u8> = (0..3)
+                            .flat_map(|d| vec![(10 * r + d) as u8; r + d])
+                            .collect();
+                        let receive_counts: Vec<usize> = (0..3).map(|s| s + r).collect();
+                        let mut flat = vec![0; receive_counts.iter().sum()];
+                        c.exchange_flat(&send, &send_counts, &mut flat, &receive_counts);
+                        (got, max, sum, any, gathered, flat)
                     })
                 })
                 .collect();
             handles.into_iter().map(|h| h.join().unwrap()).collect()
         });
-        for (r, (got, max, sum, any, gathered)) in results.into_iter().enumerate() {
+        for (r, (got, max, sum, any, gathered, flat)) in results.into_iter().enumerate() {
             let want: Vec<Vec<u8>> = (0..3).map(|s| vec![s as u8, r as u8]).collect();
             assert_eq!(got, want);
             assert_eq!(max, vec![2.0, 0.0]);
@@ -88,6 +97,10 @@ mod tests {
                 gathered,
                 (r == 0).then(|| vec![vec![10], vec![11], vec![12]])
             );
+            let want: Vec<u8> = (0..3)
+                .flat_map(|s| vec![(10 * s + r) as u8; s + r])
+                .collect();
+            assert_eq!(flat, want);
         }
     }
 }

@@ -14,7 +14,7 @@ pub mod mpi_comm;
 pub mod ranked;
 
 pub use comm::Comm;
-pub use decomposed::{DecomposedEngine, GatheredState};
+pub use decomposed::{DecomposedEngine, GatheredState, StepTimes};
 pub use decomposition::Decomposition;
 pub use local_comm::LocalComm;
 #[cfg(feature = "mpi")]

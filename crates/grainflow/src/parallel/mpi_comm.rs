@@ -82,58 +82,65 @@ impl Comm for MpiComm {
         self.world.size() as usize
     }
 
+    /// One `MPI_Alltoall` of the sizes, then the `MPI_Alltoallv` of the bytes.
     fn exchange(&self, outgoing: Vec<Vec<u8>>) -> Vec<Vec<u8>> {
         let counts: Vec<Count> = outgoing.iter().map(|b| b.len() as Count).collect();
         let mut incoming = vec![0 as Count; self.size()];
         self.world.all_to_all_into(&counts[..], &mut incoming[..]);
-        self.exchange_counted(outgoing, &counts, &incoming)
+        let incoming: Vec<usize> = incoming.iter().map(|&n| n as usize).collect();
+        self.exchange_sized(outgoing, &incoming)
     }
 
     /// One `MPI_Alltoallv`: the counts are known on both sides.
     fn exchange_sized(&self, outgoing: Vec<Vec<u8>>, incoming: &[usize]) -> Vec<Vec<u8>> {
-        let counts: Vec<Count> = outgoing.iter().map(|b| b.len() as Count).collect();
-        let incoming: Vec<Count> = incoming.iter().map(|&n| n as Count).collect();
-        self.exchange_counted(outgoing, &counts, &incoming)
+        let counts: Vec<usize> = outgoing.iter().map(Vec::len).collect();
+        let mut receive = vec![0u8; incoming.iter().sum()];
+        self.exchange_flat(&outgoing.concat(), &counts, &mut receive, incoming);
+        let mut at = 0;
+        incoming
+            .iter()
+            .map(|&n| {
+                at += n;
+                receive[at - n..at].to_vec()
+            })
+            .collect()
     }
-}
 
-impl MpiComm {
-    /// The `MPI_Alltoallv` of `outgoing` (`counts` bytes to each rank), `incoming[r]`
-    /// bytes from rank r.
-    fn exchange_counted(
+    /// One `MPI_Alltoallv` straight from `send` into `receive`.
+    fn exchange_flat(
         &self,
-        outgoing: Vec<Vec<u8>>,
-        counts: &[Count],
-        incoming: &[Count],
-    ) -> Vec<Vec<u8>> {
-        assert_eq!(outgoing.len(), self.size(), "one buffer per rank");
-        let offsets = |c: &[Count]| {
+        send: &[u8],
+        send_counts: &[usize],
+        receive: &mut [u8],
+        receive_counts: &[usize],
+    ) {
+        assert_eq!(send_counts.len(), self.size(), "one count per rank");
+        assert_eq!(
+            receive.len(),
+            receive_counts.iter().sum::<usize>(),
+            "receive size"
+        );
+        let counts = |c: &[usize]| c.iter().map(|&n| n as Count).collect::<Vec<Count>>();
+        let offsets = |c: &[usize]| {
             c.iter()
                 .scan(0, |at, &n| {
                     let start = *at;
-                    *at += n;
+                    *at += n as Count;
                     Some(start)
                 })
                 .collect::<Vec<Count>>()
         };
-        // One byte more than is sent or received, so that neither buffer is empty: Open MPI
-        // refuses the dangling pointer of an empty Vec even with zero counts.
-        let mut send: Vec<u8> = outgoing.concat();
-        send.push(0);
-        let mut receive = vec![0u8; incoming.iter().map(|&c| c as usize).sum::<usize>() + 1];
-        {
-            let send = Partition::new(&send[..], counts, offsets(counts));
-            let mut recv = PartitionMut::new(&mut receive[..], incoming, offsets(incoming));
-            self.world.all_to_all_varcount_into(&send, &mut recv);
-        }
-        let mut at = 0;
-        incoming
-            .iter()
-            .map(|&c| {
-                let part = receive[at..at + c as usize].to_vec();
-                at += c as usize;
-                part
-            })
-            .collect()
+        // Open MPI refuses the dangling pointer of an empty slice even with zero counts:
+        // an empty buffer is replaced by an empty part of a real one.
+        let (no_send, mut no_receive) = ([0u8; 1], [0u8; 1]);
+        let send = if send.is_empty() { &no_send[..0] } else { send };
+        let receive = if receive.is_empty() {
+            &mut no_receive[..0]
+        } else {
+            receive
+        };
+        let send = Partition::new(send, counts(send_counts), offsets(send_counts));
+        let mut recv = PartitionMut::new(receive, counts(receive_counts), offsets(receive_counts));
+        self.world.all_to_all_varcount_into(&send, &mut recv);
     }
 }
