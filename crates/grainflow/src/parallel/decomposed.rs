@@ -163,7 +163,9 @@ impl<C: Comm> DecomposedEngine<C> {
         let clock = (serial.step_count(), particle_steps, serial.rebuild_count());
         let carried = serial.histories_by_id(&particles.id, |_| true);
         let laws = serial.laws().clone();
-        let engine = SoftEngine::resumed(local, domain.clone(), laws, settings, clock, &carried);
+        let own = Some(flags.clone());
+        let engine =
+            SoftEngine::resumed(local, domain.clone(), laws, settings, clock, &carried, own);
         let mut engine = agree(&comm, engine)?;
         engine.widen_listing_range(ghost_width);
         let mut this = DecomposedEngine {
@@ -309,7 +311,8 @@ impl<C: Comm> DecomposedEngine<C> {
         let e = &self.engine;
         let clock = (e.step_count(), self.particle_steps, e.rebuild_count());
         let (domain, laws) = (e.domain().clone(), e.laws().clone());
-        let engine = SoftEngine::resumed(particles, domain, laws, *e.settings(), clock, &carried);
+        let settings = *e.settings();
+        let engine = SoftEngine::resumed(particles, domain, laws, settings, clock, &carried, None);
         Some(engine.expect("the gathered spheres passed the same checks on their ranks"))
     }
 
@@ -432,7 +435,7 @@ impl<C: Comm> DecomposedEngine<C> {
             self.next_id,
             &mut self.bytes_sent,
         );
-        self.engine.replace_spheres(local, &carried);
+        self.engine.replace_spheres(local, &carried, flags.clone());
         self.engine.widen_listing_range(self.ghost_width);
         (self.owned, self.plan) = (flags, plan);
     }

@@ -129,6 +129,11 @@ pub struct SoftEngine {
     /// how far a facet can have come towards a sphere. See [`SoftEngine::needs_rebuild`].
     mesh_speed: f64,
     mesh_travel: f64,
+    /// The spheres whose pairs are listed, when not all are (see [`VerletList::build`]):
+    /// a decomposed run's rank marks the spheres it owns. Not in a checkpoint: a rank's
+    /// engine is gathered into a serial one to be saved.
+    #[serde(skip)]
+    own: Option<Vec<bool>>,
 }
 
 /// Work between progress reports, in particle-steps.
@@ -147,7 +152,7 @@ impl SoftEngine {
         laws: PairTable,
         settings: SoftSettings,
     ) -> Result<Self, InvalidParameter> {
-        let mut engine = SoftEngine::listed(particles, domain, laws, settings)?;
+        let mut engine = SoftEngine::listed(particles, domain, laws, settings, None)?;
         engine.compute_forces(0.0, 0.0);
         Ok(engine)
     }
@@ -160,6 +165,7 @@ impl SoftEngine {
         domain: Domain,
         laws: PairTable,
         settings: SoftSettings,
+        own: Option<Vec<bool>>,
     ) -> Result<Self, InvalidParameter> {
         check_range("run.timestep", settings.dt, Range::Positive)?;
         check_range("run.skin", settings.skin, Range::NonNegative)?;
@@ -172,7 +178,7 @@ impl SoftEngine {
             ));
         }
         let n = particles.len();
-        let list = VerletList::build(&particles, &domain, settings.skin);
+        let list = VerletList::build(&particles, &domain, settings.skin, own.as_deref());
         let mesh_candidates = MeshCandidates::build(&particles, &domain, settings.skin, 0.0);
         let mesh_speed = domain
             .meshes
@@ -198,6 +204,7 @@ impl SoftEngine {
             mesh_slots: ForceSlots::default(),
             mesh_speed,
             mesh_travel: 0.0,
+            own,
         })
     }
 
@@ -206,7 +213,9 @@ impl SoftEngine {
     /// offset where the run left it) and the contact histories `carried` by id: the list is
     /// built afresh, as at a rebuild, which never changes a force. A decomposed run's
     /// spheres are gathered into one and handed out again through this (`crate::parallel`),
-    /// so a run continues on any number of ranks.
+    /// so a run continues on any number of ranks; a rank's engine lists only the pairs
+    /// of the spheres marked in `own` (see [`VerletList::build`]), then and at its
+    /// rebuilds.
     pub(crate) fn resumed(
         particles: Particles,
         domain: Domain,
@@ -214,8 +223,9 @@ impl SoftEngine {
         settings: SoftSettings,
         (step, particle_steps, rebuilds): (u64, u64, u64),
         carried: &HistoriesById,
+        own: Option<Vec<bool>>,
     ) -> Result<Self, InvalidParameter> {
-        let mut engine = SoftEngine::listed(particles, domain, laws, settings)?;
+        let mut engine = SoftEngine::listed(particles, domain, laws, settings, own)?;
         engine.carry_histories(carried);
         (engine.step, engine.particle_steps, engine.rebuilds) = (step, particle_steps, rebuilds);
         Ok(engine)
@@ -440,7 +450,8 @@ impl SoftEngine {
     /// Rebuilds the neighbour list and the mesh candidates, the meshes being where they are
     /// at time `t`.
     fn rebuild(&mut self, t: f64) {
-        let list = VerletList::build(&self.particles, &self.domain, self.settings.skin);
+        let own = self.own.as_deref();
+        let list = VerletList::build(&self.particles, &self.domain, self.settings.skin, own);
         self.contacts = PairContacts::carried(&list, &self.list, &self.contacts);
         self.list = list;
         let mut candidates =
@@ -536,8 +547,14 @@ impl SoftEngine {
     /// [`SoftEngine::list_expired`], before [`SoftEngine::finish_step`]) and rebuilds the
     /// list as [`SoftEngine::step`]'s rebuild does, the histories taken from `carried` by
     /// id: a decomposed run's rebuild, whose spheres change with migration and ghosts.
-    pub(crate) fn replace_spheres(&mut self, particles: Particles, carried: &HistoriesById) {
+    pub(crate) fn replace_spheres(
+        &mut self,
+        particles: Particles,
+        carried: &HistoriesById,
+        own: Vec<bool>,
+    ) {
         self.particles = particles;
+        self.own = Some(own);
         self.relist_by_id(carried);
     }
 
@@ -545,7 +562,8 @@ impl SoftEngine {
     /// pair and wall histories taken from `carried` by id (the mesh histories start empty),
     /// and resets what a rebuild resets.
     fn relist_by_id(&mut self, carried: &HistoriesById) {
-        self.list = VerletList::build(&self.particles, &self.domain, self.settings.skin);
+        let own = self.own.as_deref();
+        self.list = VerletList::build(&self.particles, &self.domain, self.settings.skin, own);
         self.mesh_candidates = MeshCandidates::build(
             &self.particles,
             &self.domain,

@@ -33,8 +33,11 @@ pub struct VerletList {
 }
 
 impl VerletList {
-    /// Builds the list for the current positions with the given skin.
-    pub fn build(particles: &Particles, domain: &Domain, skin: f64) -> Self {
+    /// Builds the list for the current positions with the given skin: every pair within
+    /// range, or with `own`, only those with at least one sphere marked in it (a
+    /// decomposed run's rank marks the spheres it owns: its pairs of two ghosts, whose
+    /// forces the ghost refresh overwrites, are then neither listed nor computed).
+    pub fn build(particles: &Particles, domain: &Domain, skin: f64, own: Option<&[bool]>) -> Self {
         let n = particles.len();
         let range = 2.0 * particles.max_radius() + skin;
         let grid = CellGrid::build(domain, &particles.pos, range);
@@ -51,11 +54,12 @@ impl VerletList {
                 for i in chunk * CHUNK..((chunk + 1) * CHUNK).min(n) {
                     row.clear();
                     let (xi, ri) = (particles.pos[i], particles.radius[i]);
+                    let with_any = own.is_none_or(|own| own[i]);
                     grid.stencil(domain, grid.cell_of(i), &mut stencil);
                     for &c in &stencil {
                         for &j in grid.members(c) {
                             let j = j as usize;
-                            if j <= i {
+                            if j <= i || !(with_any || own.is_some_and(|own| own[j])) {
                                 continue;
                             }
                             let cut = ri + particles.radius[j] + skin;
@@ -231,7 +235,7 @@ mod tests {
             0,
         );
         let p = random_gas(&periodic, 400);
-        let list = VerletList::build(&p, &periodic, 0.3);
+        let list = VerletList::build(&p, &periodic, 0.3, None);
         assert_eq!(pairs(&list), brute_force(&p, &periodic, 0.3));
         // Lees–Edwards images at an awkward offset.
         periodic.periodic = [true; 3];
@@ -240,7 +244,7 @@ mod tests {
             shear_rate: 1.0,
             offset: 2.37,
         });
-        let list = VerletList::build(&p, &periodic, 0.3);
+        let list = VerletList::build(&p, &periodic, 0.3, None);
         assert_eq!(pairs(&list), brute_force(&p, &periodic, 0.3));
     }
 
@@ -248,7 +252,7 @@ mod tests {
     fn reverse_index_lists_every_pair_once() {
         let d = Domain::new(DVec3::ZERO, DVec3::splat(5.0), [true; 3], 0);
         let p = random_gas(&d, 200);
-        let list = VerletList::build(&p, &d, 0.2);
+        let list = VerletList::build(&p, &d, 0.2, None);
         let mut seen = vec![0; list.len()];
         for j in 0..p.len() {
             for &k in list.reverse_of(j) {
