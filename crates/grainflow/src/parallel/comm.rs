@@ -34,28 +34,16 @@ pub trait Comm {
     }
 
     /// [`Comm::exchange_sized`] between flat buffers that the caller keeps from call to
-    /// call (the per-step refresh): `send` holds the bytes for rank 0, then rank 1, …
-    /// (`send_counts[r]` of them for rank r), and `receive`, of `Σ receive_counts` bytes,
-    /// is overwritten with what each rank sends here, by sender. Collective. The default
-    /// goes through [`Comm::exchange_sized`]; a transport that can read and write the
-    /// callers' buffers in place (MPI) overrides it.
-    fn exchange_flat(
-        &self,
-        send: &[u8],
-        send_counts: &[usize],
-        receive: &mut [u8],
-        receive_counts: &[usize],
-    ) {
-        let outgoing = split(send, send_counts).map(<[u8]>::to_vec).collect();
-        let received = self.exchange_sized(outgoing, receive_counts);
-        assert_eq!(
-            receive.len(),
-            receive_counts.iter().sum::<usize>(),
-            "the receive buffer holds what is expected"
-        );
+    /// call (the per-step refresh): `send` holds the bytes for rank 0, then rank 1, …, and
+    /// `receive` is overwritten with what each rank sends here, by sender. Collective. The
+    /// default goes through [`Comm::exchange_sized`]; a transport that can read and write
+    /// the callers' buffers in place (MPI) overrides it.
+    fn exchange_flat(&self, send: Flat<'_>, receive: FlatMut<'_>) {
+        let outgoing = send.parts().map(<[u8]>::to_vec).collect();
+        let received = self.exchange_sized(outgoing, receive.counts);
         let mut at = 0;
         for from in &received {
-            receive[at..at + from.len()].copy_from_slice(from);
+            receive.bytes[at..at + from.len()].copy_from_slice(from);
             at += from.len();
         }
     }
@@ -104,13 +92,55 @@ pub(crate) fn decode_f64(bytes: &[u8]) -> Vec<f64> {
         .collect()
 }
 
-/// The consecutive parts of `bytes` of the given lengths.
-fn split<'a>(bytes: &'a [u8], counts: &'a [usize]) -> impl Iterator<Item = &'a [u8]> + 'a {
-    counts.iter().scan(0, move |at, &n| {
-        let part = &bytes[*at..*at + n];
-        *at += n;
-        Some(part)
-    })
+/// Bytes for (or from) every rank in one buffer: `counts[r]` of them for rank r, in rank
+/// order.
+#[derive(Clone, Copy, Debug)]
+pub struct Flat<'a> {
+    /// The bytes, rank after rank.
+    pub bytes: &'a [u8],
+    /// How many belong to each rank.
+    pub counts: &'a [usize],
+}
+
+impl<'a> Flat<'a> {
+    /// `bytes` cut into `counts`; panics if they do not add up.
+    pub fn new(bytes: &'a [u8], counts: &'a [usize]) -> Self {
+        assert_eq!(
+            bytes.len(),
+            counts.iter().sum::<usize>(),
+            "flat buffer size"
+        );
+        Flat { bytes, counts }
+    }
+
+    /// Each rank's part.
+    fn parts(self) -> impl Iterator<Item = &'a [u8]> {
+        self.counts.iter().scan(0, move |at, &n| {
+            *at += n;
+            Some(&self.bytes[*at - n..*at])
+        })
+    }
+}
+
+/// [`Flat`] to be written: a receive buffer.
+#[derive(Debug)]
+pub struct FlatMut<'a> {
+    /// The bytes, rank after rank.
+    pub bytes: &'a mut [u8],
+    /// How many belong to each rank.
+    pub counts: &'a [usize],
+}
+
+impl<'a> FlatMut<'a> {
+    /// `bytes` cut into `counts`; panics if they do not add up.
+    pub fn new(bytes: &'a mut [u8], counts: &'a [usize]) -> Self {
+        assert_eq!(
+            bytes.len(),
+            counts.iter().sum::<usize>(),
+            "flat buffer size"
+        );
+        FlatMut { bytes, counts }
+    }
 }
 
 /// `values` as little-endian bytes.
@@ -140,14 +170,8 @@ macro_rules! comm_through_pointer {
                 (**self).exchange_sized(outgoing, incoming)
             }
 
-            fn exchange_flat(
-                &self,
-                send: &[u8],
-                send_counts: &[usize],
-                receive: &mut [u8],
-                receive_counts: &[usize],
-            ) {
-                (**self).exchange_flat(send, send_counts, receive, receive_counts)
+            fn exchange_flat(&self, send: Flat<'_>, receive: FlatMut<'_>) {
+                (**self).exchange_flat(send, receive)
             }
         }
     )*};

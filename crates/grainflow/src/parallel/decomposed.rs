@@ -16,6 +16,7 @@
 //! stay equal on both ranks; at a rebuild each rank trusts only the histories of pairs with
 //! a sphere it owns (docs/mpi.md).
 
+use super::comm::{Flat, FlatMut};
 use super::halo::{reaches, HaloPlan, SphereRecord};
 use super::{Comm, Decomposition};
 use crate::contact::ContactHistory;
@@ -357,10 +358,10 @@ impl<C: Comm> DecomposedEngine<C> {
         let packed = Instant::now();
         let (send, receive) = (self.plan.send_counts(), self.plan.receive_counts());
         self.refresh_in.resize(receive.iter().sum(), 0);
-        let out = &self.refresh_out;
-        self.comm
-            .exchange_flat(out, &send, &mut self.refresh_in, &receive);
-        self.bytes_sent += (out.len() - send[self.comm.rank()]) as u64;
+        let out = Flat::new(&self.refresh_out, &send);
+        let into = FlatMut::new(&mut self.refresh_in, &receive);
+        self.comm.exchange_flat(out, into);
+        self.bytes_sent += (self.refresh_out.len() - send[self.comm.rank()]) as u64;
         let exchanged = Instant::now();
         self.plan
             .unpack(self.engine.particles_mut(), &self.refresh_in);

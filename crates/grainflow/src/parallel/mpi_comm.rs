@@ -1,6 +1,7 @@
 //! The system's MPI as a [`Comm`] (feature `mpi`, through rsmpi): the collective
 //! exchange is one `MPI_Alltoall` of the byte counts and one `MPI_Alltoallv` of the bytes.
 
+use super::comm::{Flat, FlatMut};
 use super::Comm;
 use mpi::datatype::{Partition, PartitionMut};
 use mpi::environment::Threading;
@@ -95,7 +96,12 @@ impl Comm for MpiComm {
     fn exchange_sized(&self, outgoing: Vec<Vec<u8>>, incoming: &[usize]) -> Vec<Vec<u8>> {
         let counts: Vec<usize> = outgoing.iter().map(Vec::len).collect();
         let mut receive = vec![0u8; incoming.iter().sum()];
-        self.exchange_flat(&outgoing.concat(), &counts, &mut receive, incoming);
+        let send = outgoing.concat();
+        let flat = (
+            Flat::new(&send, &counts),
+            FlatMut::new(&mut receive, incoming),
+        );
+        self.exchange_flat(flat.0, flat.1);
         let mut at = 0;
         incoming
             .iter()
@@ -107,19 +113,8 @@ impl Comm for MpiComm {
     }
 
     /// One `MPI_Alltoallv` straight from `send` into `receive`.
-    fn exchange_flat(
-        &self,
-        send: &[u8],
-        send_counts: &[usize],
-        receive: &mut [u8],
-        receive_counts: &[usize],
-    ) {
-        assert_eq!(send_counts.len(), self.size(), "one count per rank");
-        assert_eq!(
-            receive.len(),
-            receive_counts.iter().sum::<usize>(),
-            "receive size"
-        );
+    fn exchange_flat(&self, send: Flat<'_>, receive: FlatMut<'_>) {
+        assert_eq!(send.counts.len(), self.size(), "one count per rank");
         let counts = |c: &[usize]| c.iter().map(|&n| n as Count).collect::<Vec<Count>>();
         let offsets = |c: &[usize]| {
             c.iter()
@@ -133,14 +128,19 @@ impl Comm for MpiComm {
         // Open MPI refuses the dangling pointer of an empty slice even with zero counts:
         // an empty buffer is replaced by an empty part of a real one.
         let (no_send, mut no_receive) = ([0u8; 1], [0u8; 1]);
-        let send = if send.is_empty() { &no_send[..0] } else { send };
-        let receive = if receive.is_empty() {
+        let bytes = if send.bytes.is_empty() {
+            &no_send[..0]
+        } else {
+            send.bytes
+        };
+        let send = Partition::new(bytes, counts(send.counts), offsets(send.counts));
+        let (into, from) = (receive.counts, receive.bytes);
+        let bytes = if from.is_empty() {
             &mut no_receive[..0]
         } else {
-            receive
+            from
         };
-        let send = Partition::new(send, counts(send_counts), offsets(send_counts));
-        let mut recv = PartitionMut::new(receive, counts(receive_counts), offsets(receive_counts));
+        let mut recv = PartitionMut::new(bytes, counts(into), offsets(into));
         self.world.all_to_all_varcount_into(&send, &mut recv);
     }
 }
