@@ -38,7 +38,7 @@ pub trait Comm {
     /// `receive` is overwritten with what each rank sends here, by sender. Collective. The
     /// default goes through [`Comm::exchange_sized`]; a transport that can read and write
     /// the callers' buffers in place (MPI) overrides it.
-    fn exchange_flat(&self, send: Flat<'_>, receive: FlatMut<'_>) {
+    fn exchange_flat(&self, send: FlatSend<'_>, receive: FlatReceive<'_>) {
         let outgoing = send.parts().map(<[u8]>::to_vec).collect();
         let received = self.exchange_sized(outgoing, receive.counts);
         let mut at = 0;
@@ -93,28 +93,27 @@ pub(crate) fn decode_f64(bytes: &[u8]) -> Vec<f64> {
 }
 
 /// Bytes for (or from) every rank in one buffer: `counts[r]` of them for rank r, in rank
-/// order.
-#[derive(Clone, Copy, Debug)]
-pub struct Flat<'a> {
+/// order. `B` is `&[u8]` to send, `&mut [u8]` to receive into.
+#[derive(Debug)]
+pub struct Flat<'a, B> {
     /// The bytes, rank after rank.
-    pub bytes: &'a [u8],
+    pub bytes: B,
     /// How many belong to each rank.
     pub counts: &'a [usize],
 }
 
-impl<'a> Flat<'a> {
+impl<'a, B: AsRef<[u8]>> Flat<'a, B> {
     /// `bytes` cut into `counts`; panics if they do not add up.
-    pub fn new(bytes: &'a [u8], counts: &'a [usize]) -> Self {
-        assert_eq!(
-            bytes.len(),
-            counts.iter().sum::<usize>(),
-            "flat buffer size"
-        );
+    pub fn new(bytes: B, counts: &'a [usize]) -> Self {
+        let (have, want) = (bytes.as_ref().len(), counts.iter().sum::<usize>());
+        assert_eq!(have, want, "flat buffer size");
         Flat { bytes, counts }
     }
+}
 
+impl<'a> Flat<'a, &'a [u8]> {
     /// Each rank's part.
-    fn parts(self) -> impl Iterator<Item = &'a [u8]> {
+    pub(crate) fn parts(self) -> impl Iterator<Item = &'a [u8]> {
         self.counts.iter().scan(0, move |at, &n| {
             *at += n;
             Some(&self.bytes[*at - n..*at])
@@ -122,26 +121,10 @@ impl<'a> Flat<'a> {
     }
 }
 
-/// [`Flat`] to be written: a receive buffer.
-#[derive(Debug)]
-pub struct FlatMut<'a> {
-    /// The bytes, rank after rank.
-    pub bytes: &'a mut [u8],
-    /// How many belong to each rank.
-    pub counts: &'a [usize],
-}
-
-impl<'a> FlatMut<'a> {
-    /// `bytes` cut into `counts`; panics if they do not add up.
-    pub fn new(bytes: &'a mut [u8], counts: &'a [usize]) -> Self {
-        assert_eq!(
-            bytes.len(),
-            counts.iter().sum::<usize>(),
-            "flat buffer size"
-        );
-        FlatMut { bytes, counts }
-    }
-}
+/// What [`Comm::exchange_flat`] sends.
+pub type FlatSend<'a> = Flat<'a, &'a [u8]>;
+/// Where [`Comm::exchange_flat`] receives.
+pub type FlatReceive<'a> = Flat<'a, &'a mut [u8]>;
 
 /// `values` as little-endian bytes.
 pub(crate) fn encode_f64(values: &[f64]) -> Vec<u8> {
@@ -170,7 +153,7 @@ macro_rules! comm_through_pointer {
                 (**self).exchange_sized(outgoing, incoming)
             }
 
-            fn exchange_flat(&self, send: Flat<'_>, receive: FlatMut<'_>) {
+            fn exchange_flat(&self, send: FlatSend<'_>, receive: FlatReceive<'_>) {
                 (**self).exchange_flat(send, receive)
             }
         }

@@ -16,7 +16,7 @@
 //! stay equal on both ranks; at a rebuild each rank trusts only the histories of pairs with
 //! a sphere it owns (docs/mpi.md).
 
-use super::comm::{Flat, FlatMut};
+use super::comm::Flat;
 use super::halo::{reaches, HaloPlan, SphereRecord};
 use super::{Comm, Decomposition};
 use crate::contact::ContactHistory;
@@ -164,7 +164,7 @@ impl<C: Comm> DecomposedEngine<C> {
         let clock = (serial.step_count(), particle_steps, serial.rebuild_count());
         let carried = serial.histories_by_id(&particles.id, |_| true);
         let laws = serial.laws().clone();
-        let own = Some(flags.clone());
+        let own = Some(&flags[..]);
         let engine =
             SoftEngine::resumed(local, domain.clone(), laws, settings, clock, &carried, own);
         let mut engine = agree(&comm, engine)?;
@@ -358,8 +358,8 @@ impl<C: Comm> DecomposedEngine<C> {
         let packed = Instant::now();
         let (send, receive) = (self.plan.send_counts(), self.plan.receive_counts());
         self.refresh_in.resize(receive.iter().sum(), 0);
-        let out = Flat::new(&self.refresh_out, &send);
-        let into = FlatMut::new(&mut self.refresh_in, &receive);
+        let out = Flat::new(&self.refresh_out[..], &send);
+        let into = Flat::new(&mut self.refresh_in[..], &receive);
         self.comm.exchange_flat(out, into);
         self.bytes_sent += (self.refresh_out.len() - send[self.comm.rank()]) as u64;
         let exchanged = Instant::now();
@@ -436,7 +436,7 @@ impl<C: Comm> DecomposedEngine<C> {
             self.next_id,
             &mut self.bytes_sent,
         );
-        self.engine.replace_spheres(local, &carried, flags.clone());
+        self.engine.replace_spheres(local, &carried, &flags);
         self.engine.widen_listing_range(self.ghost_width);
         (self.owned, self.plan) = (flags, plan);
     }

@@ -58,7 +58,7 @@ impl Comm for LocalComm {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::parallel::comm::{Flat, FlatMut};
+    use crate::parallel::comm::Flat;
 
     #[test]
     fn exchange_reductions_and_gather_across_threads() {
@@ -81,8 +81,8 @@ mod tests {
                             .collect();
                         let receive_counts: Vec<usize> = (0..3).map(|s| s + r).collect();
                         let mut flat = vec![0; receive_counts.iter().sum()];
-                        let into = FlatMut::new(&mut flat, &receive_counts);
-                        c.exchange_flat(Flat::new(&send, &send_counts), into);
+                        let into = Flat::new(&mut flat[..], &receive_counts);
+                        c.exchange_flat(Flat::new(&send[..], &send_counts), into);
                         (got, max, sum, any, gathered, flat)
                     })
                 })

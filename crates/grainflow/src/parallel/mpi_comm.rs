@@ -1,7 +1,7 @@
 //! The system's MPI as a [`Comm`] (feature `mpi`, through rsmpi): the collective
 //! exchange is one `MPI_Alltoall` of the byte counts and one `MPI_Alltoallv` of the bytes.
 
-use super::comm::{Flat, FlatMut};
+use super::comm::{Flat, FlatReceive, FlatSend};
 use super::Comm;
 use mpi::datatype::{Partition, PartitionMut};
 use mpi::environment::Threading;
@@ -97,23 +97,14 @@ impl Comm for MpiComm {
         let counts: Vec<usize> = outgoing.iter().map(Vec::len).collect();
         let mut receive = vec![0u8; incoming.iter().sum()];
         let send = outgoing.concat();
-        let flat = (
-            Flat::new(&send, &counts),
-            FlatMut::new(&mut receive, incoming),
-        );
-        self.exchange_flat(flat.0, flat.1);
-        let mut at = 0;
-        incoming
-            .iter()
-            .map(|&n| {
-                at += n;
-                receive[at - n..at].to_vec()
-            })
-            .collect()
+        let into = Flat::new(&mut receive[..], incoming);
+        self.exchange_flat(Flat::new(&send[..], &counts), into);
+        let received = Flat::new(&receive[..], incoming);
+        received.parts().map(<[u8]>::to_vec).collect()
     }
 
     /// One `MPI_Alltoallv` straight from `send` into `receive`.
-    fn exchange_flat(&self, send: Flat<'_>, receive: FlatMut<'_>) {
+    fn exchange_flat(&self, send: FlatSend<'_>, receive: FlatReceive<'_>) {
         assert_eq!(send.counts.len(), self.size(), "one count per rank");
         let counts = |c: &[usize]| c.iter().map(|&n| n as Count).collect::<Vec<Count>>();
         let offsets = |c: &[usize]| {

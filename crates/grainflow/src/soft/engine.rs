@@ -129,11 +129,6 @@ pub struct SoftEngine {
     /// how far a facet can have come towards a sphere. See [`SoftEngine::needs_rebuild`].
     mesh_speed: f64,
     mesh_travel: f64,
-    /// The spheres whose pairs are listed, when not all are (see [`VerletList::build`]):
-    /// a decomposed run's rank marks the spheres it owns. Not in a checkpoint: a rank's
-    /// engine is gathered into a serial one to be saved.
-    #[serde(skip)]
-    own: Option<Vec<bool>>,
 }
 
 /// Work between progress reports, in particle-steps.
@@ -165,7 +160,7 @@ impl SoftEngine {
         domain: Domain,
         laws: PairTable,
         settings: SoftSettings,
-        own: Option<Vec<bool>>,
+        own: Option<&[bool]>,
     ) -> Result<Self, InvalidParameter> {
         check_range("run.timestep", settings.dt, Range::Positive)?;
         check_range("run.skin", settings.skin, Range::NonNegative)?;
@@ -178,7 +173,7 @@ impl SoftEngine {
             ));
         }
         let n = particles.len();
-        let list = VerletList::build(&particles, &domain, settings.skin, own.as_deref());
+        let list = VerletList::build(&particles, &domain, settings.skin, own);
         let mesh_candidates = MeshCandidates::build(&particles, &domain, settings.skin, 0.0);
         let mesh_speed = domain
             .meshes
@@ -204,7 +199,6 @@ impl SoftEngine {
             mesh_slots: ForceSlots::default(),
             mesh_speed,
             mesh_travel: 0.0,
-            own,
         })
     }
 
@@ -214,8 +208,7 @@ impl SoftEngine {
     /// built afresh, as at a rebuild, which never changes a force. A decomposed run's
     /// spheres are gathered into one and handed out again through this (`crate::parallel`),
     /// so a run continues on any number of ranks; a rank's engine lists only the pairs
-    /// of the spheres marked in `own` (see [`VerletList::build`]), then and at its
-    /// rebuilds.
+    /// of the spheres marked in `own` (see [`VerletList::build`]).
     pub(crate) fn resumed(
         particles: Particles,
         domain: Domain,
@@ -223,7 +216,7 @@ impl SoftEngine {
         settings: SoftSettings,
         (step, particle_steps, rebuilds): (u64, u64, u64),
         carried: &HistoriesById,
-        own: Option<Vec<bool>>,
+        own: Option<&[bool]>,
     ) -> Result<Self, InvalidParameter> {
         let mut engine = SoftEngine::listed(particles, domain, laws, settings, own)?;
         engine.carry_histories(carried);
@@ -450,8 +443,7 @@ impl SoftEngine {
     /// Rebuilds the neighbour list and the mesh candidates, the meshes being where they are
     /// at time `t`.
     fn rebuild(&mut self, t: f64) {
-        let own = self.own.as_deref();
-        let list = VerletList::build(&self.particles, &self.domain, self.settings.skin, own);
+        let list = VerletList::build(&self.particles, &self.domain, self.settings.skin, None);
         self.contacts = PairContacts::carried(&list, &self.list, &self.contacts);
         self.list = list;
         let mut candidates =
@@ -474,7 +466,7 @@ impl SoftEngine {
     fn rebuild_after_edit(&mut self, before: &Particles) {
         let carried = self.histories_by_id(&before.id, |_| true);
         let meshes = self.mesh_candidates.histories_by_id(&before.id);
-        self.relist_by_id(&carried);
+        self.relist_by_id(&carried, None);
         self.mesh_candidates
             .take_histories(&self.particles.id, &meshes);
         self.forces_keeping_histories();
@@ -546,23 +538,22 @@ impl SoftEngine {
     /// Replaces the spheres by `particles` in the middle of a step (after
     /// [`SoftEngine::list_expired`], before [`SoftEngine::finish_step`]) and rebuilds the
     /// list as [`SoftEngine::step`]'s rebuild does, the histories taken from `carried` by
-    /// id: a decomposed run's rebuild, whose spheres change with migration and ghosts.
+    /// id: a decomposed run's rebuild, whose spheres change with migration and ghosts; the
+    /// list holds only the pairs of the spheres marked in `own` (see [`VerletList::build`]).
     pub(crate) fn replace_spheres(
         &mut self,
         particles: Particles,
         carried: &HistoriesById,
-        own: Vec<bool>,
+        own: &[bool],
     ) {
         self.particles = particles;
-        self.own = Some(own);
-        self.relist_by_id(carried);
+        self.relist_by_id(carried, Some(own));
     }
 
     /// Rebuilds the neighbour list and the mesh candidates of the current spheres, their
     /// pair and wall histories taken from `carried` by id (the mesh histories start empty),
-    /// and resets what a rebuild resets.
-    fn relist_by_id(&mut self, carried: &HistoriesById) {
-        let own = self.own.as_deref();
+    /// and resets what a rebuild resets; `own` as for [`VerletList::build`].
+    fn relist_by_id(&mut self, carried: &HistoriesById, own: Option<&[bool]>) {
         self.list = VerletList::build(&self.particles, &self.domain, self.settings.skin, own);
         self.mesh_candidates = MeshCandidates::build(
             &self.particles,

@@ -105,9 +105,8 @@ impl Study {
     }
 
     /// Builds and runs grid point `point` (its parsed `scenario`) into `dir`, then records
-    /// its fingerprint `fp`. The
-    /// summary is read back from `summary.json`, so a later run that skips the point puts
-    /// the same numbers in the table.
+    /// its fingerprint `fp`. The summary is read back from `summary.json`, so a later run
+    /// that skips the point puts the same numbers in the table.
     /// Returns `None` when the interrupt stopped it (its checkpoint and marker are kept, so
     /// the next run resumes it).
     fn run_point(
