@@ -1,13 +1,15 @@
 //! The soft engine decomposed over ranks: each rank a [`SoftEngine`] of the spheres it owns
 //! and their ghosts, stepped in lock-step with the others.
 //!
-//! A step is the serial step with two collectives in it: after the drift, the largest
-//! peculiar displacements of all ranks (a maximum, exact in any order) feed every rank's
-//! rebuild decision, the serial engine's (each rank's bound reads the whole system's
-//! listing distance), so the ranks rebuild together; a rebuild migrates the
-//! spheres that left their sub-box, with their wall histories and the histories of their
-//! pairs, and sends new ghosts; after the forces, every ghost receives its owner's velocity,
-//! spin, force and torque ([`HaloPlan`]).
+//! A step is the serial step with two collectives in it, both after the drift, which each
+//! rank applies to the spheres it owns: the largest peculiar displacements of all ranks (a
+//! maximum, exact in any order) feed every rank's rebuild decision, the serial engine's
+//! (each rank's bound reads the whole system's listing distance), so the ranks rebuild
+//! together; then either every ghost receives its owner's position, velocity and spin
+//! ([`HaloPlan`]), or, where the list expired, the spheres that left their sub-box migrate
+//! with their wall histories and the histories of their pairs, and new ghosts are sent.
+//! A ghost is never integrated: its forces are gathered, and its kicks applied, by its
+//! owner.
 //!
 //! A pair of an owned sphere and a ghost is computed on both ranks, with the same
 //! operations on the same numbers as in the serial engine: a rank's spheres are kept in id
@@ -59,13 +61,13 @@ pub struct DecomposedEngine<C: Comm> {
 /// in which a rank also waits for the slowest one.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepTimes {
-    /// First half kick and drift of the owned spheres and the ghosts.
+    /// First half kick and drift of the owned spheres.
     pub drift: Duration,
     /// The maximum of the displacements over the ranks (collective).
     pub agree: Duration,
-    /// Migrations, new ghosts and list rebuilds.
+    /// Migrations, new ghosts and list rebuilds (in place of a refresh).
     pub rebuild: Duration,
-    /// Forces and the second half kick.
+    /// Forces, and the owned spheres' force gather and second half kick.
     pub forces: Duration,
     /// Writing the refresh of the ghosts this rank owns.
     pub pack: Duration,
@@ -169,7 +171,7 @@ impl<C: Comm> DecomposedEngine<C> {
             SoftEngine::resumed(local, domain.clone(), laws, settings, clock, &carried, own);
         let mut engine = agree(&comm, engine)?;
         engine.widen_listing_range(ghost_width);
-        let mut this = DecomposedEngine {
+        Ok(DecomposedEngine {
             engine,
             comm,
             decomposition,
@@ -184,15 +186,16 @@ impl<C: Comm> DecomposedEngine<C> {
             bytes_sent,
             migrations: 0,
             times: StepTimes::default(),
-        };
-        this.refresh_ghosts();
-        Ok(this)
+        })
     }
 
-    /// Advances one time step (collective).
+    /// Advances one time step (collective): the owned spheres' first half kick and drift,
+    /// the maxima of their displacements over the ranks, then either the ghosts' refresh
+    /// or, where the list expired, the redistribution; last the forces, and the owned
+    /// spheres' second half kick.
     pub fn step(&mut self) {
         let start = Instant::now();
-        let drift = self.engine.drift();
+        let drift = self.engine.drift(Some(&self.owned));
         let drifted = Instant::now();
         let most = self.comm.max(&[drift.max_peculiar2, drift.max_peculiar_y]);
         self.bytes_sent += 16 * (self.comm.size() as u64 - 1);
@@ -203,17 +206,21 @@ impl<C: Comm> DecomposedEngine<C> {
             max_peculiar_y: most[1],
         });
         if expired {
+            // New ghosts, with the state after this drift.
             self.redistribute();
+        } else {
+            self.refresh_ghosts();
         }
         let rebuilt = Instant::now();
-        self.engine.finish_step();
+        self.engine.finish_step(Some(&self.owned));
         self.particle_steps += self.spheres;
         let t = &mut self.times;
         t.drift += drifted - start;
         t.agree += agreed - drifted;
-        t.rebuild += rebuilt - agreed;
+        if expired {
+            t.rebuild += rebuilt - agreed;
+        }
         t.forces += rebuilt.elapsed();
-        self.refresh_ghosts();
     }
 
     /// Where this rank's steps spent their time so far.
@@ -243,13 +250,12 @@ impl<C: Comm> DecomposedEngine<C> {
     }
 
     /// Sets the gravitational acceleration from now on, as [`Engine::set_gravity`] does
-    /// for a serial engine (collective: the ghosts are refreshed).
+    /// for a serial engine.
     pub fn set_gravity(&mut self, gravity: glam::DVec3) {
         self.engine
             .set_gravity(gravity)
             .expect("the soft engine takes any gravity");
         self.engine.widen_listing_range(self.ghost_width);
-        self.refresh_ghosts();
     }
 
     /// The process grid.
@@ -350,7 +356,7 @@ impl<C: Comm> DecomposedEngine<C> {
         Some((spheres, pairs))
     }
 
-    /// Sends every ghost its owner's state at the end of the step.
+    /// Gives every ghost its owner's position, velocity and spin after the drift.
     fn refresh_ghosts(&mut self) {
         let start = Instant::now();
         self.plan

@@ -1,5 +1,5 @@
 //! Ghosts and migration: which spheres a rank sends to which, what travels with a sphere,
-//! and the per-step refresh of the ghosts from their owners.
+//! and the per-step refresh of the ghosts from their owners after the drift.
 //!
 //! A ghost is an exact copy of a sphere another rank owns, at the owner's (wrapped)
 //! position: pairs with it are then computed with the serial engine's nearest-image
@@ -105,8 +105,8 @@ impl SphereRecord {
     }
 }
 
-/// Doubles per ghost in a refresh: velocity, spin, force, torque.
-pub const REFRESH_VALUES: usize = 12;
+/// Doubles per ghost in a refresh: position, velocity, spin.
+pub const REFRESH_VALUES: usize = 9;
 
 /// The ghost exchange between two rebuilds: per peer rank, the local spheres sent to it
 /// and the local slots of the ghosts received from it, in the order sent.
@@ -136,9 +136,9 @@ impl HaloPlan {
     }
 
     /// Writes the refresh into `buffer` (resized to fit), rank after rank in the order of
-    /// [`HaloPlan::send`]: each ghost's velocity, spin, force and torque at the end of a
-    /// step, as little-endian doubles. The positions need no refresh: a ghost's drift, from
-    /// its owner's velocity and force, is its owner's, bit for bit.
+    /// [`HaloPlan::send`]: each ghost's position, velocity and spin after a step's drift,
+    /// as little-endian doubles — all that the pairs with it read. A ghost is not
+    /// integrated: its force and torque are gathered and its kicks applied by its owner.
     pub fn pack(&self, p: &Particles, buffer: &mut Vec<u8>) {
         buffer.resize(
             self.send.iter().map(Vec::len).sum::<usize>() * REFRESH_BYTES,
@@ -146,7 +146,7 @@ impl HaloPlan {
         );
         let records = buffer.chunks_exact_mut(REFRESH_BYTES);
         for (record, &i) in records.zip(self.send.iter().flatten()) {
-            let vectors = [p.vel[i], p.omega[i], p.force[i], p.torque[i]];
+            let vectors = [p.pos[i], p.vel[i], p.omega[i]];
             let values = vectors.iter().flat_map(|v| v.to_array());
             for (bytes, value) in record.chunks_exact_mut(8).zip(values) {
                 bytes.copy_from_slice(&value.to_le_bytes());
@@ -169,8 +169,7 @@ impl HaloPlan {
                 *value = f64::from_le_bytes(bytes.try_into().expect("eight bytes"));
             }
             let vector = |k: usize| DVec3::from_slice(&values[3 * k..3 * k + 3]);
-            (p.vel[i], p.omega[i]) = (vector(0), vector(1));
-            (p.force[i], p.torque[i]) = (vector(2), vector(3));
+            (p.pos[i], p.vel[i], p.omega[i]) = (vector(0), vector(1), vector(2));
         }
     }
 }
@@ -217,8 +216,7 @@ mod tests {
             ghost.push(DVec3::splat(k as f64), DVec3::ZERO, 0.5, 1.0, 0);
         }
         owner.omega[2] = DVec3::new(1.0, 2.0, 3.0);
-        owner.force[2] = DVec3::new(-1.0, 0.5, 7.0);
-        owner.torque[0] = DVec3::new(0.25, 0.0, -3.0);
+        owner.pos[0] = DVec3::new(0.25, 0.0, -3.0);
         let plan_owner = HaloPlan {
             send: vec![vec![], vec![2, 0]],
             receive: vec![vec![], vec![]],
@@ -234,8 +232,9 @@ mod tests {
         plan_ghost.unpack(&mut ghost, &buffer);
         assert_eq!(ghost.vel[1], owner.vel[2]);
         assert_eq!(ghost.omega[1], owner.omega[2]);
-        assert_eq!(ghost.force[1], owner.force[2]);
-        assert_eq!(ghost.torque[2], owner.torque[0]);
-        assert_eq!(ghost.vel[0], DVec3::ZERO);
+        assert_eq!(ghost.pos[1], owner.pos[2]);
+        assert_eq!(ghost.pos[2], owner.pos[0]);
+        assert_eq!(ghost.vel[2], owner.vel[0]);
+        assert_eq!((ghost.pos[0], ghost.vel[0]), (DVec3::ZERO, DVec3::ZERO));
     }
 }

@@ -148,7 +148,7 @@ impl SoftEngine {
         settings: SoftSettings,
     ) -> Result<Self, InvalidParameter> {
         let mut engine = SoftEngine::listed(particles, domain, laws, settings, None)?;
-        engine.compute_forces(0.0, 0.0);
+        engine.compute_forces(0.0, 0.0, None);
         Ok(engine)
     }
 
@@ -271,24 +271,25 @@ impl SoftEngine {
     /// (`crate::parallel`) calls the three itself, with the maxima of all ranks and its own
     /// rebuild between them.
     pub fn step(&mut self) {
-        let drift = self.drift();
+        let drift = self.drift(None);
         if self.list_expired(drift) {
             // The positions are those of the end of the step, and so are the walls.
             self.rebuild((self.step + 1) as f64 * self.settings.dt);
         }
-        self.finish_step();
+        self.finish_step(None);
     }
 
     /// The first half of a step: the shear offset advances, then the first half kick and
-    /// the drift. Returns the largest peculiar displacements, which the rebuild decision
-    /// reads.
-    pub(crate) fn drift(&mut self) -> Drift {
+    /// the drift of the spheres `own` marks (all of them without a mask; a rank's ghosts
+    /// are given their owners' state instead). Returns their largest peculiar
+    /// displacements, which the rebuild decision reads.
+    pub(crate) fn drift(&mut self, own: Option<&[bool]>) -> Drift {
         let dt = self.settings.dt;
         self.particle_steps += self.particles.len() as u64;
         // The Lees–Edwards offset moves on first: a sphere wrapped through a sheared face
         // must land on the image at the new time, or it jumps by γ̇ L_y Δt in x.
         self.domain.advance(dt);
-        let (max_peculiar2, max_peculiar_y) = self.kick_and_drift(dt, self.step as f64 * dt);
+        let (max_peculiar2, max_peculiar_y) = self.kick_and_drift(dt, self.step as f64 * dt, own);
         Drift {
             max_peculiar2,
             max_peculiar_y,
@@ -307,10 +308,12 @@ impl SoftEngine {
         self.rebuild_requested || self.needs_rebuild(drift.max_peculiar2)
     }
 
-    /// The second half of a step: forces at the new positions and the second half kick.
-    pub(crate) fn finish_step(&mut self) {
+    /// The second half of a step: forces at the new positions, and the force gather and
+    /// second half kick of the spheres `own` marks (all without a mask; a rank's ghosts
+    /// keep their state, which their owners' replaces at the next drift).
+    pub(crate) fn finish_step(&mut self, own: Option<&[bool]>) {
         let dt = self.settings.dt;
-        self.compute_forces(dt, (self.step + 1) as f64 * dt);
+        self.compute_forces(dt, (self.step + 1) as f64 * dt, own);
         self.step += 1;
     }
 
@@ -328,18 +331,24 @@ impl SoftEngine {
     /// the largest |P|² after the drift and the largest |P_y| before it. Runs over chunks
     /// of [`PARTICLES_PER_TASK`] spheres with a plain loop inside, which the compiler keeps
     /// free of bounds checks and closure calls. Frozen spheres do not kick: a glued one
-    /// stays, a carried one moves with its prescribed motion from `t` to `t + dt`.
-    fn kick_and_drift(&mut self, dt: f64, t: f64) -> (f64, f64) {
+    /// stays, a carried one moves with its prescribed motion from `t` to `t + dt`. Spheres
+    /// outside `own` (a rank's ghosts) are left as they are.
+    fn kick_and_drift(&mut self, dt: f64, t: f64, own: Option<&[bool]>) -> (f64, f64) {
         if self.particles.has_fixed() {
-            self.kick_and_drift_with::<true>(dt, t)
+            self.kick_and_drift_with::<true>(dt, t, own)
         } else {
-            self.kick_and_drift_with::<false>(dt, t)
+            self.kick_and_drift_with::<false>(dt, t, own)
         }
     }
 
     /// [`SoftEngine::kick_and_drift`], with the test for frozen spheres compiled in only
     /// when `FROZEN` (the system has some).
-    fn kick_and_drift_with<const FROZEN: bool>(&mut self, dt: f64, t: f64) -> (f64, f64) {
+    fn kick_and_drift_with<const FROZEN: bool>(
+        &mut self,
+        dt: f64,
+        t: f64,
+        own: Option<&[bool]>,
+    ) -> (f64, f64) {
         let h = 0.5 * dt;
         let wrapping = self.domain.wrapping();
         let (rate, y_c) = (self.domain.shear_rate(), self.domain.centre().y);
@@ -359,15 +368,23 @@ impl SoftEngine {
             p.carried.par_chunks(c),
         )
             .into_par_iter()
+            .enumerate()
             .map(
-                move |(pos, vel, omega, pec, force, torque, mass, inertia, fixed, carried)| {
+                move |(
+                    chunk,
+                    (pos, vel, omega, pec, force, torque, mass, inertia, fixed, carried),
+                )| {
                     let n = pos.len();
+                    let own = own.map(|o| &o[chunk * c..chunk * c + n]);
                     let (vel, omega, pec) = (&mut vel[..n], &mut omega[..n], &mut pec[..n]);
                     let (force, torque) = (&force[..n], &torque[..n]);
                     let (mass, inertia, fixed) = (&mass[..n], &inertia[..n], &fixed[..n]);
                     let carried = &carried[..n];
                     let (mut most, mut most_y) = (0.0f64, 0.0f64);
                     for k in 0..n {
+                        if own.is_some_and(|o| !o[k]) {
+                            continue;
+                        }
                         let (x, v) = (&mut pos[k], &mut vel[k]);
                         let before_y = pec[k].y.abs();
                         if FROZEN && fixed[k] {
@@ -479,7 +496,7 @@ impl SoftEngine {
     fn forces_keeping_histories(&mut self) {
         let (pairs, walls) = (self.contacts.clone(), self.wall_history.clone());
         let meshes = self.mesh_candidates.history.clone();
-        self.compute_forces(0.0, self.time());
+        self.compute_forces(0.0, self.time(), None);
         self.contacts.keep_histories_of(&pairs);
         self.wall_history = walls;
         self.mesh_candidates.history = meshes;
@@ -595,7 +612,7 @@ impl SoftEngine {
     /// Evaluates all contact forces at time `t` (where the moving walls are); `dt` is the
     /// step over which histories advance, and the second half kick (by dt/2) is applied as
     /// the forces are gathered.
-    fn compute_forces(&mut self, dt: f64, t: f64) {
+    fn compute_forces(&mut self, dt: f64, t: f64, own: Option<&[bool]>) {
         self.resize_slots();
         let p = &self.particles;
         forces::pair_forces(
@@ -635,6 +652,7 @@ impl SoftEngine {
                 mesh_slots: &self.mesh_slots,
             },
             0.5 * dt,
+            own,
         );
     }
 

@@ -264,7 +264,8 @@ pub(crate) struct SurfaceSlots<'a> {
 /// v += F h/m, ω += τ h/I (h = Δt/2, 0 when the forces are only being evaluated) in the
 /// same pass. Only the touching pairs' contacts are read: most listed pairs are apart.
 /// Runs over chunks of [`PARTICLES_PER_TASK`] spheres with a plain loop inside. Frozen
-/// spheres get their force and torque but no kick.
+/// spheres get their force and torque but no kick; spheres outside `own` (a rank's ghosts,
+/// whose owners gather their forces) neither.
 pub fn gather_and_kick(
     p: &mut Particles,
     domain: &Domain,
@@ -272,19 +273,22 @@ pub fn gather_and_kick(
     contacts: &PairContacts,
     surfaces: SurfaceSlots,
     h: f64,
+    own: Option<&[bool]>,
 ) {
     let with_surfaces = !domain.walls.is_empty() || !surfaces.meshes.row.is_empty();
     match (p.has_fixed(), with_surfaces) {
         (false, false) => {
-            gather_and_kick_with::<false, false>(p, domain, list, contacts, surfaces, h)
+            gather_and_kick_with::<false, false>(p, domain, list, contacts, surfaces, h, own)
         }
         (false, true) => {
-            gather_and_kick_with::<false, true>(p, domain, list, contacts, surfaces, h)
+            gather_and_kick_with::<false, true>(p, domain, list, contacts, surfaces, h, own)
         }
         (true, false) => {
-            gather_and_kick_with::<true, false>(p, domain, list, contacts, surfaces, h)
+            gather_and_kick_with::<true, false>(p, domain, list, contacts, surfaces, h, own)
         }
-        (true, true) => gather_and_kick_with::<true, true>(p, domain, list, contacts, surfaces, h),
+        (true, true) => {
+            gather_and_kick_with::<true, true>(p, domain, list, contacts, surfaces, h, own)
+        }
     }
 }
 
@@ -298,6 +302,7 @@ fn gather_and_kick_with<const FROZEN: bool, const SURFACES: bool>(
     contacts: &PairContacts,
     surfaces: SurfaceSlots,
     h: f64,
+    own: Option<&[bool]>,
 ) {
     let nw = domain.walls.len();
     let wall_slots = surfaces.walls;
@@ -322,7 +327,11 @@ fn gather_and_kick_with<const FROZEN: bool, const SURFACES: bool>(
                 let (mass, inertia, fixed) = (&mass[..n], &inertia[..n], &fixed[..n]);
                 let rows = list.row[base..=base + n].windows(2);
                 let reverse = list.rev_row[base..=base + n].windows(2);
+                let own = own.map(|o| &o[base..base + n]);
                 for (k, (row, rev)) in rows.zip(reverse).enumerate() {
+                    if own.is_some_and(|o| !o[k]) {
+                        continue;
+                    }
                     let mut fi = mass[k] * g;
                     let mut ti = DVec3::ZERO;
                     for k in row[0] as usize..row[1] as usize {
