@@ -192,3 +192,40 @@ fn a_run_checkpointed_on_two_ranks_resumes_on_one_and_four() {
         );
     }
 }
+
+#[test]
+fn a_ghost_is_neither_moved_nor_kicked_and_its_displacement_is_not_counted() {
+    let mut engine = start(DENSE_SHEAR);
+    let n = engine.particles().len();
+    let ghost = 7;
+    // The ghost the fastest sphere by far: counted, its displacement would be the largest.
+    engine.particles_mut().vel[ghost] = glam::DVec3::new(0.0, 0.0, 1e3);
+    engine.particles_mut().force[ghost] = glam::DVec3::new(1.0, 2.0, 3.0);
+    let own: Vec<bool> = (0..n).map(|i| i != ghost).collect();
+    let before = engine.particles().clone();
+    let drift = engine.drift(Some(&own));
+    let p = engine.particles();
+    assert_eq!(
+        (p.pos[ghost], p.vel[ghost]),
+        (before.pos[ghost], before.vel[ghost])
+    );
+    assert_eq!(p.omega[ghost], before.omega[ghost]);
+    assert!((0..n)
+        .filter(|&i| i != ghost)
+        .all(|i| p.pos[i] != before.pos[i]));
+    // No owned sphere moves 10⁻² in a step of 2·10⁻⁴; the ghost would have moved 0.2.
+    assert!(drift.max_peculiar2 < 1e-4, "{}", drift.max_peculiar2);
+    let drifted = engine.particles().clone();
+    engine.finish_step(Some(&own));
+    let p = engine.particles();
+    assert_eq!(p.force[ghost], before.force[ghost]);
+    assert_eq!(p.vel[ghost], drifted.vel[ghost]);
+    let pushed: Vec<usize> = (0..n)
+        .filter(|&i| i != ghost && p.force[i] != glam::DVec3::ZERO)
+        .collect();
+    assert!(!pushed.is_empty(), "some owned spheres touch");
+    assert!(
+        pushed.iter().all(|&i| p.vel[i] != drifted.vel[i]),
+        "and are kicked"
+    );
+}

@@ -1,7 +1,7 @@
 //! The soft-sphere engine: state, the velocity-Verlet step, and what it reports.
 
 use super::force_slots::ForceSlots;
-use super::forces::{self, ContactSlot, SurfaceSlots};
+use super::forces::{self, ContactSlot, PairSlots, SurfaceSlots, TouchedSpheres};
 use super::mesh_contacts::{mesh_forces, MeshCandidates};
 use super::pair_contacts::PairContacts;
 use super::verlet::VerletList;
@@ -129,6 +129,9 @@ pub struct SoftEngine {
     /// how far a facet can have come towards a sphere. See [`SoftEngine::needs_rebuild`].
     mesh_speed: f64,
     mesh_travel: f64,
+    /// The spheres of the touching pairs at the last pair pass, for the force gather.
+    #[serde(skip)]
+    touched: TouchedSpheres,
 }
 
 /// Work between progress reports, in particle-steps.
@@ -199,6 +202,7 @@ impl SoftEngine {
             mesh_slots: ForceSlots::default(),
             mesh_speed,
             mesh_travel: 0.0,
+            touched: TouchedSpheres::default(),
         })
     }
 
@@ -334,20 +338,22 @@ impl SoftEngine {
     /// stays, a carried one moves with its prescribed motion from `t` to `t + dt`. Spheres
     /// outside `own` (a rank's ghosts) are left as they are.
     fn kick_and_drift(&mut self, dt: f64, t: f64, own: Option<&[bool]>) -> (f64, f64) {
-        if self.particles.has_fixed() {
-            self.kick_and_drift_with::<true>(dt, t, own)
-        } else {
-            self.kick_and_drift_with::<false>(dt, t, own)
+        match (self.particles.has_fixed(), own) {
+            (true, None) => self.kick_and_drift_with::<true, false>(dt, t, &[]),
+            (false, None) => self.kick_and_drift_with::<false, false>(dt, t, &[]),
+            (true, Some(own)) => self.kick_and_drift_with::<true, true>(dt, t, own),
+            (false, Some(own)) => self.kick_and_drift_with::<false, true>(dt, t, own),
         }
     }
 
     /// [`SoftEngine::kick_and_drift`], with the test for frozen spheres compiled in only
-    /// when `FROZEN` (the system has some).
-    fn kick_and_drift_with<const FROZEN: bool>(
+    /// when `FROZEN` (the system has some) and the test for ghosts only when `GHOSTS`
+    /// (`own` has a flag per sphere; otherwise it is empty).
+    fn kick_and_drift_with<const FROZEN: bool, const GHOSTS: bool>(
         &mut self,
         dt: f64,
         t: f64,
-        own: Option<&[bool]>,
+        own: &[bool],
     ) -> (f64, f64) {
         let h = 0.5 * dt;
         let wrapping = self.domain.wrapping();
@@ -375,14 +381,18 @@ impl SoftEngine {
                     (pos, vel, omega, pec, force, torque, mass, inertia, fixed, carried),
                 )| {
                     let n = pos.len();
-                    let own = own.map(|o| &o[chunk * c..chunk * c + n]);
+                    let own = if GHOSTS {
+                        &own[chunk * c..chunk * c + n]
+                    } else {
+                        own
+                    };
                     let (vel, omega, pec) = (&mut vel[..n], &mut omega[..n], &mut pec[..n]);
                     let (force, torque) = (&force[..n], &torque[..n]);
                     let (mass, inertia, fixed) = (&mass[..n], &inertia[..n], &fixed[..n]);
                     let carried = &carried[..n];
                     let (mut most, mut most_y) = (0.0f64, 0.0f64);
                     for k in 0..n {
-                        if own.is_some_and(|o| !o[k]) {
+                        if GHOSTS && !own[k] {
                             continue;
                         }
                         let (x, v) = (&mut pos[k], &mut vel[k]);
@@ -622,6 +632,7 @@ impl SoftEngine {
             &self.list,
             dt,
             &mut self.contacts,
+            &mut self.touched,
         );
         forces::wall_forces(
             p,
@@ -644,8 +655,11 @@ impl SoftEngine {
         forces::gather_and_kick(
             &mut self.particles,
             &self.domain,
-            &self.list,
-            &self.contacts,
+            PairSlots {
+                list: &self.list,
+                contacts: &self.contacts,
+                touched: &self.touched,
+            },
             SurfaceSlots {
                 walls: &self.wall_slots,
                 meshes: &self.mesh_candidates,

@@ -25,6 +25,7 @@ use crate::domain::Images;
 use crate::{Domain, Particles};
 use glam::DVec3;
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// What one contact contributes: force on its second partner and the torques on both.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -35,6 +36,40 @@ pub struct ContactSlot {
     pub torque_a: DVec3,
     /// Torque on b (walls: unused).
     pub torque_b: DVec3,
+}
+
+/// The spheres that have a touching pair at this evaluation: marked by the pair pass, read
+/// by the force gather, which skips the listed pairs of every other sphere (most of them
+/// in a gas: gas-32k has 0.18 touching pairs per sphere and 6 listed). A flag per sphere,
+/// only ever set (a plain store, atomic so that tasks may set the same flag), so the marks
+/// are the same whichever task sets them first. Not part of an engine's state: every
+/// gather follows the pair pass that marks.
+#[derive(Debug, Default)]
+pub(crate) struct TouchedSpheres {
+    flags: Vec<AtomicBool>,
+}
+
+impl Clone for TouchedSpheres {
+    /// An empty set: the next pair pass marks it afresh.
+    fn clone(&self) -> Self {
+        TouchedSpheres::default()
+    }
+}
+
+impl TouchedSpheres {
+    /// Unmarks every sphere of `n`.
+    fn clear(&mut self, n: usize) {
+        self.flags.resize_with(n, AtomicBool::default);
+        self.flags.iter_mut().for_each(|f| *f.get_mut() = false);
+    }
+
+    fn mark(&self, i: usize) {
+        self.flags[i].store(true, Ordering::Relaxed);
+    }
+
+    fn has(&self, i: usize) -> bool {
+        self.flags[i].load(Ordering::Relaxed)
+    }
 }
 
 /// Geometry and kinematics of a pair (a, b) at the current state, or `None` when apart
@@ -97,7 +132,8 @@ fn reduced_mass<const FROZEN: bool>(p: &Particles, a: usize, b: usize) -> Option
 
 /// Pass 1 over pairs: the contact of every touching pair gets its force and torques, and
 /// its history advances; a pair that separates loses its contact (and so its history).
-/// Most listed pairs are apart and stay so, and for them the pass writes nothing.
+/// Most listed pairs are apart and stay so, and for them the pass writes nothing. The
+/// spheres of the touching pairs are marked in `touched`.
 pub(crate) fn pair_forces(
     p: &Particles,
     domain: &Domain,
@@ -105,11 +141,13 @@ pub(crate) fn pair_forces(
     list: &VerletList,
     dt: f64,
     contacts: &mut PairContacts,
+    touched: &mut TouchedSpheres,
 ) {
+    touched.clear(p.len());
     if p.has_fixed() {
-        pair_forces_with::<true>(p, domain, laws, list, dt, contacts);
+        pair_forces_with::<true>(p, domain, laws, list, dt, contacts, touched);
     } else {
-        pair_forces_with::<false>(p, domain, laws, list, dt, contacts);
+        pair_forces_with::<false>(p, domain, laws, list, dt, contacts, touched);
     }
 }
 
@@ -121,6 +159,7 @@ fn pair_forces_with<const FROZEN: bool>(
     list: &VerletList,
     dt: f64,
     contacts: &mut PairContacts,
+    touched: &TouchedSpheres,
 ) {
     contacts.for_each_block(|block, contacts| {
         // Per task, so that the box periods stay in registers through the loop.
@@ -133,6 +172,8 @@ fn pair_forces_with<const FROZEN: bool>(
             match pair_kinematics::<FROZEN>(p, &images, a, b, dt) {
                 None => contacts.apart(pair),
                 Some((kin, la, lb)) => {
+                    touched.mark(a);
+                    touched.mark(b);
                     let law = laws.get(p.material[a], p.material[b]);
                     let contact = contacts.touching(pair);
                     let f = law.force(&kin, &mut contact.history);
@@ -248,6 +289,17 @@ pub fn wall_forces(
         });
 }
 
+/// The listed pairs, their touching contacts and the spheres of those, for
+/// [`gather_and_kick`].
+pub(crate) struct PairSlots<'a> {
+    /// The neighbour list (its rows and reverse index).
+    pub list: &'a VerletList,
+    /// The touching pairs' slots.
+    pub contacts: &'a PairContacts,
+    /// The spheres with a touching pair.
+    pub touched: &'a TouchedSpheres,
+}
+
 /// The slots of the sphere–wall contacts (`a * walls + w`) and of the sphere–mesh
 /// candidates (in [`MeshCandidates`] order), for [`gather_and_kick`].
 pub(crate) struct SurfaceSlots<'a> {
@@ -262,33 +314,25 @@ pub(crate) struct SurfaceSlots<'a> {
 /// Pass 2: total force (contacts plus gravity) and torque on every sphere, gathered from
 /// the slots in a fixed order (pairs, walls, meshes), followed by the half kick
 /// v += F h/m, ω += τ h/I (h = Δt/2, 0 when the forces are only being evaluated) in the
-/// same pass. Only the touching pairs' contacts are read: most listed pairs are apart.
+/// same pass. Only the touching pairs' contacts are read (most listed pairs are apart),
+/// and only the listed pairs of the spheres the pair pass marked in `touched`.
 /// Runs over chunks of [`PARTICLES_PER_TASK`] spheres with a plain loop inside. Frozen
 /// spheres get their force and torque but no kick; spheres outside `own` (a rank's ghosts,
 /// whose owners gather their forces) neither.
 pub fn gather_and_kick(
     p: &mut Particles,
     domain: &Domain,
-    list: &VerletList,
-    contacts: &PairContacts,
+    pairs: PairSlots,
     surfaces: SurfaceSlots,
     h: f64,
     own: Option<&[bool]>,
 ) {
     let with_surfaces = !domain.walls.is_empty() || !surfaces.meshes.row.is_empty();
     match (p.has_fixed(), with_surfaces) {
-        (false, false) => {
-            gather_and_kick_with::<false, false>(p, domain, list, contacts, surfaces, h, own)
-        }
-        (false, true) => {
-            gather_and_kick_with::<false, true>(p, domain, list, contacts, surfaces, h, own)
-        }
-        (true, false) => {
-            gather_and_kick_with::<true, false>(p, domain, list, contacts, surfaces, h, own)
-        }
-        (true, true) => {
-            gather_and_kick_with::<true, true>(p, domain, list, contacts, surfaces, h, own)
-        }
+        (false, false) => gather_and_kick_with::<false, false>(p, domain, pairs, surfaces, h, own),
+        (false, true) => gather_and_kick_with::<false, true>(p, domain, pairs, surfaces, h, own),
+        (true, false) => gather_and_kick_with::<true, false>(p, domain, pairs, surfaces, h, own),
+        (true, true) => gather_and_kick_with::<true, true>(p, domain, pairs, surfaces, h, own),
     }
 }
 
@@ -298,12 +342,16 @@ pub fn gather_and_kick(
 fn gather_and_kick_with<const FROZEN: bool, const SURFACES: bool>(
     p: &mut Particles,
     domain: &Domain,
-    list: &VerletList,
-    contacts: &PairContacts,
+    pairs: PairSlots,
     surfaces: SurfaceSlots,
     h: f64,
     own: Option<&[bool]>,
 ) {
+    let PairSlots {
+        list,
+        contacts,
+        touched,
+    } = pairs;
     let nw = domain.walls.len();
     let wall_slots = surfaces.walls;
     let mesh_rows = &surfaces.meshes.row;
@@ -334,16 +382,18 @@ fn gather_and_kick_with<const FROZEN: bool, const SURFACES: bool>(
                     }
                     let mut fi = mass[k] * g;
                     let mut ti = DVec3::ZERO;
-                    for k in row[0] as usize..row[1] as usize {
-                        if let Some(s) = contacts.slot(k) {
-                            fi -= s.force;
-                            ti += s.torque_a;
+                    if touched.has(base + k) {
+                        for k in row[0] as usize..row[1] as usize {
+                            if let Some(s) = contacts.slot(k) {
+                                fi -= s.force;
+                                ti += s.torque_a;
+                            }
                         }
-                    }
-                    for &j in &list.rev_pair[rev[0] as usize..rev[1] as usize] {
-                        if let Some(s) = contacts.slot(j as usize) {
-                            fi += s.force;
-                            ti += s.torque_b;
+                        for &j in &list.rev_pair[rev[0] as usize..rev[1] as usize] {
+                            if let Some(s) = contacts.slot(j as usize) {
+                                fi += s.force;
+                                ti += s.torque_b;
+                            }
                         }
                     }
                     if SURFACES {
@@ -433,5 +483,42 @@ mod tests {
             spin(&engine).length() < 0.99 * s0.length(),
             "the couple must act"
         );
+    }
+
+    #[test]
+    fn both_spheres_of_a_touching_pair_gather_it_and_the_others_only_gravity() {
+        let mut p = Particles::default();
+        // 0 and 1 touch (the second sphere of the pair is the one the reverse index
+        // reaches); 2 and 3 are listed (0.05 apart, within the skin) but apart.
+        for x in [
+            [4.0, 5.0, 5.0],
+            [4.95, 5.0, 5.0],
+            [1.0, 1.0, 1.0],
+            [2.05, 1.0, 1.0],
+        ] {
+            p.push(DVec3::from_array(x), DVec3::ZERO, 0.5, 1.0, 0);
+        }
+        let law = ContactLaw {
+            normal: NormalModel::Linear(LinearSpringDashpot {
+                stiffness: 1e4,
+                damping: Damping::Coefficient(0.0),
+            }),
+            tangential: TangentialModel::TestCouple(TestCouple { coefficient: 0.0 }),
+        };
+        let mut domain = Domain::new(DVec3::ZERO, DVec3::splat(10.0), [true; 3], 0);
+        domain.gravity = DVec3::new(0.0, 0.0, -9.81);
+        let settings = SoftSettings {
+            dt: 1e-4,
+            skin: 0.1,
+        };
+        let mut engine = SoftEngine::new(p, domain, PairTable::uniform(1, law), settings).unwrap();
+        engine.step();
+        let p = engine.particles();
+        let weight = |i: usize| p.mass[i] * DVec3::new(0.0, 0.0, -9.81);
+        let push = p.force[1] - weight(1);
+        assert!(push.x > 0.0, "1 is pushed away from 0: {push}");
+        assert_eq!(p.force[0] - weight(0), -push);
+        assert_eq!((p.force[2], p.force[3]), (weight(2), weight(3)));
+        assert_eq!(engine.touching_pair_count(), 1);
     }
 }

@@ -117,7 +117,7 @@ impl<'a> BlockContacts<'a> {
 
     /// The contact of the block's pair `pair`, carried from the last pass or made (with an
     /// empty history) if the pair was apart.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn touching(&mut self, pair: usize) -> &mut TouchingPair {
         if self.index[pair] != APART {
             // The table is in list order: the pair's contact is the next entry.
