@@ -39,8 +39,9 @@ pub struct ContactSlot {
 }
 
 /// The spheres that have a touching pair at this evaluation: marked by the pair pass, read
-/// by the force gather, which skips the listed pairs of every other sphere (most of them
-/// in a gas: gas-32k has 0.18 touching pairs per sphere and 6 listed). A flag per sphere,
+/// by the force gather, which skips the listed pairs of every other sphere (most spheres
+/// in a gas: gas-32k has 0.18 touching pairs per sphere and 3 listed, which the gather
+/// visits from both ends). A flag per sphere,
 /// only ever set (a plain store, atomic so that tasks may set the same flag), so the marks
 /// are the same whichever task sets them first. Not part of an engine's state: every
 /// gather follows the pair pass that marks.
