@@ -250,11 +250,12 @@ impl<C: Comm> DecomposedEngine<C> {
     }
 
     /// Sets the gravitational acceleration from now on, as [`Engine::set_gravity`] does
-    /// for a serial engine.
+    /// for a serial engine (collective). That re-evaluates the forces with the velocities
+    /// at the end of the step, which the ghosts, holding their owners' state after the
+    /// drift, are given first.
     pub fn set_gravity(&mut self, gravity: glam::DVec3) {
-        self.engine
-            .set_gravity(gravity)
-            .expect("the soft engine takes any gravity");
+        self.refresh_ghosts();
+        self.engine.set_gravity_listing(gravity, Some(&self.owned));
         self.engine.widen_listing_range(self.ghost_width);
     }
 
@@ -356,7 +357,7 @@ impl<C: Comm> DecomposedEngine<C> {
         Some((spheres, pairs))
     }
 
-    /// Gives every ghost its owner's position, velocity and spin after the drift.
+    /// Gives every ghost its owner's position, velocity and spin (collective).
     fn refresh_ghosts(&mut self) {
         let start = Instant::now();
         self.plan

@@ -229,3 +229,52 @@ fn a_ghost_is_neither_moved_nor_kicked_and_its_displacement_is_not_counted() {
         "and are kicked"
     );
 }
+
+#[test]
+fn gravity_changed_mid_run_is_bit_identical_on_two_ranks() {
+    let tilted = glam::DVec3::new(80.0, 0.0, -180.0);
+    let mut serial = start(WALLED_BED);
+    for _ in 0..100 {
+        serial.step();
+    }
+    serial.set_gravity(tilted).unwrap();
+    for _ in 0..100 {
+        serial.step();
+    }
+    let reference = GatheredState::of(&serial);
+    let from = start(WALLED_BED);
+    let states: Vec<_> = std::thread::scope(|s| {
+        let handles: Vec<_> = LocalComm::world(2)
+            .into_iter()
+            .map(|comm| {
+                let from = &from;
+                s.spawn(move || {
+                    let mut e = DecomposedEngine::new(comm, from, None).unwrap();
+                    for _ in 0..100 {
+                        e.step();
+                    }
+                    e.set_gravity(tilted);
+                    // A rank lists no pair of two ghosts after the change either.
+                    let (list, owned) = (e.local().neighbour_list(), e.owned());
+                    let ghost_pairs = (0..list.len())
+                        .filter(|&k| {
+                            !owned[list.first[k] as usize] && !owned[list.second[k] as usize]
+                        })
+                        .count();
+                    for _ in 0..100 {
+                        e.step();
+                    }
+                    (e.gather(), ghost_pairs)
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    assert_eq!(
+        states.iter().map(|s| s.1).sum::<usize>(),
+        0,
+        "ghost pairs listed"
+    );
+    let state = states.into_iter().next().unwrap().0.unwrap();
+    assert!(state == reference, "the states differ");
+}

@@ -242,6 +242,22 @@ impl SoftEngine {
         self.list.range = self.list.range.max(range);
     }
 
+    /// [`Engine::set_gravity`], the list rebuilt for the spheres `own` marks (a rank's
+    /// owned spheres, see [`VerletList::build`]; all without a mask).
+    pub(crate) fn set_gravity_listing(&mut self, gravity: DVec3, own: Option<&[bool]>) {
+        // The forces of this instant carry m g: re-evaluated as an edit does, histories
+        // untouched.
+        self.domain.gravity = gravity;
+        let now = self.particles.clone();
+        self.rebuild_after_edit(&now, own);
+    }
+
+    /// The neighbour list, for tests of what a rank lists.
+    #[cfg(test)]
+    pub(crate) fn neighbour_list(&self) -> &VerletList {
+        &self.list
+    }
+
     /// The spheres, for a decomposed run's ghost refresh (`crate::parallel::halo`), which
     /// overwrites the state of ghost spheres with their owners' (never their number or
     /// order).
@@ -490,10 +506,10 @@ impl SoftEngine {
     /// before the edit), carrying each surviving pair's and sphere–wall contact's history
     /// by the spheres' ids, and evaluates the forces of the new state without advancing
     /// any history.
-    fn rebuild_after_edit(&mut self, before: &Particles) {
+    fn rebuild_after_edit(&mut self, before: &Particles, own: Option<&[bool]>) {
         let carried = self.histories_by_id(&before.id, |_| true);
         let meshes = self.mesh_candidates.histories_by_id(&before.id);
-        self.relist_by_id(&carried, None);
+        self.relist_by_id(&carried, own);
         self.mesh_candidates
             .take_histories(&self.particles.id, &meshes);
         self.forces_keeping_histories();
@@ -975,16 +991,12 @@ impl Engine for SoftEngine {
             self.particles = before;
             return Err(e);
         }
-        self.rebuild_after_edit(&before);
+        self.rebuild_after_edit(&before, None);
         Ok(())
     }
 
     fn set_gravity(&mut self, gravity: DVec3) -> Result<(), InvalidParameter> {
-        // The forces of this instant carry m g: re-evaluated as an edit does, histories
-        // untouched.
-        self.domain.gravity = gravity;
-        let now = self.particles.clone();
-        self.rebuild_after_edit(&now);
+        self.set_gravity_listing(gravity, None);
         Ok(())
     }
 
