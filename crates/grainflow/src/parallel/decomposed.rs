@@ -37,9 +37,9 @@ pub type PairHistory = ((u64, u64), ContactHistory);
 pub struct DecomposedEngine<C: Comm> {
     comm: C,
     decomposition: Decomposition,
+    /// The rank's spheres, owned and ghosts; it integrates the owned ones
+    /// ([`SoftEngine::own`]).
     engine: SoftEngine,
-    /// Whether each local sphere is owned here (the others are ghosts).
-    owned: Vec<bool>,
     plan: HaloPlan,
     /// The per-step refresh's buffers, kept from step to step: what this rank sends, by
     /// receiver, and what it receives, by sender.
@@ -166,7 +166,7 @@ impl<C: Comm> DecomposedEngine<C> {
         let clock = (serial.step_count(), particle_steps, serial.rebuild_count());
         let carried = serial.histories_by_id(&particles.id, |_| true);
         let laws = serial.laws().clone();
-        let own = Some(&flags[..]);
+        let own = Some(flags);
         let engine =
             SoftEngine::resumed(local, domain.clone(), laws, settings, clock, &carried, own);
         let mut engine = agree(&comm, engine)?;
@@ -175,7 +175,6 @@ impl<C: Comm> DecomposedEngine<C> {
             engine,
             comm,
             decomposition,
-            owned: flags,
             plan,
             refresh_out: Vec::new(),
             refresh_in: Vec::new(),
@@ -195,7 +194,7 @@ impl<C: Comm> DecomposedEngine<C> {
     /// spheres' second half kick.
     pub fn step(&mut self) {
         let start = Instant::now();
-        let drift = self.engine.drift(Some(&self.owned));
+        let drift = self.engine.drift();
         let drifted = Instant::now();
         let most = self.comm.max(&[drift.max_peculiar2, drift.max_peculiar_y]);
         self.bytes_sent += 16 * (self.comm.size() as u64 - 1);
@@ -212,7 +211,7 @@ impl<C: Comm> DecomposedEngine<C> {
             self.refresh_ghosts();
         }
         let rebuilt = Instant::now();
-        self.engine.finish_step(Some(&self.owned));
+        self.engine.finish_step();
         self.particle_steps += self.spheres;
         let t = &mut self.times;
         t.drift += drifted - start;
@@ -236,7 +235,9 @@ impl<C: Comm> DecomposedEngine<C> {
     /// Whether each local sphere (in [`DecomposedEngine::local`]'s order) is owned here;
     /// the others are ghosts.
     pub fn owned(&self) -> &[bool] {
-        &self.owned
+        self.engine
+            .own()
+            .expect("a rank's engine marks the spheres it owns")
     }
 
     /// Spheres in the whole system.
@@ -255,7 +256,9 @@ impl<C: Comm> DecomposedEngine<C> {
     /// drift, are given first.
     pub fn set_gravity(&mut self, gravity: glam::DVec3) {
         self.refresh_ghosts();
-        self.engine.set_gravity_listing(gravity, Some(&self.owned));
+        self.engine
+            .set_gravity(gravity)
+            .expect("the soft engine takes any gravity");
         self.engine.widen_listing_range(self.ghost_width);
     }
 
@@ -271,7 +274,7 @@ impl<C: Comm> DecomposedEngine<C> {
 
     /// Number of spheres this rank owns.
     pub fn owned_count(&self) -> usize {
-        self.owned.iter().filter(|&&o| o).count()
+        self.owned().iter().filter(|&&o| o).count()
     }
 
     /// Bytes this rank has sent to the others since it was made.
@@ -329,9 +332,10 @@ impl<C: Comm> DecomposedEngine<C> {
     fn gather_parts(&self) -> Option<(Vec<SphereRecord>, Vec<PairHistory>)> {
         let p = self.engine.particles();
         let nw = self.engine.domain().walls.len();
-        let histories = self.engine.histories_by_id(&p.id, |i| self.owned[i]);
+        let owned = self.owned();
+        let histories = self.engine.histories_by_id(&p.id, |i| owned[i]);
         let spheres: Vec<SphereRecord> = (0..p.len())
-            .filter(|&i| self.owned[i])
+            .filter(|&i| owned[i])
             .map(|i| SphereRecord {
                 walls: (0..nw)
                     .filter_map(|w| histories.walls.get(&(p.id[i], w)).map(|h| (w, *h)))
@@ -343,7 +347,7 @@ impl<C: Comm> DecomposedEngine<C> {
         let pairs: Vec<PairHistory> = histories
             .pairs
             .into_iter()
-            .filter(|((a, _), _)| self.owned[index[a]])
+            .filter(|((a, _), _)| owned[index[a]])
             .collect();
         let bytes = postcard::to_allocvec(&(spheres, pairs)).expect("records serialise");
         let parts = self.comm.gather(bytes)?;
@@ -384,7 +388,7 @@ impl<C: Comm> DecomposedEngine<C> {
     fn redistribute(&mut self) {
         let (me, size) = (self.comm.rank(), self.comm.size());
         let p = self.engine.particles();
-        let owned = &self.owned;
+        let owned = self.owned();
         let mut carried = self.engine.histories_by_id(&p.id, |i| owned[i]);
         let nw = self.engine.domain().walls.len();
         let mut staying = Vec::new();
@@ -443,9 +447,9 @@ impl<C: Comm> DecomposedEngine<C> {
             self.next_id,
             &mut self.bytes_sent,
         );
-        self.engine.replace_spheres(local, &carried, &flags);
+        self.engine.replace_spheres(local, &carried, flags);
         self.engine.widen_listing_range(self.ghost_width);
-        (self.owned, self.plan) = (flags, plan);
+        self.plan = plan;
     }
 }
 

@@ -217,6 +217,7 @@ mod tests {
         }
         owner.omega[2] = DVec3::new(1.0, 2.0, 3.0);
         owner.pos[0] = DVec3::new(0.25, 0.0, -3.0);
+        owner.vel[0] = DVec3::new(0.5, -1.0, 2.0);
         let plan_owner = HaloPlan {
             send: vec![vec![], vec![2, 0]],
             receive: vec![vec![], vec![]],

@@ -125,13 +125,12 @@ impl Comm for MpiComm {
             send.bytes
         };
         let send = Partition::new(bytes, counts(send.counts), offsets(send.counts));
-        let (into, from) = (receive.counts, receive.bytes);
-        let bytes = if from.is_empty() {
+        let bytes = if receive.bytes.is_empty() {
             &mut no_receive[..0]
         } else {
-            from
+            receive.bytes
         };
-        let mut recv = PartitionMut::new(bytes, counts(into), offsets(into));
+        let mut recv = PartitionMut::new(bytes, counts(receive.counts), offsets(receive.counts));
         self.world.all_to_all_varcount_into(&send, &mut recv);
     }
 }

@@ -83,6 +83,26 @@ fn serial(text: &str, steps: u64) -> Serial {
     }
 }
 
+/// `body` run on every rank of `from` decomposed over `ranks` virtual ranks (threads of
+/// this process), its results in rank order.
+fn on_ranks<T: Send>(
+    from: &SoftEngine,
+    ranks: usize,
+    grid: Option<[usize; 3]>,
+    body: impl Fn(&mut DecomposedEngine<LocalComm>) -> T + Sync,
+) -> Vec<T> {
+    std::thread::scope(|s| {
+        let handles: Vec<_> = LocalComm::world(ranks)
+            .into_iter()
+            .map(|comm| {
+                let body = &body;
+                s.spawn(move || body(&mut DecomposedEngine::new(comm, from, grid).unwrap()))
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    })
+}
+
 /// `from` continued for `steps` on `ranks` virtual ranks: at rank 0 the gathered state and
 /// the gathered engine, and the spheres that migrated on all ranks.
 fn decomposed(
@@ -91,20 +111,11 @@ fn decomposed(
     grid: Option<[usize; 3]>,
     steps: u64,
 ) -> (GatheredState, SoftEngine, u64) {
-    let results: Vec<_> = std::thread::scope(|s| {
-        let handles: Vec<_> = LocalComm::world(ranks)
-            .into_iter()
-            .map(|comm| {
-                s.spawn(move || {
-                    let mut e = DecomposedEngine::new(comm, from, grid).unwrap();
-                    for _ in 0..steps {
-                        e.step();
-                    }
-                    (e.gather(), e.gather_engine(), e.migrations())
-                })
-            })
-            .collect();
-        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    let results = on_ranks(from, ranks, grid, |e| {
+        for _ in 0..steps {
+            e.step();
+        }
+        (e.gather(), e.gather_engine(), e.migrations())
     });
     let migrations = results.iter().map(|(_, _, m)| m).sum();
     let (state, engine, _) = results.into_iter().next().unwrap();
@@ -203,7 +214,9 @@ fn a_ghost_is_neither_moved_nor_kicked_and_its_displacement_is_not_counted() {
     engine.particles_mut().force[ghost] = glam::DVec3::new(1.0, 2.0, 3.0);
     let own: Vec<bool> = (0..n).map(|i| i != ghost).collect();
     let before = engine.particles().clone();
-    let drift = engine.drift(Some(&own));
+    let carried = engine.histories_by_id(&before.id, |_| true);
+    engine.replace_spheres(before.clone(), &carried, own);
+    let drift = engine.drift();
     let p = engine.particles();
     assert_eq!(
         (p.pos[ghost], p.vel[ghost]),
@@ -216,7 +229,7 @@ fn a_ghost_is_neither_moved_nor_kicked_and_its_displacement_is_not_counted() {
     // No owned sphere moves 10⁻² in a step of 2·10⁻⁴; the ghost would have moved 0.2.
     assert!(drift.max_peculiar2 < 1e-4, "{}", drift.max_peculiar2);
     let drifted = engine.particles().clone();
-    engine.finish_step(Some(&own));
+    engine.finish_step();
     let p = engine.particles();
     assert_eq!(p.force[ghost], before.force[ghost]);
     assert_eq!(p.vel[ghost], drifted.vel[ghost]);
@@ -242,33 +255,20 @@ fn gravity_changed_mid_run_is_bit_identical_on_two_ranks() {
         serial.step();
     }
     let reference = GatheredState::of(&serial);
-    let from = start(WALLED_BED);
-    let states: Vec<_> = std::thread::scope(|s| {
-        let handles: Vec<_> = LocalComm::world(2)
-            .into_iter()
-            .map(|comm| {
-                let from = &from;
-                s.spawn(move || {
-                    let mut e = DecomposedEngine::new(comm, from, None).unwrap();
-                    for _ in 0..100 {
-                        e.step();
-                    }
-                    e.set_gravity(tilted);
-                    // A rank lists no pair of two ghosts after the change either.
-                    let (list, owned) = (e.local().neighbour_list(), e.owned());
-                    let ghost_pairs = (0..list.len())
-                        .filter(|&k| {
-                            !owned[list.first[k] as usize] && !owned[list.second[k] as usize]
-                        })
-                        .count();
-                    for _ in 0..100 {
-                        e.step();
-                    }
-                    (e.gather(), ghost_pairs)
-                })
-            })
-            .collect();
-        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    let states = on_ranks(&start(WALLED_BED), 2, None, |e| {
+        for _ in 0..100 {
+            e.step();
+        }
+        e.set_gravity(tilted);
+        // A rank lists no pair of two ghosts after the change either.
+        let (list, owned) = (e.local().neighbour_list(), e.owned());
+        let ghost_pairs = (0..list.len())
+            .filter(|&k| !owned[list.first[k] as usize] && !owned[list.second[k] as usize])
+            .count();
+        for _ in 0..100 {
+            e.step();
+        }
+        (e.gather(), ghost_pairs)
     });
     assert_eq!(
         states.iter().map(|s| s.1).sum::<usize>(),

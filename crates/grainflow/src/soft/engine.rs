@@ -132,6 +132,12 @@ pub struct SoftEngine {
     /// The spheres of the touching pairs at the last pair pass, for the force gather.
     #[serde(skip)]
     touched: TouchedSpheres,
+    /// The spheres this engine integrates and lists pairs for, when not all: a decomposed
+    /// run's rank marks those it owns, the others being ghosts, whose state their owners
+    /// send (see [`VerletList::build`], [`SoftEngine::drift`]). Not in a checkpoint: a
+    /// rank's engine is gathered into a serial one to be saved.
+    #[serde(skip)]
+    own: Option<Vec<bool>>,
 }
 
 /// Work between progress reports, in particle-steps.
@@ -151,7 +157,7 @@ impl SoftEngine {
         settings: SoftSettings,
     ) -> Result<Self, InvalidParameter> {
         let mut engine = SoftEngine::listed(particles, domain, laws, settings, None)?;
-        engine.compute_forces(0.0, 0.0, None);
+        engine.compute_forces(0.0, 0.0);
         Ok(engine)
     }
 
@@ -163,7 +169,7 @@ impl SoftEngine {
         domain: Domain,
         laws: PairTable,
         settings: SoftSettings,
-        own: Option<&[bool]>,
+        own: Option<Vec<bool>>,
     ) -> Result<Self, InvalidParameter> {
         check_range("run.timestep", settings.dt, Range::Positive)?;
         check_range("run.skin", settings.skin, Range::NonNegative)?;
@@ -176,7 +182,7 @@ impl SoftEngine {
             ));
         }
         let n = particles.len();
-        let list = VerletList::build(&particles, &domain, settings.skin, own);
+        let list = VerletList::build(&particles, &domain, settings.skin, own.as_deref());
         let mesh_candidates = MeshCandidates::build(&particles, &domain, settings.skin, 0.0);
         let mesh_speed = domain
             .meshes
@@ -203,6 +209,7 @@ impl SoftEngine {
             mesh_speed,
             mesh_travel: 0.0,
             touched: TouchedSpheres::default(),
+            own,
         })
     }
 
@@ -220,7 +227,7 @@ impl SoftEngine {
         settings: SoftSettings,
         (step, particle_steps, rebuilds): (u64, u64, u64),
         carried: &HistoriesById,
-        own: Option<&[bool]>,
+        own: Option<Vec<bool>>,
     ) -> Result<Self, InvalidParameter> {
         let mut engine = SoftEngine::listed(particles, domain, laws, settings, own)?;
         engine.carry_histories(carried);
@@ -242,14 +249,10 @@ impl SoftEngine {
         self.list.range = self.list.range.max(range);
     }
 
-    /// [`Engine::set_gravity`], the list rebuilt for the spheres `own` marks (a rank's
-    /// owned spheres, see [`VerletList::build`]; all without a mask).
-    pub(crate) fn set_gravity_listing(&mut self, gravity: DVec3, own: Option<&[bool]>) {
-        // The forces of this instant carry m g: re-evaluated as an edit does, histories
-        // untouched.
-        self.domain.gravity = gravity;
-        let now = self.particles.clone();
-        self.rebuild_after_edit(&now, own);
+    /// Which spheres this engine integrates (a decomposed run's rank: those it owns), or
+    /// `None` for all.
+    pub(crate) fn own(&self) -> Option<&[bool]> {
+        self.own.as_deref()
     }
 
     /// The neighbour list, for tests of what a rank lists.
@@ -291,25 +294,25 @@ impl SoftEngine {
     /// (`crate::parallel`) calls the three itself, with the maxima of all ranks and its own
     /// rebuild between them.
     pub fn step(&mut self) {
-        let drift = self.drift(None);
+        let drift = self.drift();
         if self.list_expired(drift) {
             // The positions are those of the end of the step, and so are the walls.
             self.rebuild((self.step + 1) as f64 * self.settings.dt);
         }
-        self.finish_step(None);
+        self.finish_step();
     }
 
     /// The first half of a step: the shear offset advances, then the first half kick and
-    /// the drift of the spheres `own` marks (all of them without a mask; a rank's ghosts
-    /// are given their owners' state instead). Returns their largest peculiar
-    /// displacements, which the rebuild decision reads.
-    pub(crate) fn drift(&mut self, own: Option<&[bool]>) -> Drift {
+    /// the drift of the spheres the engine integrates (all but a rank's ghosts, which are
+    /// given their owners' state instead). Returns their largest peculiar displacements,
+    /// which the rebuild decision reads.
+    pub(crate) fn drift(&mut self) -> Drift {
         let dt = self.settings.dt;
         self.particle_steps += self.particles.len() as u64;
         // The Lees–Edwards offset moves on first: a sphere wrapped through a sheared face
         // must land on the image at the new time, or it jumps by γ̇ L_y Δt in x.
         self.domain.advance(dt);
-        let (max_peculiar2, max_peculiar_y) = self.kick_and_drift(dt, self.step as f64 * dt, own);
+        let (max_peculiar2, max_peculiar_y) = self.kick_and_drift(dt, self.step as f64 * dt);
         Drift {
             max_peculiar2,
             max_peculiar_y,
@@ -329,11 +332,11 @@ impl SoftEngine {
     }
 
     /// The second half of a step: forces at the new positions, and the force gather and
-    /// second half kick of the spheres `own` marks (all without a mask; a rank's ghosts
-    /// keep their state, which their owners' replaces at the next drift).
-    pub(crate) fn finish_step(&mut self, own: Option<&[bool]>) {
+    /// second half kick of the spheres the engine integrates (a rank's ghosts keep their
+    /// state, which their owners' replaces at the next drift).
+    pub(crate) fn finish_step(&mut self) {
         let dt = self.settings.dt;
-        self.compute_forces(dt, (self.step + 1) as f64 * dt, own);
+        self.compute_forces(dt, (self.step + 1) as f64 * dt);
         self.step += 1;
     }
 
@@ -352,28 +355,29 @@ impl SoftEngine {
     /// of [`PARTICLES_PER_TASK`] spheres with a plain loop inside, which the compiler keeps
     /// free of bounds checks and closure calls. Frozen spheres do not kick: a glued one
     /// stays, a carried one moves with its prescribed motion from `t` to `t + dt`. Spheres
-    /// outside `own` (a rank's ghosts) are left as they are.
-    fn kick_and_drift(&mut self, dt: f64, t: f64, own: Option<&[bool]>) -> (f64, f64) {
-        match (self.particles.has_fixed(), own) {
-            (true, None) => self.kick_and_drift_with::<true, false>(dt, t, &[]),
-            (false, None) => self.kick_and_drift_with::<false, false>(dt, t, &[]),
-            (true, Some(own)) => self.kick_and_drift_with::<true, true>(dt, t, own),
-            (false, Some(own)) => self.kick_and_drift_with::<false, true>(dt, t, own),
+    /// outside [`SoftEngine::own`] (a rank's ghosts) are left as they are.
+    fn kick_and_drift(&mut self, dt: f64, t: f64) -> (f64, f64) {
+        match (self.particles.has_fixed(), self.own.is_some()) {
+            (true, false) => self.kick_and_drift_with::<true, false>(dt, t),
+            (false, false) => self.kick_and_drift_with::<false, false>(dt, t),
+            (true, true) => self.kick_and_drift_with::<true, true>(dt, t),
+            (false, true) => self.kick_and_drift_with::<false, true>(dt, t),
         }
     }
 
     /// [`SoftEngine::kick_and_drift`], with the test for frozen spheres compiled in only
-    /// when `FROZEN` (the system has some) and the test for ghosts only when `GHOSTS`
-    /// (`own` has a flag per sphere; otherwise it is empty).
+    /// when `FROZEN` (the system has some) and the test for ghosts only when `GHOSTS` (the
+    /// engine is a rank's; a test per sphere of an `Option` here costs a quarter of the
+    /// pass's instructions).
     fn kick_and_drift_with<const FROZEN: bool, const GHOSTS: bool>(
         &mut self,
         dt: f64,
         t: f64,
-        own: &[bool],
     ) -> (f64, f64) {
         let h = 0.5 * dt;
         let wrapping = self.domain.wrapping();
         let (rate, y_c) = (self.domain.shear_rate(), self.domain.centre().y);
+        let own = self.own.as_deref().unwrap_or_default();
         let p = &mut self.particles;
         let motions = &p.motions;
         let c = PARTICLES_PER_TASK;
@@ -486,7 +490,8 @@ impl SoftEngine {
     /// Rebuilds the neighbour list and the mesh candidates, the meshes being where they are
     /// at time `t`.
     fn rebuild(&mut self, t: f64) {
-        let list = VerletList::build(&self.particles, &self.domain, self.settings.skin, None);
+        let own = self.own.as_deref();
+        let list = VerletList::build(&self.particles, &self.domain, self.settings.skin, own);
         self.contacts = PairContacts::carried(&list, &self.list, &self.contacts);
         self.list = list;
         let mut candidates =
@@ -506,10 +511,10 @@ impl SoftEngine {
     /// before the edit), carrying each surviving pair's and sphere–wall contact's history
     /// by the spheres' ids, and evaluates the forces of the new state without advancing
     /// any history.
-    fn rebuild_after_edit(&mut self, before: &Particles, own: Option<&[bool]>) {
+    fn rebuild_after_edit(&mut self, before: &Particles) {
         let carried = self.histories_by_id(&before.id, |_| true);
         let meshes = self.mesh_candidates.histories_by_id(&before.id);
-        self.relist_by_id(&carried, own);
+        self.relist_by_id(&carried);
         self.mesh_candidates
             .take_histories(&self.particles.id, &meshes);
         self.forces_keeping_histories();
@@ -522,7 +527,7 @@ impl SoftEngine {
     fn forces_keeping_histories(&mut self) {
         let (pairs, walls) = (self.contacts.clone(), self.wall_history.clone());
         let meshes = self.mesh_candidates.history.clone();
-        self.compute_forces(0.0, self.time(), None);
+        self.compute_forces(0.0, self.time());
         self.contacts.keep_histories_of(&pairs);
         self.wall_history = walls;
         self.mesh_candidates.history = meshes;
@@ -582,21 +587,24 @@ impl SoftEngine {
     /// [`SoftEngine::list_expired`], before [`SoftEngine::finish_step`]) and rebuilds the
     /// list as [`SoftEngine::step`]'s rebuild does, the histories taken from `carried` by
     /// id: a decomposed run's rebuild, whose spheres change with migration and ghosts; the
-    /// list holds only the pairs of the spheres marked in `own` (see [`VerletList::build`]).
+    /// engine integrates, and lists the pairs of, only the spheres marked in `own` (see
+    /// [`SoftEngine::own`]).
     pub(crate) fn replace_spheres(
         &mut self,
         particles: Particles,
         carried: &HistoriesById,
-        own: &[bool],
+        own: Vec<bool>,
     ) {
         self.particles = particles;
-        self.relist_by_id(carried, Some(own));
+        self.own = Some(own);
+        self.relist_by_id(carried);
     }
 
     /// Rebuilds the neighbour list and the mesh candidates of the current spheres, their
     /// pair and wall histories taken from `carried` by id (the mesh histories start empty),
-    /// and resets what a rebuild resets; `own` as for [`VerletList::build`].
-    fn relist_by_id(&mut self, carried: &HistoriesById, own: Option<&[bool]>) {
+    /// and resets what a rebuild resets.
+    fn relist_by_id(&mut self, carried: &HistoriesById) {
+        let own = self.own.as_deref();
         self.list = VerletList::build(&self.particles, &self.domain, self.settings.skin, own);
         self.mesh_candidates = MeshCandidates::build(
             &self.particles,
@@ -638,7 +646,7 @@ impl SoftEngine {
     /// Evaluates all contact forces at time `t` (where the moving walls are); `dt` is the
     /// step over which histories advance, and the second half kick (by dt/2) is applied as
     /// the forces are gathered.
-    fn compute_forces(&mut self, dt: f64, t: f64, own: Option<&[bool]>) {
+    fn compute_forces(&mut self, dt: f64, t: f64) {
         self.resize_slots();
         let p = &self.particles;
         forces::pair_forces(
@@ -682,7 +690,7 @@ impl SoftEngine {
                 mesh_slots: &self.mesh_slots,
             },
             0.5 * dt,
-            own,
+            self.own.as_deref(),
         );
     }
 
@@ -991,12 +999,16 @@ impl Engine for SoftEngine {
             self.particles = before;
             return Err(e);
         }
-        self.rebuild_after_edit(&before, None);
+        self.rebuild_after_edit(&before);
         Ok(())
     }
 
     fn set_gravity(&mut self, gravity: DVec3) -> Result<(), InvalidParameter> {
-        self.set_gravity_listing(gravity, None);
+        // The forces of this instant carry m g: re-evaluated as an edit does, histories
+        // untouched.
+        self.domain.gravity = gravity;
+        let now = self.particles.clone();
+        self.rebuild_after_edit(&now);
         Ok(())
     }
 

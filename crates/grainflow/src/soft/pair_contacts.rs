@@ -116,7 +116,9 @@ impl<'a> BlockContacts<'a> {
     }
 
     /// The contact of the block's pair `pair`, carried from the last pass or made (with an
-    /// empty history) if the pair was apart.
+    /// empty history) if the pair was apart. Always inlined: left to the compiler, it was
+    /// not inlined into the pair pass once that marked the touching spheres (+1.3 % of
+    /// gas-32k's instructions).
     #[inline(always)]
     pub(crate) fn touching(&mut self, pair: usize) -> &mut TouchingPair {
         if self.index[pair] != APART {
