@@ -415,8 +415,10 @@ impl SoftEngine {
                         if GHOSTS && !own[k] {
                             continue;
                         }
-                        let (x, v) = (&mut pos[k], &mut vel[k]);
-                        let before_y = pec[k].y.abs();
+                        // The sphere's state in locals, written back once: reading an
+                        // element back after storing it in parts stalls the load.
+                        let (mut x, mut v, mut pk) = (pos[k], vel[k], pec[k]);
+                        let before_y = pk.y.abs();
                         if FROZEN && fixed[k] {
                             // Frozen: glued where it was given, with the velocity and spin
                             // it was given, or carried by its rigid motion.
@@ -424,25 +426,26 @@ impl SoftEngine {
                             else {
                                 continue;
                             };
-                            let to = m.carry(*x, t, dt);
-                            pec[k] += to - *x - DVec3::new(rate * (x.y - y_c) * dt, 0.0, 0.0);
-                            *x = to;
-                            *v = m.velocity_at(to, t + dt);
+                            let to = m.carry(x, t, dt);
+                            pk += to - x - DVec3::new(rate * (x.y - y_c) * dt, 0.0, 0.0);
+                            x = to;
+                            v = m.velocity_at(to, t + dt);
                             omega[k] = m.angular_velocity;
                         } else {
-                            *v += force[k] * (h / mass[k]);
+                            v += force[k] * (h / mass[k]);
                             omega[k] += torque[k] * (h / inertia[k]);
                             // v − u(x) is the same in every Lees–Edwards image, so P needs
                             // no correction when the wrap below moves the sphere to another.
-                            pec[k] += (*v - DVec3::new(rate * (x.y - y_c), 0.0, 0.0)) * dt;
-                            *x += *v * dt;
+                            pk += (v - DVec3::new(rate * (x.y - y_c), 0.0, 0.0)) * dt;
+                            x += v * dt;
                         }
                         // (Comparisons rather than f64::max, which also handles NaN.)
                         if before_y > most_y {
                             most_y = before_y;
                         }
-                        wrapping.wrap(x, v);
-                        let after = pec[k].length_squared();
+                        wrapping.wrap(&mut x, &mut v);
+                        (pos[k], vel[k], pec[k]) = (x, v, pk);
+                        let after = pk.length_squared();
                         if after > most {
                             most = after;
                         }
