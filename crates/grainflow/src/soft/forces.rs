@@ -320,7 +320,7 @@ pub(crate) struct SurfaceSlots<'a> {
 /// Runs over chunks of [`PARTICLES_PER_TASK`] spheres with a plain loop inside. Frozen
 /// spheres get their force and torque but no kick; spheres outside `own` (a rank's ghosts,
 /// whose owners gather their forces) neither.
-pub fn gather_and_kick(
+pub(crate) fn gather_and_kick(
     p: &mut Particles,
     domain: &Domain,
     pairs: PairSlots,
